@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(hem VERSION 0.1.0 DESCRIPTION "Hydraulic engine mount measurement, identification and modelling"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HEM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+
+# The paper's numbers and the golden reference curves live beside the repository.
+set(HEM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder with docs/ and data/ of the project")
+
+# Every target of ours compiles with these; third-party headers come in as system headers.
+add_library(hem_warnings INTERFACE)
+target_compile_options(hem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                              -Wcast-align -Woverloaded-virtual -Wnull-dereference
+                                              -Wdouble-promotion -Wformat=2 -Werror)
+
+if(HEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(db)
+add_subdirectory(server)
+
+if(HEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+#pragma once
+// What a sine-dwell test produces: the time signals of one dwell, and dynamic-stiffness points
+// (measured, reduced from signals, or simulated). SI units.
+
+#include <complex>
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hem {
+
+// One dwell of a hem-timeseries file: consecutive rows with the same commanded amplitude and
+// frequency, in time order.
+struct DwellSignals {
+  double amplitude_m = 0;   // commanded displacement amplitude
+  double frequency_hz = 0;  // excitation frequency
+  std::vector<double> time_s, displacement_m, force_n;
+  std::size_t first_line = 0;  // 1-based line of the dwell's first row in its file (0: not a file)
+};
+
+// One dynamic-stiffness point: K* at (amplitude, frequency), with what is known of its quality.
+struct FrfPoint {
+  double amplitude_m = 0;
+  double frequency_hz = 0;
+  std::complex<double> stiffness_n_per_m;
+  std::optional<double> k_uncertainty_n_per_m;   // standard uncertainty of k = Re K*
+  std::optional<double> k2_uncertainty_n_per_m;  // standard uncertainty of k' = Im K*
+  std::optional<double> thd;                     // total harmonic distortion of the force
+  std::optional<double> n_periods;               // periods the point was taken over
+  std::vector<std::string> flags;                // quality flags (see signal.hpp)
+  std::map<std::string, double> extra;           // further columns, by column name (unit in name)
+};
+
+}  // namespace hem

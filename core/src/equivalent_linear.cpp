@@ -1,0 +1,175 @@
+#include "hem/equivalent_linear.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hem/error.hpp"
+#include "hem/units.hpp"
+
+namespace hem {
+namespace {
+
+void check_point(double frequency_hz, double amplitude_m) {
+  if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
+    throw InvalidInput("frequency must be positive and finite, got " +
+                       std::to_string(frequency_hz) + " Hz");
+  }
+  if (!(amplitude_m >= 0) || !std::isfinite(amplitude_m)) {
+    throw InvalidInput("amplitude must be non-negative and finite, got " +
+                       std::to_string(amplitude_m) + " m");
+  }
+}
+
+}  // namespace
+
+LinearisedCoefficients linearised_coefficients(const MountParams& p) {
+  validate(p);
+  const double bulk = p.Ku_n_per_m5 + p.Kl_n_per_m5;
+  LinearisedCoefficients c;
+  c.omega_n_rad_per_s = std::sqrt(p.Ai_m2 * bulk / (p.rho_kg_per_m3 * p.li_m));  // (18)
+  c.C_per_s = 32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m);            // laminar
+  c.D_per_m = 4.0 * p.Df * p.xi_d / (3.0 * units::kPi * p.li_m);                 // (45)
+  c.E = p.Ap_m2 * p.Ku_n_per_m5 / (p.Ai_m2 * bulk);
+  c.kappa = p.Ku_n_per_m5 / bulk;
+  c.A_n_per_m = p.Ap_m2 * p.Ap_m2 * p.Ku_n_per_m5;
+  return c;
+}
+
+double natural_frequency_hz(const MountParams& params) {
+  return units::rad_per_s_to_hz(linearised_coefficients(params).omega_n_rad_per_s);
+}
+
+EquivalentLinearModel::EquivalentLinearModel(const MountParams& params)
+    : params_(params), coefficients_(linearised_coefficients(params)) {}
+
+FluidAmplitudeSolution EquivalentLinearModel::solve_fluid_amplitude(double frequency_hz,
+                                                                    double amplitude_m) const {
+  check_point(frequency_hz, amplitude_m);
+  const auto& k = coefficients_;
+  const double lambda = units::hz_to_rad_per_s(frequency_hz) / k.omega_n_rad_per_s;
+  const double a = 1.0 - lambda * lambda;                     // 1 - l^2
+  const double c = k.C_per_s * lambda / k.omega_n_rad_per_s;  // laminar part of g
+  const double d = k.D_per_m * lambda * lambda;               // g = c + d Y2
+  const double s = k.E * amplitude_m;                         // E Y1
+  if (s == 0) return {0.0, 0};
+
+  // The root lies in [upper / 2, upper]: the left side is at least
+  // max(x^2 (a^2 + c^2), d^2 x^4) and at most twice their sum.
+  const double r = std::hypot(a, c);
+  double upper = std::numeric_limits<double>::infinity();
+  if (r > 0) upper = s / r;
+  if (d > 0) upper = std::min(upper, std::sqrt(s / d));
+  if (!std::isfinite(upper)) {
+    throw NumericalFailure(
+        "no damping and excitation at resonance: the fluid amplitude is "
+        "unbounded");
+  }
+  if (d == 0) return {upper, 0};  // linear damping only: the bound is the root
+  const double lower = 0.5 * upper;
+
+  // Newton on a convex, increasing quartic from above decreases monotonically to the root;
+  // the bracket only guards against round-off.
+  double x = upper;
+  int iterations = 0;
+  for (; iterations < 100; ++iterations) {
+    const double q = c + d * x;
+    const double residual = x * x * (a * a + q * q) - s * s;
+    if (residual <= 0) break;
+    const double slope = 2.0 * x * (a * a + q * q) + 2.0 * x * x * d * q;
+    double next = x - residual / slope;
+    if (!(next >= lower)) next = 0.5 * (x + lower);
+    if (x - next <= 2.0 * std::numeric_limits<double>::epsilon() * x) {
+      x = next;
+      ++iterations;
+      break;
+    }
+    x = next;
+  }
+  return {x, iterations};
+}
+
+std::complex<double> EquivalentLinearModel::fluid_transfer(double frequency_hz,
+                                                           double fluid_amplitude_m) const {
+  const auto& k = coefficients_;
+  const double lambda = units::hz_to_rad_per_s(frequency_hz) / k.omega_n_rad_per_s;
+  const double g =
+      k.C_per_s * lambda / k.omega_n_rad_per_s + k.D_per_m * fluid_amplitude_m * lambda * lambda;
+  return k.E / std::complex<double>(1.0 - lambda * lambda, g);  // (23)
+}
+
+std::complex<double> EquivalentLinearModel::stiffness_at_fluid_amplitude(
+    double frequency_hz, double fluid_amplitude_m) const {
+  const auto& p = params_;
+  const double omega = units::hz_to_rad_per_s(frequency_hz);
+  const std::complex<double> rubber(p.kr_n_per_m - p.mr_kg * omega * omega, omega * p.br_ns_per_m);
+  return rubber + coefficients_.A_n_per_m -
+         p.Ap_m2 * p.Ai_m2 * p.Ku_n_per_m5 * fluid_transfer(frequency_hz, fluid_amplitude_m);
+}
+
+std::complex<double> EquivalentLinearModel::stiffness(double frequency_hz,
+                                                      double amplitude_m) const {
+  return stiffness_at_fluid_amplitude(
+      frequency_hz, solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m);
+}
+
+double fluid_amplitude_at_resonance(const MountParams& params, double amplitude_m) {
+  const auto k = linearised_coefficients(params);
+  const double c = k.C_per_s / k.omega_n_rad_per_s;
+  const double s = k.E * amplitude_m;
+  // (37): (-C + sqrt(C^2 + 4 wn^2 D E Y1)) / (2 wn D), rationalised.
+  return 2.0 * s / (c + std::sqrt(c * c + 4.0 * k.D_per_m * s));
+}
+
+double hydraulic_loss_factor_at_resonance(const MountParams& p, double amplitude_m) {
+  const auto k = linearised_coefficients(p);
+  const double C = k.C_per_s;
+  // (44)
+  return 2.0 * k.kappa * k.omega_n_rad_per_s /
+         (C + std::sqrt(C * C + 4.0 * k.D_per_m * (p.Ap_m2 / (p.rho_kg_per_m3 * p.li_m)) *
+                                    p.Ku_n_per_m5 * amplitude_m));
+}
+
+std::complex<double> stiffness_at_resonance(const MountParams& p, double amplitude_m) {
+  const auto k = linearised_coefficients(p);
+  const double wn = k.omega_n_rad_per_s;
+  return {p.kr_n_per_m + k.A_n_per_m - p.mr_kg * wn * wn,  // (38)
+          wn * p.br_ns_per_m + k.A_n_per_m * hydraulic_loss_factor_at_resonance(p, amplitude_m)};
+}
+
+double high_band_inphase_limit_n_per_m(const MountParams& p) {
+  return p.kr_n_per_m + linearised_coefficients(p).A_n_per_m;
+}
+
+double low_band_inphase_limit_n_per_m(const MountParams& p) {
+  const auto k = linearised_coefficients(p);
+  return p.kr_n_per_m + k.A_n_per_m * (1.0 - k.kappa);
+}
+
+FixedPointLocation q_point(const MountParams& p) {
+  const auto k = linearised_coefficients(p);
+  const double wn = k.omega_n_rad_per_s;
+  return {units::rad_per_s_to_hz(wn), p.kr_n_per_m + k.A_n_per_m - p.mr_kg * wn * wn};
+}
+
+FixedPointLocation p_point(const MountParams& p) {
+  const auto k = linearised_coefficients(p);
+  const double stiff = p.kr_n_per_m + k.A_n_per_m;
+  const double one_minus_lambda2 = k.kappa * k.A_n_per_m / (2.0 * stiff);
+  return {units::rad_per_s_to_hz(k.omega_n_rad_per_s) * std::sqrt(1.0 - one_minus_lambda2), stiff};
+}
+
+double mean_inphase_stiffness_n_per_m(const EquivalentLinearModel& model, double amplitude_m,
+                                      double lo_hz, double hi_hz, double step_hz) {
+  if (!(step_hz > 0) || !(hi_hz >= lo_hz)) throw InvalidInput("bad frequency band for a mean");
+  double sum = 0;
+  int count = 0;
+  const int n = static_cast<int>(std::floor((hi_hz - lo_hz) / step_hz + 1e-9));
+  for (int i = 0; i <= n; ++i) {
+    sum += model.stiffness(lo_hz + i * step_hz, amplitude_m).real();
+    ++count;
+  }
+  return sum / count;
+}
+
+}  // namespace hem

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian packages hem needs (only those not installed yet) and builds the release
+# preset. Idempotent: a second run installs nothing and rebuilds only what changed.
+#
+#   scripts/setup.sh            packages to build and run, then the release build
+#   scripts/setup.sh --tests    also the packages the test suite needs
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  g++ cmake ninja-build pkg-config   # toolchain (CMake presets use Ninja)
+  libeigen3-dev                      # dense linear algebra (shooting Newton, fits)
+  libboost-dev                       # Boost.Odeint, header-only ODE steppers
+  nlohmann-json3-dev                 # hem-params JSON, CLI and (later) REST bodies
+  libgtest-dev libgmock-dev          # GoogleTest (built with the project's tests)
+  libbenchmark-dev                   # Google Benchmark (tests/bench)
+)
+if [[ "${1:-}" == "--tests" ]]; then
+  packages+=(clang-format)           # the suite checks formatting
+fi
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+    missing+=("$package")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends \
+    "${missing[@]}"
+fi
+
+cmake --preset release >/dev/null
+cmake --build --preset release

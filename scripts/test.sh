@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Sets up, builds the release and the AddressSanitizer + UBSan presets, checks formatting, runs
+# the benchmarks briefly (each printed with its baseline) and then every test in both builds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/setup.sh --tests
+cmake --preset asan >/dev/null
+cmake --build --preset asan
+
+echo "== formatting (.clang-format)"
+find core db server tests -name '*.cpp' -o -name '*.hpp' | sort |
+  xargs clang-format --dry-run --Werror
+
+echo "== benchmarks (release build; Debian's libbenchmark warns it was built as DEBUG, ours is not)"
+for bench in build/release/bench/bench_*; do
+  "$bench" --benchmark_min_time=0.2
+done
+
+total=0
+for preset in release asan; do
+  echo "== tests ($preset)"
+  log=$(mktemp)
+  ctest --preset "$preset" -j "$(nproc)" | tee "$log"
+  count=$(sed -n 's/.*tests passed, 0 tests failed out of \([0-9]*\).*/\1/p' "$log")
+  rm -f "$log"
+  total=$((total + ${count:-0}))
+done
+echo "hem: $total passed, 0 failed"

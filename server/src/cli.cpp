@@ -1,0 +1,88 @@
+#include "hem_server/cli.hpp"
+
+#include <exception>
+#include <iomanip>
+#include <ostream>
+
+#include "hem/equivalent_linear.hpp"
+#include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/presets.hpp"
+#include "hem_server/params_json.hpp"
+
+namespace hem::server {
+namespace {
+
+constexpr std::string_view kHelp =
+    "hem " HEM_VERSION
+    " - hydraulic engine mount measurement, identification and modelling\n"
+    "\n"
+    "usage: hem <command> [options]    (hem <command> --help for its options)\n"
+    "\n"
+    "commands:\n"
+    "  simulate   the model's dynamic stiffness (hem-frf v1 CSV)\n"
+    "  presets    list the paper's samples; `hem presets NAME` prints one as hem-params JSON\n"
+    "\n"
+    "exit status: 0 success, 2 bad usage or bad input, 1 internal failure\n";
+
+int presets_command(std::span<const std::string> args, std::ostream& out) {
+  if (args.size() > 1) throw InvalidInput("usage: hem presets [NAME]");
+  if (args.size() == 1) {
+    if (args[0] == "--help") {
+      out << "usage: hem presets [NAME]\n";
+      return kExitOk;
+    }
+    out << params_to_json(preset(args[0]).params).dump(2) << '\n';
+    return kExitOk;
+  }
+  out << std::left << std::setw(24) << "name" << std::setw(16) << "kind" << std::setw(10) << "fn_hz"
+      << "description\n";
+  for (const auto& p : presets()) {
+    const std::string fn =
+        p.params.Ap_m2 > 0 ? format_number(std::round(natural_frequency_hz(p.params) * 100) / 100)
+                           : "-";
+    out << std::setw(24) << p.name << std::setw(16) << to_string(p.kind) << std::setw(10) << fn
+        << p.description << '\n';
+  }
+  return kExitOk;
+}
+
+int dispatch(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+  if (args.empty()) {
+    err << kHelp;
+    return kExitUsage;
+  }
+  const std::string& command = args.front();
+  const auto rest = args.subspan(1);
+  if (command == "--help" || command == "help" || command == "-h") {
+    out << kHelp;
+    return kExitOk;
+  }
+  if (command == "--version") {
+    out << "hem " HEM_VERSION "\n";
+    return kExitOk;
+  }
+  if (command == "simulate") return simulate_command(rest, out, err);
+  if (command == "presets") return presets_command(rest, out);
+  throw InvalidInput("unknown command '" + command + "' (see hem --help)");
+}
+
+}  // namespace
+
+int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+  const std::string name = args.empty() ? "hem" : "hem " + args.front();
+  try {
+    return dispatch(args, out, err);
+  } catch (const InvalidInput& e) {
+    err << name << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const NotFound& e) {
+    err << name << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    err << name << ": internal error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
+}  // namespace hem::server

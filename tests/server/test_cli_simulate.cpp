@@ -1,0 +1,189 @@
+// `hem simulate` run as a user runs it: the real binary, real files, exit codes and messages.
+
+#include <sstream>
+
+#include "hem/equivalent_linear.hpp"
+#include "hem/presets.hpp"
+#include "hem_server/params_json.hpp"
+#include "hem_test.hpp"
+
+namespace hem::server {
+namespace {
+
+using test::run_hem;
+
+std::vector<std::map<std::string, double>> parse_csv(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');)
+      cells.push_back(cell);
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    std::map<std::string, double> row;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      row[header.at(i)] = std::stod(cells[i]);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string params_file(const nlohmann::json& j, const std::string& name = "P.json") {
+  const auto path = test::test_dir() / name;
+  test::write_file(path, j.dump());
+  return path.string();
+}
+
+nlohmann::json sample1_json() {
+  return params_to_json(preset("sample1").params);
+}
+
+// The command fails with exit 2 and a message containing `needle`.
+void expect_usage_error(const std::string& args, const std::string& needle) {
+  const auto r = run_hem(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(CliSimulate, EquivalentLinearFromParamsFile) {
+  test::scratch_dir();
+  const auto r = run_hem("simulate --params " + params_file(sample1_json()) +
+                         " --amplitude-mm 0.4,1.0 --freq-hz 2:50:2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("# hem-frf v1\n", 0), 0u);
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 50u);
+  const EquivalentLinearModel model(preset("sample1").params);
+  for (const auto& row : rows) {
+    const auto k = model.stiffness(row.at("frequency_hz"), row.at("amplitude_mm") * 1e-3) * 1e-3;
+    EXPECT_DOUBLE_EQ(row.at("k_n_per_mm"), k.real());  // printed digits read back exactly
+    EXPECT_DOUBLE_EQ(row.at("k2_n_per_mm"), k.imag());
+    EXPECT_DOUBLE_EQ(row.at("modulus_n_per_mm"), std::abs(k));
+  }
+}
+
+TEST(CliSimulate, PresetAndTimeDomain) {
+  test::scratch_dir();
+  const auto r =
+      run_hem("simulate --preset sample1 --amplitude-mm 1 --freq-hz 16 --method time-domain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_NEAR(rows[0].at("k_n_per_mm"), 518.5887642, 5e-4);  // the independent reference
+  EXPECT_NEAR(rows[0].at("describing_function_error_rel"), 0.0149, 0.0015);
+  EXPECT_EQ(rows[0].at("n_periods"), 32);
+  EXPECT_GT(rows[0].at("thd"), 0.001);
+  EXPECT_NE(r.err.find("largest describing-function error"), std::string::npos) << r.err;
+}
+
+TEST(CliSimulate, HelpVersionAndPresets) {
+  test::scratch_dir();
+  auto r = run_hem("simulate --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--amplitude-mm"), std::string::npos);
+  r = run_hem("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "hem " HEM_VERSION "\n");
+  r = run_hem("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("simulate"), std::string::npos);
+  r = run_hem("presets");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("orifice-785-plate"), std::string::npos);
+  r = run_hem("presets orifice-144");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["Df"].get<double>(), 10.62);
+  r = run_hem("");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(CliSimulate, MissingKeyIsNamed) {
+  test::scratch_dir();
+  auto j = sample1_json();
+  j.erase("Ku_n_per_m5");
+  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
+                     "missing parameter Ku_n_per_m5");
+}
+
+TEST(CliSimulate, NegativeAreaIsNamed) {
+  test::scratch_dir();
+  auto j = sample1_json();
+  j["Ap_m2"] = -2.9e-3;
+  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
+                     "Ap_m2 must not be negative");
+  j = sample1_json();
+  j["Ai_m2"] = 0;
+  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
+                     "Ai_m2 must be positive");
+}
+
+TEST(CliSimulate, NaNAndBrokenJson) {
+  test::scratch_dir();
+  const auto path = test::test_dir() / "nan.json";
+  test::write_file(path, R"({"kr_n_per_m": NaN})");
+  expect_usage_error("simulate --params " + path.string() + " --amplitude-mm 1 --freq-hz 10",
+                     "invalid JSON");
+  auto j = sample1_json();
+  j["kr_n_per_m"] = "217840";
+  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
+                     "kr_n_per_m must be a number");
+  j = sample1_json();
+  j["Ku"] = 1;
+  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
+                     "unknown key 'Ku'");
+}
+
+TEST(CliSimulate, BadRangeSyntax) {
+  test::scratch_dir();
+  const std::string base = "simulate --preset sample1 --amplitude-mm 1 --freq-hz ";
+  expect_usage_error(base + "10:x:1", "--freq-hz HI: 'x' is not a number");
+  expect_usage_error(base + "10:20", "is not a range LO:HI:STEP");
+  expect_usage_error(base + "10:20:0", "STEP must be positive");
+  expect_usage_error(base + "20:10:1", "HI must not be below LO");
+  expect_usage_error(base + "-5:10:1", "frequencies must be positive");
+  expect_usage_error(base + "1:1e9:1e-3", "more than a million points");
+  expect_usage_error("simulate --preset sample1 --amplitude-mm 1,,2 --freq-hz 10",
+                     "--amplitude-mm: '' is not a number");
+  expect_usage_error("simulate --preset sample1 --amplitude-mm -1 --freq-hz 10",
+                     "amplitudes must be positive");
+  expect_usage_error("simulate --preset sample1 --amplitude-mm nan --freq-hz 10", "not finite");
+}
+
+TEST(CliSimulate, BadArguments) {
+  test::scratch_dir();
+  expect_usage_error("simulate --preset sample1 --freq-hz 10",
+                     "missing required option --amplitude-mm");
+  expect_usage_error("simulate --amplitude-mm 1 --freq-hz 10",
+                     "missing --params P.json or --preset NAME");
+  expect_usage_error("simulate --preset sample1 --params x.json --amplitude-mm 1 --freq-hz 10",
+                     "either --params or --preset");
+  expect_usage_error("simulate --preset nope --amplitude-mm 1 --freq-hz 10",
+                     "no preset named 'nope'");
+  expect_usage_error("simulate --preset sample1 --amplitude-mm 1 --freq-hz 10 --method exact",
+                     "--method must be equivalent-linear or time-domain");
+  expect_usage_error("simulate --preset sample1 --amplitude-mm 1 --freq-hz 10 --colour red",
+                     "unknown option --colour");
+  expect_usage_error("simulate --preset sample1 --amplitude-mm",
+                     "option --amplitude-mm needs a value");
+  expect_usage_error("simulate --params /nonexistent/P.json --amplitude-mm 1 --freq-hz 10",
+                     "cannot open params file /nonexistent/P.json");
+  expect_usage_error("frobnicate", "unknown command 'frobnicate'");
+}
+
+TEST(CliSimulate, EffectsAreRefusedUntilModelled) {
+  test::scratch_dir();
+  auto j = sample1_json();
+  j["effects"] = {{"drive_point_mass", {{"mr_kg", 0.03}}}};
+  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
+                     "are not modelled by hem simulate");
+}
+
+}  // namespace
+}  // namespace hem::server

@@ -1,0 +1,87 @@
+#include "hem_server/params_json.hpp"
+
+#include "hem/error.hpp"
+#include "hem/presets.hpp"
+#include "hem_test.hpp"
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+
+std::string error_of(const json& j) {
+  try {
+    (void)params_from_json(j, "P.json");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParamsJson, RoundTripsEveryKey) {
+  const MountParams original = preset("orifice-785-plate").params;
+  const auto document = params_from_json(params_to_json(original), "memory");
+  const MountParams back = document.params.complete();
+  const auto a = to_partial(original);
+  const auto b = to_partial(back);
+  for (const auto key : params_keys())
+    EXPECT_EQ(*field_by_key(a, key), *field_by_key(b, key)) << key;
+  EXPECT_TRUE(document.effects.empty());
+}
+
+TEST(ParamsJson, ReadsTheInterfaceExample) {
+  const auto j = json::parse(R"({
+    "format": "hem-params v1",
+    "kr_n_per_m": 217840, "br_ns_per_m": 80.4, "mr_kg": 0,
+    "Ap_m2": 2.88947e-3, "Ku_n_per_m5": 3.86e10, "Kl_n_per_m5": 0,
+    "Ai_m2": 5.69e-5, "li_m": 0.21659, "di_m": 7.98e-3,
+    "rho_kg_per_m3": 980, "mu_pa_s": 0.02, "Df": 2.74,
+    "effects": { "drive_point_mass": { "mr_kg": 0.03 } }
+  })");
+  const auto document = params_from_json(j, "example");
+  const MountParams p = document.params.complete();
+  EXPECT_EQ(p.Ku_n_per_m5, 3.86e10);
+  EXPECT_EQ(p.xi_d, 1.5);
+  EXPECT_EQ(document.effects["drive_point_mass"]["mr_kg"].get<double>(), 0.03);
+}
+
+TEST(ParamsJson, SubsetsAreAllowedAndMissingKeysNamedLater) {
+  const auto document = params_from_json(json{{"Ai_m2", 5.69e-5}, {"li_m", 0.2}}, "G.json");
+  EXPECT_EQ(document.params.Ai_m2, 5.69e-5);
+  EXPECT_FALSE(document.params.Ku_n_per_m5.has_value());
+  EXPECT_EQ(document.params.missing_keys().size(), 8u);
+}
+
+TEST(ParamsJson, RejectsUnknownKeys) {
+  EXPECT_EQ(error_of(json{{"Ku", 3.8e10}}),
+            "P.json: unknown key 'Ku' (hem-params v1 keys end in their unit, e.g. Ku_n_per_m5)");
+}
+
+TEST(ParamsJson, RejectsWrongTypes) {
+  EXPECT_EQ(error_of(json{{"kr_n_per_m", "217840"}}),
+            "P.json: kr_n_per_m must be a number, got \"217840\"");
+  EXPECT_EQ(error_of(json{{"Df", nullptr}}), "P.json: Df must be a number, got null");
+  EXPECT_EQ(error_of(json{{"effects", 3}}), "P.json: effects must be a JSON object");
+  EXPECT_EQ(error_of(json::array()), "P.json: hem-params must be a JSON object");
+}
+
+TEST(ParamsJson, RejectsAnotherFormat) {
+  EXPECT_EQ(error_of(json{{"format", "hem-params v2"}}),
+            "P.json: format must be \"hem-params v1\", got \"hem-params v2\"");
+}
+
+TEST(ParamsJson, FileErrorsNameTheFile) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "nan.json", R"({"kr_n_per_m": NaN})");
+  try {
+    (void)load_params_file(dir / "nan.json");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("nan.json: invalid JSON"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 1, column"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)load_params_file(dir / "absent.json"), InvalidInput);
+}
+
+}  // namespace
+}  // namespace hem::server

@@ -1,0 +1,140 @@
+#pragma once
+// Helpers shared by the test programs: explicit-tolerance comparisons, the shared data folder,
+// a scratch folder, and running the `hem` binary as a user would.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace hem::test {
+
+inline std::filesystem::path shared_dir() {
+  return HEM_SHARED_DIR;
+}
+inline std::filesystem::path data_file(const std::string& name) {
+  return shared_dir() / "data" / name;
+}
+
+// The paper's printed numbers (shared/data/fan-lu-2007.json).
+inline const nlohmann::json& paper() {
+  static const nlohmann::json json = [] {
+    std::ifstream in(data_file("fan-lu-2007.json"));
+    if (!in) throw std::runtime_error("cannot open fan-lu-2007.json in " HEM_SHARED_DIR);
+    return nlohmann::json::parse(in);
+  }();
+  return json;
+}
+
+// |actual - expected| <= tolerance * |expected|.
+inline ::testing::AssertionResult near_rel(double actual, double expected, double tolerance) {
+  const double error = std::abs(actual - expected);
+  if (error <= tolerance * std::abs(expected)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "actual " << actual << " vs expected " << expected << ": relative error "
+         << error / std::abs(expected) << " > " << tolerance;
+}
+
+inline ::testing::AssertionResult near_rel(std::complex<double> actual,
+                                           std::complex<double> expected, double tolerance) {
+  const double error = std::abs(actual - expected);
+  if (error <= tolerance * std::abs(expected)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "actual " << actual << " vs expected " << expected << ": relative error "
+         << error / std::abs(expected) << " > " << tolerance;
+}
+
+// The folder of the running test (created, not cleared).
+inline std::filesystem::path test_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto dir = std::filesystem::path(HEM_TEST_TMP_DIR) /
+             (std::string(info->test_suite_name()) + "." + info->name());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// The folder of the running test, emptied: call once at the start of a test.
+inline std::filesystem::path scratch_dir() {
+  std::filesystem::remove_all(test_dir());
+  return test_dir();
+}
+
+inline void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A small, independent reader for the golden CSV files of shared/data: rows as column -> value,
+// plus the `# params: {...}` header line as JSON.
+struct ReferenceTable {
+  nlohmann::json params;
+  std::vector<std::map<std::string, double>> rows;
+};
+
+inline ReferenceTable read_reference_csv(const std::string& name) {
+  std::ifstream in(data_file(name));
+  if (!in) throw std::runtime_error("cannot open " + data_file(name).string());
+  ReferenceTable table;
+  std::vector<std::string> header;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("# params:", 0) == 0) {
+      table.params = nlohmann::json::parse(line.substr(9));
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');)
+      cells.push_back(cell);
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    std::map<std::string, double> row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) {
+      row[header[i]] = std::stod(cells[i]);
+    }
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs `hem <args>` through the shell (args are trusted test strings), capturing both streams.
+inline CommandResult run_hem(const std::string& args, const std::string& stdin_text = "") {
+  const auto dir = test_dir() / "run";
+  std::filesystem::create_directories(dir);
+  write_file(dir / "stdin", stdin_text);
+  const std::string command = std::string("\"") + HEM_BINARY + "\" " + args + " <\"" +
+                              (dir / "stdin").string() + "\" >\"" + (dir / "stdout").string() +
+                              "\" 2>\"" + (dir / "stderr").string() + "\"";
+  const int status = std::system(command.c_str());
+  CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = read_file(dir / "stdout");
+  result.err = read_file(dir / "stderr");
+  return result;
+}
+
+}  // namespace hem::test
