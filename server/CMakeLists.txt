@@ -2,7 +2,11 @@ find_package(nlohmann_json 3.11 REQUIRED)
 
 add_library(hem_server
   src/cli.cpp
+  src/effects_json.cpp
   src/cli_args.cpp
+  src/cli_common.cpp
+  src/cli_frf.cpp
+  src/cli_rig.cpp
   src/cli_simulate.cpp
   src/params_json.cpp
 )

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "hem/error.hpp"
 #include "hem/units.hpp"
@@ -21,10 +22,42 @@ void check_point(double frequency_hz, double amplitude_m) {
   }
 }
 
+// The linear effects that are only a change of the paper's parameters, folded in.
+MountParams with_linear_effects_folded(const MountParams& params) {
+  MountParams p = params;
+  if (const auto& e = p.effects.lower_chamber_compliance) p.Kl_n_per_m5 += e->Kl_n_per_m5;
+  if (const auto& e = p.effects.drive_point_mass) p.mr_kg += e->mr_kg;
+  p.effects.lower_chamber_compliance.reset();
+  p.effects.drive_point_mass.reset();
+  return p;
+}
+
+// Ku* / Ku = 1 + j w cu / Ku: lossy chamber walls make the bulk stiffness complex.
+std::complex<double> wall_factor(const MountParams& p, double omega) {
+  const auto& wall = p.effects.chamber_wall_damping;
+  return {1.0, wall ? omega * wall->cu_pa_s_per_m3 / p.Ku_n_per_m5 : 0.0};
+}
+
+MountParams checked_for_equivalent_linear(const MountParams& params) {
+  validate(params);
+  if (params.effects.has_nonlinear()) {
+    std::string ids;
+    for (const auto id : params.effects.active_ids()) {
+      if (id == "turbulent_track_flow" || id == "decoupler" || id == "entrained_air") {
+        ids += (ids.empty() ? "" : ", ") + std::string(id);
+      }
+    }
+    throw InvalidInput("the equivalent-linear model has no describing function for " + ids +
+                       " yet; use the time-domain model");
+  }
+  return with_linear_effects_folded(params);
+}
+
 }  // namespace
 
-LinearisedCoefficients linearised_coefficients(const MountParams& p) {
-  validate(p);
+LinearisedCoefficients linearised_coefficients(const MountParams& params) {
+  validate(params);
+  const MountParams p = with_linear_effects_folded(params);
   const double bulk = p.Ku_n_per_m5 + p.Kl_n_per_m5;
   LinearisedCoefficients c;
   c.omega_n_rad_per_s = std::sqrt(p.Ai_m2 * bulk / (p.rho_kg_per_m3 * p.li_m));  // (18)
@@ -41,17 +74,21 @@ double natural_frequency_hz(const MountParams& params) {
 }
 
 EquivalentLinearModel::EquivalentLinearModel(const MountParams& params)
-    : params_(params), coefficients_(linearised_coefficients(params)) {}
+    : params_(checked_for_equivalent_linear(params)),
+      coefficients_(linearised_coefficients(params_)) {}
 
 FluidAmplitudeSolution EquivalentLinearModel::solve_fluid_amplitude(double frequency_hz,
                                                                     double amplitude_m) const {
   check_point(frequency_hz, amplitude_m);
   const auto& k = coefficients_;
-  const double lambda = units::hz_to_rad_per_s(frequency_hz) / k.omega_n_rad_per_s;
-  const double a = 1.0 - lambda * lambda;                     // 1 - l^2
-  const double c = k.C_per_s * lambda / k.omega_n_rad_per_s;  // laminar part of g
-  const double d = k.D_per_m * lambda * lambda;               // g = c + d Y2
-  const double s = k.E * amplitude_m;                         // E Y1
+  const double omega = units::hz_to_rad_per_s(frequency_hz);
+  const double lambda = omega / k.omega_n_rad_per_s;
+  const std::complex<double> wall = wall_factor(params_, omega);
+  const double a = 1.0 - lambda * lambda;  // 1 - l^2
+  // Laminar part of g (with lossy walls, kappa w cu / Ku more).
+  const double c = k.C_per_s * lambda / k.omega_n_rad_per_s + k.kappa * wall.imag();
+  const double d = k.D_per_m * lambda * lambda;         // g = c + d Y2
+  const double s = std::abs(wall) * k.E * amplitude_m;  // |Ku*/Ku| E Y1
   if (s == 0) return {0.0, 0};
 
   // The root lies in [upper / 2, upper]: the left side is at least
@@ -92,19 +129,31 @@ FluidAmplitudeSolution EquivalentLinearModel::solve_fluid_amplitude(double frequ
 std::complex<double> EquivalentLinearModel::fluid_transfer(double frequency_hz,
                                                            double fluid_amplitude_m) const {
   const auto& k = coefficients_;
-  const double lambda = units::hz_to_rad_per_s(frequency_hz) / k.omega_n_rad_per_s;
-  const double g =
-      k.C_per_s * lambda / k.omega_n_rad_per_s + k.D_per_m * fluid_amplitude_m * lambda * lambda;
-  return k.E / std::complex<double>(1.0 - lambda * lambda, g);  // (23)
+  const double omega = units::hz_to_rad_per_s(frequency_hz);
+  const double lambda = omega / k.omega_n_rad_per_s;
+  const std::complex<double> wall = wall_factor(params_, omega);
+  const double g = k.C_per_s * lambda / k.omega_n_rad_per_s + k.kappa * wall.imag() +
+                   k.D_per_m * fluid_amplitude_m * lambda * lambda;
+  return k.E * wall / std::complex<double>(1.0 - lambda * lambda, g);  // (23)
 }
 
 std::complex<double> EquivalentLinearModel::stiffness_at_fluid_amplitude(
     double frequency_hz, double fluid_amplitude_m) const {
   const auto& p = params_;
   const double omega = units::hz_to_rad_per_s(frequency_hz);
-  const std::complex<double> rubber(p.kr_n_per_m - p.mr_kg * omega * omega, omega * p.br_ns_per_m);
-  return rubber + coefficients_.A_n_per_m -
-         p.Ap_m2 * p.Ai_m2 * p.Ku_n_per_m5 * fluid_transfer(frequency_hz, fluid_amplitude_m);
+  std::complex<double> rubber(p.kr_n_per_m - p.mr_kg * omega * omega, omega * p.br_ns_per_m);
+  if (const auto& v = p.effects.rubber_viscoelasticity) {
+    for (const auto& element : v->elements) {
+      const std::complex<double> jwt(0, omega * element.tau_s);
+      rubber += element.k_n_per_m * jwt / (1.0 + jwt);  // Maxwell element
+    }
+  }
+  const std::complex<double> Ku_star = p.Ku_n_per_m5 * wall_factor(p, omega);
+  std::complex<double> k =
+      rubber + p.Ap_m2 * p.Ap_m2 * Ku_star -
+      p.Ap_m2 * p.Ai_m2 * Ku_star * fluid_transfer(frequency_hz, fluid_amplitude_m);
+  if (const auto& lag = p.effects.force_sensor_lag) k *= std::polar(1.0, -omega * lag->tau_s);
+  return k;
 }
 
 std::complex<double> EquivalentLinearModel::stiffness(double frequency_hz,

@@ -69,6 +69,7 @@ const FieldInfo& field_info(std::string_view key) {
 void validate(const MountParams& params) {
   for (const auto& field : kFields)
     check_value(field, params.*field.full);
+  validate(params.effects);
 }
 
 std::vector<std::string> PartialMountParams::missing_keys() const {
@@ -91,6 +92,7 @@ MountParams PartialMountParams::complete() const {
   for (const auto& field : kFields) {
     params.*field.full = (this->*field.partial).value_or(field.default_value.value_or(0.0));
   }
+  params.effects = effects;
   validate(params);
   return params;
 }
@@ -100,6 +102,7 @@ PartialMountParams PartialMountParams::merged_with(const PartialMountParams& ove
   for (const auto& field : kFields) {
     if (overrides.*field.partial) merged.*field.partial = overrides.*field.partial;
   }
+  if (!overrides.effects.empty()) merged.effects = overrides.effects;
   return merged;
 }
 
@@ -107,6 +110,7 @@ PartialMountParams to_partial(const MountParams& params) {
   PartialMountParams partial;
   for (const auto& field : kFields)
     partial.*field.partial = params.*field.full;
+  partial.effects = params.effects;
   return partial;
 }
 

@@ -27,6 +27,7 @@ namespace hem::detail {
 //   double output(const State& x, int step) const;     // the force at grid step `step`
 //   double drive(int step) const;                      // the displacement at grid step `step`
 //   State scale() const;                               // typical size of each state variable
+//   std::vector<int> active() const;                   // the state variables in use
 
 struct PeriodicOptions {
   int steps_per_period = 256;
@@ -43,6 +44,7 @@ struct PeriodicResponse {
   std::vector<std::complex<double>> output_harmonics;  // complex amplitude, Re(F e^{j h w t})
   std::complex<double> drive_fundamental;
   std::vector<double> time_s, drive, output;  // samples when keep_signals
+  std::vector<double> period_output;  // output at every grid step of the last recorded period
   bool converged = false;
   int settle_periods = 0;
   double settle_change_rel = 0;
@@ -149,37 +151,39 @@ class PeriodicSolver {
   int shoot(State& x) const {
     if (options_.max_newton_iterations == 0) return -1;
     const State scale = system_.scale();
-    using Vector = Eigen::Matrix<double, kDim, 1>;
-    using Matrix = Eigen::Matrix<double, kDim, kDim>;
+    const std::vector<int> active = system_.active();
+    const auto n = static_cast<Eigen::Index>(active.size());
+    const auto at = [](int i) { return static_cast<std::size_t>(i); };
     const auto residual = [&](const State& x0) {
       State x1 = x0;
       integrate_period(x1);
-      Vector r;
-      for (int i = 0; i < kDim; ++i)
-        r[i] = x1[static_cast<std::size_t>(i)] - x0[static_cast<std::size_t>(i)];
+      Eigen::VectorXd r(n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        r[i] = x1[at(active[i])] - x0[at(active[i])];
       return r;
     };
-    const auto norm = [&](const Vector& r) {
-      double n = 0;
-      for (int i = 0; i < kDim; ++i)
-        n = std::max(n, std::abs(r[i]) / scale[static_cast<std::size_t>(i)]);
-      return n;
+    const auto norm = [&](const Eigen::VectorXd& r) {
+      double largest = 0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        largest = std::max(largest, std::abs(r[i]) / scale[at(active[i])]);
+      }
+      return largest;
     };
-    Vector r = residual(x);
+    Eigen::VectorXd r = residual(x);
     for (int iteration = 0; iteration < options_.max_newton_iterations; ++iteration) {
       if (norm(r) < 1e-13) return iteration;
-      Matrix jacobian;
-      for (int j = 0; j < kDim; ++j) {
+      Eigen::MatrixXd jacobian(n, n);
+      for (Eigen::Index j = 0; j < n; ++j) {
         State xp = x;
-        const double h = 1e-7 * scale[static_cast<std::size_t>(j)];
-        xp[static_cast<std::size_t>(j)] += h;
+        const double h = 1e-7 * scale[at(active[j])];
+        xp[at(active[j])] += h;
         jacobian.col(j) = (residual(xp) - r) / h;
       }
-      const Vector delta = jacobian.partialPivLu().solve(-r);
+      const Eigen::VectorXd delta = jacobian.partialPivLu().solve(-r);
       State candidate = x;
-      for (int i = 0; i < kDim; ++i)
-        candidate[static_cast<std::size_t>(i)] += delta[i];
-      const Vector r_candidate = residual(candidate);
+      for (Eigen::Index i = 0; i < n; ++i)
+        candidate[at(active[i])] += delta[i];
+      const Eigen::VectorXd r_candidate = residual(candidate);
       if (!(norm(r_candidate) < norm(r))) return -1;  // not contracting: let marching settle
       x = candidate;
       r = r_candidate;
@@ -199,9 +203,11 @@ class PeriodicSolver {
       response.drive.reserve(n);
       response.output.reserve(n);
     }
+    response.period_output.resize(static_cast<std::size_t>(options_.steps_per_period));
     for (int period = 0; period < periods; ++period) {
       integrate_period(x, [&](int k, const State& s) {
         const double f = system_.output(s, k);
+        response.period_output[static_cast<std::size_t>(k)] = f;
         const double y = system_.drive(k);
         for (int h = 1; h <= harmonics; ++h) {
           sums[static_cast<std::size_t>(h - 1)] += f * grid_.phasor(static_cast<long long>(h) * k);

@@ -13,22 +13,24 @@
 namespace hem {
 namespace {
 
-// Eqs. (16)-(17) with y1 = Y1 sin(w t) read from tables on the half-step grid.
-class TrackSystem {
+// The mount as an ODE on the half-step grid of one period, y1 = Y1 sin(w t) from tables.
+// State: y2, y2' (track), xd, xd' (decoupler fluid), z1..z3 (Maxwell elements).
+class MountSystem {
  public:
-  using State = std::array<double, 2>;  // y2 (m), y2' (m/s)
+  using State = std::array<double, 7>;
+  static constexpr std::size_t kTrack = 0, kDecoupler = 2, kMaxwell = 4;
 
-  TrackSystem(const MountParams& p, const LinearisedCoefficients& k, double frequency_hz,
-              double amplitude_m, int steps_per_period, double fluid_scale_m)
-      : omega_(units::hz_to_rad_per_s(frequency_hz)),
-        wn2_(k.omega_n_rad_per_s * k.omega_n_rad_per_s),
-        C_(k.C_per_s),
-        quadratic_(p.Df * p.xi_d / (2.0 * p.li_m)),
-        gain_(k.E),
-        in_phase_(p.kr_n_per_m + k.A_n_per_m - p.mr_kg * omega_ * omega_),
-        damping_(p.br_ns_per_m * omega_),
-        coupling_(p.Ap_m2 * p.Ai_m2 * p.Ku_n_per_m5),
+  MountSystem(const MountParams& p, double frequency_hz, double amplitude_m, int steps_per_period,
+              double fluid_scale_m)
+      : p_(p),
+        omega_(units::hz_to_rad_per_s(frequency_hz)),
         amplitude_(amplitude_m),
+        Kl_(p.Kl_n_per_m5 + (p.effects.lower_chamber_compliance
+                                 ? p.effects.lower_chamber_compliance->Kl_n_per_m5
+                                 : 0.0)),
+        mass_(p.mr_kg + (p.effects.drive_point_mass ? p.effects.drive_point_mass->mr_kg : 0.0)),
+        laminar_(32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m)),
+        local_(p.Df * p.xi_d / (2.0 * p.li_m)),
         fluid_scale_(fluid_scale_m),
         sin_(static_cast<std::size_t>(2 * steps_per_period + 1)),
         cos_(sin_.size()) {
@@ -37,37 +39,143 @@ class TrackSystem {
       sin_[j] = std::sin(phase);
       cos_[j] = std::cos(phase);
     }
+    if (p.effects.rubber_viscoelasticity) maxwell_ = p.effects.rubber_viscoelasticity->elements;
   }
 
   void derivative(const State& x, State& dxdt, int half_step) const {
-    const double y1 = amplitude_ * sin_[static_cast<std::size_t>(half_step)];
+    const auto j = static_cast<std::size_t>(half_step);
+    const double y1 = amplitude_ * sin_[j];
+    const double y1_rate = amplitude_ * omega_ * cos_[j];
+    const auto [p1, p2] = pressures(x, y1, y1_rate);
+    const double dp = p2 - p1;  // drives the fluid from the lower to the upper chamber
     dxdt[0] = x[1];
-    dxdt[1] = -(C_ + quadratic_ * std::abs(x[1])) * x[1] - wn2_ * x[0] + wn2_ * gain_ * y1;  // (16)
+    dxdt[1] =
+        dp / (p_.rho_kg_per_m3 * p_.li_m) - track_friction(x[1]) - local_ * std::abs(x[1]) * x[1];
+    if (const auto& d = p_.effects.decoupler) {
+      const double u = x[kDecoupler + 1];
+      dxdt[kDecoupler] = u;
+      dxdt[kDecoupler + 1] = (dp - membrane_force(x[kDecoupler]) / d->Ad_m2 -
+                              0.5 * p_.rho_kg_per_m3 * d->xi * std::abs(u) * u) /
+                             (p_.rho_kg_per_m3 * d->ld_m);
+    } else {
+      dxdt[kDecoupler] = dxdt[kDecoupler + 1] = 0;
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      dxdt[kMaxwell + i] =
+          i < maxwell_.size() ? y1_rate - x[kMaxwell + i] / maxwell_[i].tau_s : 0.0;
+    }
   }
 
   double drive(int step) const { return amplitude_ * sin_[static_cast<std::size_t>(2 * step)]; }
 
+  // The force at the top, Eq. (17) with the chamber pressure: f1 = mr y1'' + F_rubber - Ap p1.
   double output(const State& x, int step) const {
     const auto j = static_cast<std::size_t>(2 * step);
-    // (17): in-phase part (kr + Ap^2 Ku - mr w^2) y1, rubber damping br y1', track -Ap Ai Ku y2.
-    return in_phase_ * amplitude_ * sin_[j] + damping_ * amplitude_ * cos_[j] - coupling_ * x[0];
+    const double y1 = amplitude_ * sin_[j];
+    const double y1_rate = amplitude_ * omega_ * cos_[j];
+    double rubber = p_.kr_n_per_m * y1 + p_.br_ns_per_m * y1_rate;
+    for (std::size_t i = 0; i < maxwell_.size(); ++i)
+      rubber += maxwell_[i].k_n_per_m * x[kMaxwell + i];
+    return -mass_ * omega_ * omega_ * y1 + rubber - p_.Ap_m2 * pressures(x, y1, y1_rate).first;
   }
 
-  State scale() const { return {fluid_scale_, omega_ * fluid_scale_}; }
+  State scale() const {
+    State s{};
+    s.fill(amplitude_);
+    s[0] = fluid_scale_;
+    s[1] = omega_ * fluid_scale_;
+    if (const auto& d = p_.effects.decoupler) {
+      s[kDecoupler] = d->gap_m;
+      s[kDecoupler + 1] = omega_ * d->gap_m;
+    }
+    return s;
+  }
+
+  std::vector<int> active() const {
+    std::vector<int> indices{0, 1};
+    if (p_.effects.decoupler) indices.insert(indices.end(), {int(kDecoupler), int(kDecoupler) + 1});
+    for (std::size_t i = 0; i < maxwell_.size(); ++i)
+      indices.push_back(int(kMaxwell + i));
+    return indices;
+  }
 
  private:
-  double omega_, wn2_, C_, quadratic_, gain_, in_phase_, damping_, coupling_, amplitude_,
-      fluid_scale_;
+  // p1 from the upper chamber's volume change V (and its rate), p2 from the lower chamber's.
+  std::pair<double, double> pressures(const State& x, double y1, double y1_rate) const {
+    const auto& e = p_.effects;
+    const double Ad = e.decoupler ? e.decoupler->Ad_m2 : 0.0;
+    const double fluid = p_.Ai_m2 * x[0] + Ad * x[kDecoupler];
+    const double volume = fluid - p_.Ap_m2 * y1;
+    double p1 = p_.Ku_n_per_m5 * volume;
+    if (e.entrained_air) p1 /= 1.0 + std::abs(volume) / e.entrained_air->V0_m3;
+    if (e.chamber_wall_damping) {
+      const double rate = p_.Ai_m2 * x[1] + Ad * x[kDecoupler + 1] - p_.Ap_m2 * y1_rate;
+      p1 += e.chamber_wall_damping->cu_pa_s_per_m3 * rate;
+    }
+    return {p1, -Kl_ * fluid};
+  }
+
+  // Friction in the track as an acceleration: laminar C v (Eq. 16), or with the
+  // turbulent_track_flow effect the Darcy factor max(64/Re, s 0.3164 Re^-1/4).
+  double track_friction(double v) const {
+    const double laminar = laminar_ * v;
+    const auto& turbulent = p_.effects.turbulent_track_flow;
+    if (!turbulent || v == 0) return laminar;
+    const double reynolds = p_.rho_kg_per_m3 * std::abs(v) * p_.di_m / std::max(p_.mu_pa_s, 1e-300);
+    const double blasius =
+        turbulent->scale * 0.3164 / std::pow(reynolds, 0.25) * std::abs(v) * v / (2.0 * p_.di_m);
+    return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
+  }
+
+  double membrane_force(double xd) const {
+    const auto& d = *p_.effects.decoupler;
+    const double beyond = std::abs(xd) - d.gap_m;
+    return d.kd_n_per_m * xd + (beyond > 0 ? std::copysign(d.kc_n_per_m * beyond, xd) : 0.0);
+  }
+
+  const MountParams& p_;
+  double omega_, amplitude_, Kl_, mass_, laminar_, local_, fluid_scale_;
+  std::vector<MaxwellElement> maxwell_;
   std::vector<double> sin_, cos_;
 };
 
-int steps_per_period(const TimeDomainOptions& options, double natural_hz, double frequency_hz) {
+// The fastest free motions of the fluid, in Hz: the track (and decoupler) against the chamber
+// stiffness, and the decoupler membrane on its cage.
+struct TimeScales {
+  double natural_hz = 0, contact_hz = 0;
+};
+
+TimeScales time_scales(const MountParams& p) {
+  const double Kl =
+      p.Kl_n_per_m5 +
+      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const double bulk = p.Ku_n_per_m5 + Kl;
+  double track2 = p.Ai_m2 * bulk / (p.rho_kg_per_m3 * p.li_m);
+  TimeScales scales;
+  if (const auto& d = p.effects.decoupler) {
+    const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
+    const double free2 = (bulk * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;
+    track2 += free2;  // the coupled modes lie below the sum
+    scales.contact_hz = units::rad_per_s_to_hz(std::sqrt(free2 + d->kc_n_per_m / mass));
+  }
+  scales.natural_hz = units::rad_per_s_to_hz(std::sqrt(track2));
+  return scales;
+}
+
+int steps_per_period(const TimeDomainOptions& options, const TimeScales& scales,
+                     double frequency_hz) {
   const double by_track =
-      std::ceil(options.min_steps_per_natural_period * natural_hz / frequency_hz);
-  const int wanted =
-      std::max(options.min_steps_per_period, static_cast<int>(std::min(by_track, 1e8)));
+      std::ceil(options.min_steps_per_natural_period * scales.natural_hz / frequency_hz);
+  const double by_contact =
+      std::ceil(options.min_steps_per_contact_period * scales.contact_hz / frequency_hz);
+  const double wanted = std::max({double(options.min_steps_per_period), by_track, by_contact});
+  if (wanted > 5e6) {
+    throw InvalidInput("time-domain: " + std::to_string(wanted) + " steps a period needed at " +
+                       std::to_string(frequency_hz) +
+                       " Hz; the frequency is too low for the model's fastest motion");
+  }
   const int block = options.samples_per_period;
-  return (wanted + block - 1) / block * block;
+  return (static_cast<int>(wanted) + block - 1) / block * block;
 }
 
 void check_options(const TimeDomainOptions& o) {
@@ -80,30 +188,60 @@ void check_options(const TimeDomainOptions& o) {
   if (!(o.settle_tolerance_rel > 0)) throw InvalidInput("settle_tolerance_rel must be positive");
 }
 
+// F(t - tau) on the recorded samples, from the steady period's output at every grid step by
+// periodic four-point Lagrange interpolation (error ~ (w h)^4, below 1e-8 at 256 steps).
+std::vector<double> delayed(const std::vector<double>& period_output,
+                            const std::vector<double>& time_s, double period_s, double tau_s) {
+  const auto n = static_cast<long long>(period_output.size());
+  const double step_s = period_s / static_cast<double>(n);
+  const auto at = [&](long long k) {
+    return period_output[static_cast<std::size_t>(((k % n) + n) % n)];
+  };
+  std::vector<double> out(time_s.size());
+  for (std::size_t i = 0; i < time_s.size(); ++i) {
+    const double position = (time_s[i] - tau_s) / step_s;
+    const auto k = static_cast<long long>(std::floor(position));
+    const double s = position - static_cast<double>(k);
+    out[i] = at(k - 1) * (-s * (s - 1) * (s - 2) / 6) + at(k) * ((s + 1) * (s - 1) * (s - 2) / 2) +
+             at(k + 1) * (-(s + 1) * s * (s - 2) / 2) + at(k + 2) * ((s + 1) * s * (s - 1) / 6);
+  }
+  return out;
+}
+
 }  // namespace
 
 TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, double amplitude_m,
                                 const TimeDomainOptions& options) {
   check_options(options);
-  const EquivalentLinearModel linear(params);  // validates params
+  validate(params);
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
     throw InvalidInput("frequency must be positive and finite");
   }
   if (!(amplitude_m > 0) || !std::isfinite(amplitude_m)) {
     throw InvalidInput("amplitude must be positive and finite");
   }
-  const auto& k = linear.coefficients();
-  const int steps =
-      steps_per_period(options, units::rad_per_s_to_hz(k.omega_n_rad_per_s), frequency_hz);
+  const int steps = steps_per_period(options, time_scales(params), frequency_hz);
 
-  // Start on the equivalent-linear steady state: y2(t) = Im(Hf Y1 e^{j w t}).
+  // Start on the equivalent-linear steady state of the paper's model: y2(t) = Im(Hf Y1 e^{jwt}),
+  // z_i(t) = Im(j w tau_i / (1 + j w tau_i) Y1 e^{jwt}); the decoupler at rest.
+  MountParams base = params;
+  base.effects = {};
+  const EquivalentLinearModel linear(base);
   const double omega = units::hz_to_rad_per_s(frequency_hz);
   const auto y2_lin = linear.solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m;
   const std::complex<double> hf = linear.fluid_transfer(frequency_hz, y2_lin);
   const double fluid_scale =
       std::abs(hf) * amplitude_m > 0 ? std::abs(hf) * amplitude_m : amplitude_m;
-  const TrackSystem system(params, k, frequency_hz, amplitude_m, steps, fluid_scale);
-  const TrackSystem::State start{amplitude_m * hf.imag(), omega * amplitude_m * hf.real()};
+  const MountSystem system(params, frequency_hz, amplitude_m, steps, fluid_scale);
+  MountSystem::State start{};
+  start[0] = amplitude_m * hf.imag();
+  start[1] = omega * amplitude_m * hf.real();
+  if (const auto& v = params.effects.rubber_viscoelasticity) {
+    for (std::size_t i = 0; i < v->elements.size(); ++i) {
+      const std::complex<double> jwt(0, omega * v->elements[i].tau_s);
+      start[MountSystem::kMaxwell + i] = amplitude_m * (jwt / (1.0 + jwt)).imag();
+    }
+  }
 
   detail::PeriodicOptions periodic;
   periodic.steps_per_period = steps;
@@ -114,19 +252,30 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   periodic.harmonics = options.harmonics;
   periodic.keep_signals = options.keep_signals;
   if (!options.shooting) periodic.max_newton_iterations = 0;
-  const auto response =
-      detail::PeriodicSolver<TrackSystem>(system, frequency_hz, periodic).solve(start);
+  auto response = detail::PeriodicSolver<MountSystem>(system, frequency_hz, periodic).solve(start);
 
   TimeDomainResult result;
   result.force_harmonics = response.output_harmonics;
-  result.stiffness_n_per_m = response.output_harmonics.front() / response.drive_fundamental;
+  if (const auto& lag = params.effects.force_sensor_lag) {
+    // The force channel reads F(t - tau): harmonic h turns by -h w tau.
+    for (std::size_t h = 0; h < result.force_harmonics.size(); ++h) {
+      result.force_harmonics[h] *=
+          std::polar(1.0, -static_cast<double>(h + 1) * omega * lag->tau_s);
+    }
+    if (options.keep_signals) {
+      response.output =
+          delayed(response.period_output, response.time_s, 1.0 / frequency_hz, lag->tau_s);
+    }
+  }
+  result.stiffness_n_per_m = result.force_harmonics.front() / response.drive_fundamental;
   double distortion = 0;
-  for (std::size_t h = 1; h < response.output_harmonics.size(); ++h) {
-    distortion += std::norm(response.output_harmonics[h]);
+  for (std::size_t h = 1; h < result.force_harmonics.size(); ++h) {
+    distortion += std::norm(result.force_harmonics[h]);
   }
   result.total_harmonic_distortion =
-      std::sqrt(distortion) / std::abs(response.output_harmonics.front());
-  result.signals = {response.time_s, response.drive, response.output};
+      std::sqrt(distortion) / std::abs(result.force_harmonics.front());
+  result.signals = {std::move(response.time_s), std::move(response.drive),
+                    std::move(response.output)};
   auto& summary = result.summary;
   summary.converged = response.converged;
   summary.settle_periods = response.settle_periods;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <ostream>
 
 #include "hem/equivalent_linear.hpp"
@@ -13,14 +14,15 @@
 #include "hem/units.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
+#include "hem_server/cli_common.hpp"
 #include "hem_server/params_json.hpp"
 
 namespace hem::server {
 namespace {
 
 constexpr std::array<OptionSpec, 8> kOptions{{
-    {"params", true, "hem-params v1 JSON file with the mount's parameters"},
-    {"preset", true, "one of the paper's samples instead of --params (see `hem presets`)"},
+    kParamsOption,
+    kPresetOption,
     {"amplitude-mm", true, "excitation amplitude(s) in mm: A or A,B,C"},
     {"freq-hz", true, "frequencies in Hz: LO:HI:STEP (inclusive), a list F,G,H or one value"},
     {"method", true, "equivalent-linear (default) or time-domain"},
@@ -34,29 +36,6 @@ constexpr std::string_view kUsage =
     "                    --freq-hz LO:HI:STEP [--method equivalent-linear|time-domain]\n"
     "Prints the model's dynamic stiffness as hem-frf v1 CSV on stdout.\n";
 
-struct Source {
-  MountParams params;
-  std::string description;
-};
-
-Source load_source(const Arguments& args) {
-  const auto file = args.value("params");
-  const auto name = args.value("preset");
-  if (file && name) throw InvalidInput("give either --params or --preset, not both");
-  if (!file && !name) throw InvalidInput("missing --params P.json or --preset NAME");
-  if (name) return {preset(*name).params, "preset " + *name};
-  const ParamsDocument document = load_params_file(*file);
-  if (!document.effects.empty()) {
-    throw InvalidInput(*file + ": effects " + document.effects.dump() +
-                       " are not modelled by hem simulate in this version");
-  }
-  try {
-    return {document.params.complete(), *file};
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(*file + ": " + e.what());
-  }
-}
-
 }  // namespace
 
 int simulate_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
@@ -68,17 +47,9 @@ int simulate_command(std::span<const std::string> raw, std::ostream& out, std::o
   if (!args.positional().empty()) {
     throw InvalidInput("unexpected argument '" + args.positional().front() + "'");
   }
-  const Source source = load_source(args);
-  const auto amplitudes_mm = parse_number_list(args.required("amplitude-mm"), "--amplitude-mm");
-  for (const double a : amplitudes_mm) {
-    if (!(a > 0))
-      throw InvalidInput("--amplitude-mm: amplitudes must be positive, got " + format_number(a));
-  }
-  const auto frequencies = parse_range(args.required("freq-hz"), "--freq-hz");
-  for (const double f : frequencies) {
-    if (!(f > 0))
-      throw InvalidInput("--freq-hz: frequencies must be positive, got " + format_number(f));
-  }
+  const ParamsSource source = load_params_source(args);
+  const auto amplitudes = amplitudes_m_option(args);
+  const auto frequencies = frequencies_hz_option(args);
   const std::string method = args.value("method").value_or("equivalent-linear");
   if (method != "equivalent-linear" && method != "time-domain") {
     throw InvalidInput("--method must be equivalent-linear or time-domain, got '" + method + "'");
@@ -98,7 +69,12 @@ int simulate_command(std::span<const std::string> raw, std::ostream& out, std::o
     }
   }
 
-  const EquivalentLinearModel linear(source.params);
+  // The equivalent-linear model, where it covers the effects present: the method itself, or the
+  // reference the time domain is compared to (the describing function's error).
+  std::optional<EquivalentLinearModel> linear;
+  if (method == "equivalent-linear" || !source.params.effects.has_nonlinear()) {
+    linear.emplace(source.params);
+  }
   std::vector<FrfPoint> points;
   FrfCsvOptions csv;
   csv.metadata = {{"source", "hem simulate, " + method + " model"},
@@ -107,41 +83,42 @@ int simulate_command(std::span<const std::string> raw, std::ostream& out, std::o
     double error = -1, frequency_hz = 0, amplitude_mm = 0;
   } worst;
   int unsettled = 0;
-  for (const double a_mm : amplitudes_mm) {
-    const double a = units::mm_to_m(a_mm);
+  for (const double a : amplitudes) {
     for (const double f : frequencies) {
       FrfPoint point;
       point.amplitude_m = a;
       point.frequency_hz = f;
-      const auto linear_k = linear.stiffness(f, a);
       if (method == "equivalent-linear") {
-        point.stiffness_n_per_m = linear_k;
+        point.stiffness_n_per_m = linear->stiffness(f, a);
       } else {
         const auto dwell = simulate_dwell(source.params, f, a, td_options);
         point.stiffness_n_per_m = dwell.stiffness_n_per_m;
-        const double error = std::abs(dwell.stiffness_n_per_m - linear_k) / std::abs(linear_k);
         point.extra = {{"thd", dwell.total_harmonic_distortion},
                        {"n_periods", td_options.recorded_periods},
-                       {"settle_periods", dwell.summary.settle_periods},
-                       {"describing_function_error_rel", error}};
+                       {"settle_periods", dwell.summary.settle_periods}};
+        if (linear) {
+          const auto linear_k = linear->stiffness(f, a);
+          const double error = std::abs(dwell.stiffness_n_per_m - linear_k) / std::abs(linear_k);
+          point.extra["describing_function_error_rel"] = error;
+          if (error > worst.error) worst = {error, f, units::m_to_mm(a)};
+        }
         if (!dwell.summary.converged) ++unsettled;
-        if (error > worst.error) worst = {error, f, a_mm};
       }
       points.push_back(std::move(point));
     }
   }
   if (method == "time-domain") {
-    csv.extra_columns = {"thd", "n_periods", "settle_periods", "describing_function_error_rel"};
+    csv.extra_columns = {"thd", "n_periods", "settle_periods"};
+    if (linear) csv.extra_columns.push_back("describing_function_error_rel");
   }
   write_frf_csv(out, points, csv);
-  if (method == "time-domain") {
+  if (method == "time-domain" && linear) {
     err << "hem simulate: largest describing-function error |K*td - K*el|/|K*el| = "
         << format_number(worst.error * 100) << " % at " << format_number(worst.frequency_hz)
         << " Hz, " << format_number(worst.amplitude_mm) << " mm\n";
-    if (unsettled > 0) {
-      err << "hem simulate: warning: " << unsettled
-          << " dwell(s) did not settle to the tolerance\n";
-    }
+  }
+  if (unsettled > 0) {
+    err << "hem simulate: warning: " << unsettled << " dwell(s) did not settle to the tolerance\n";
   }
   return kExitOk;
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "hem/error.hpp"
+#include "hem_server/effects_json.hpp"
 
 namespace hem::server {
 namespace {
@@ -29,8 +30,7 @@ ParamsDocument params_from_json(const nlohmann::json& json, std::string_view sou
       continue;
     }
     if (key == "effects") {
-      if (!value.is_object()) throw InvalidInput(where + ": effects must be a JSON object");
-      document.effects = value;
+      document.params.effects = effects_from_json(value, where);
       continue;
     }
     std::optional<double>* field = nullptr;
@@ -67,8 +67,10 @@ ParamsDocument load_params_file(const std::filesystem::path& path) {
 nlohmann::json params_to_json(const MountParams& params) {
   nlohmann::json json = {{"format", kFormat}};
   const PartialMountParams partial = to_partial(params);
-  for (const auto key : params_keys())
+  for (const auto key : params_keys()) {
     json[std::string(key)] = *field_by_key(partial, key);
+  }
+  if (!params.effects.empty()) json["effects"] = effects_to_json(params.effects);
   return json;
 }
 

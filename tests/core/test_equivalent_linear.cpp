@@ -20,21 +20,8 @@ const MountParams& sample1() {
   return preset("sample1").params;
 }
 
-// Bisection to the last bit: where g changes sign in [lo, hi].
 double crossing(const std::function<double(double)>& g, double lo, double hi) {
-  double g_lo = g(lo);
-  if (g_lo * g(hi) > 0) throw std::runtime_error("no sign change");
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double g_mid = g(mid);
-    if ((g_mid > 0) == (g_lo > 0)) {
-      lo = mid;
-      g_lo = g_mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
+  return test::bisect(g, lo, hi);
 }
 
 TEST(EquivalentLinear, MatchesTheIndependentReferenceEverywhere) {

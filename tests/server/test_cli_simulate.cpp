@@ -4,6 +4,7 @@
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/presets.hpp"
+#include "hem/units.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_test.hpp"
 
@@ -13,25 +14,7 @@ namespace {
 using test::run_hem;
 
 std::vector<std::map<std::string, double>> parse_csv(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, double>> rows;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream fields(line);
-    for (std::string cell; std::getline(fields, cell, ',');)
-      cells.push_back(cell);
-    if (header.empty()) {
-      header = cells;
-      continue;
-    }
-    std::map<std::string, double> row;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      row[header.at(i)] = std::stod(cells[i]);
-    rows.push_back(row);
-  }
-  return rows;
+  return test::parse_csv_text(text);
 }
 
 std::string params_file(const nlohmann::json& j, const std::string& name = "P.json") {
@@ -177,12 +160,32 @@ TEST(CliSimulate, BadArguments) {
   expect_usage_error("frobnicate", "unknown command 'frobnicate'");
 }
 
-TEST(CliSimulate, EffectsAreRefusedUntilModelled) {
+TEST(CliSimulate, EffectsFromTheParamsFile) {
   test::scratch_dir();
   auto j = sample1_json();
   j["effects"] = {{"drive_point_mass", {{"mr_kg", 0.03}}}};
-  expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
-                     "are not modelled by hem simulate");
+  const auto with_mass =
+      run_hem("simulate --params " + params_file(j) + " --amplitude-mm 0.1 --freq-hz 100:200:100");
+  const auto without =
+      run_hem("simulate --preset sample1 --amplitude-mm 0.1 --freq-hz 100:200:100");
+  ASSERT_EQ(with_mass.exit_code, 0) << with_mass.err;
+  const auto a = parse_csv(with_mass.out);
+  const auto b = parse_csv(without.out);
+  ASSERT_EQ(a.size(), 2u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double w = 2 * units::kPi * a[i].at("frequency_hz");
+    EXPECT_NEAR(a[i].at("k_n_per_mm") - b[i].at("k_n_per_mm"), -0.03 * w * w * 1e-3, 1e-9);
+  }
+  // A nonlinear effect has no describing function yet: the equivalent-linear method says so,
+  // the time domain runs it.
+  j["effects"] = {{"entrained_air", {{"V0_m3", 3e-5}}}};
+  const auto file = params_file(j, "air.json");
+  expect_usage_error("simulate --params " + file + " --amplitude-mm 1 --freq-hz 10",
+                     "no describing function for entrained_air");
+  const auto td =
+      run_hem("simulate --params " + file + " --amplitude-mm 1 --freq-hz 10 --method time-domain");
+  EXPECT_EQ(td.exit_code, 0) << td.err;
+  EXPECT_EQ(parse_csv(td.out).size(), 1u);
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ TEST(ParamsJson, RoundTripsEveryKey) {
   const auto b = to_partial(back);
   for (const auto key : params_keys())
     EXPECT_EQ(*field_by_key(a, key), *field_by_key(b, key)) << key;
-  EXPECT_TRUE(document.effects.empty());
+  EXPECT_TRUE(document.params.effects.empty());
 }
 
 TEST(ParamsJson, ReadsTheInterfaceExample) {
@@ -42,7 +42,8 @@ TEST(ParamsJson, ReadsTheInterfaceExample) {
   const MountParams p = document.params.complete();
   EXPECT_EQ(p.Ku_n_per_m5, 3.86e10);
   EXPECT_EQ(p.xi_d, 1.5);
-  EXPECT_EQ(document.effects["drive_point_mass"]["mr_kg"].get<double>(), 0.03);
+  ASSERT_TRUE(document.params.effects.drive_point_mass.has_value());
+  EXPECT_EQ(document.params.effects.drive_point_mass->mr_kg, 0.03);
 }
 
 TEST(ParamsJson, SubsetsAreAllowedAndMissingKeysNamedLater) {
@@ -81,6 +82,30 @@ TEST(ParamsJson, FileErrorsNameTheFile) {
     EXPECT_NE(std::string(e.what()).find("line 1, column"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)load_params_file(dir / "absent.json"), InvalidInput);
+}
+
+TEST(ParamsJson, EffectsRoundTripAndAreStrict) {
+  MountParams p = preset("sample1").params;
+  p.effects.rubber_viscoelasticity = RubberViscoelasticity{{{3e4, 2e-3}, {2e4, 5e-4}}};
+  p.effects.decoupler = Decoupler{5e-4, 0.025, 5e-4, 1.4e3, 1e5, 30};
+  p.effects.force_sensor_lag = ForceSensorLag{1e-4};
+  const json j = params_to_json(p);
+  const auto back = params_from_json(j, "memory").params.complete();
+  EXPECT_EQ(params_to_json(back), j);
+  ASSERT_TRUE(back.effects.rubber_viscoelasticity.has_value());
+  EXPECT_EQ(back.effects.rubber_viscoelasticity->elements[1].tau_s, 5e-4);
+  EXPECT_EQ(back.effects.decoupler->xi, 30);
+  EXPECT_EQ(error_of(json{{"effects", {{"bubbles", json::object()}}}})
+                .rfind("P.json: unknown effect 'bubbles'", 0),
+            0u);
+  EXPECT_EQ(error_of(json{{"effects", {{"force_sensor_lag", {{"tau", 1e-4}}}}}}),
+            "P.json: effect force_sensor_lag: missing tau_s");
+  EXPECT_EQ(error_of(json{{"effects", {{"force_sensor_lag", {{"tau_s", 1e-4}, {"x", 1}}}}}}),
+            "P.json: effect force_sensor_lag: unknown field 'x'");
+  EXPECT_EQ(error_of(json{{"effects", {{"entrained_air", {{"V0_m3", "big"}}}}}}),
+            "P.json: effect entrained_air: V0_m3 must be a number, got \"big\"");
+  EXPECT_EQ(error_of(json{{"effects", {{"entrained_air", {{"V0_m3", -1}}}}}}),
+            "P.json: effect entrained_air: V0_m3 must be positive, got -1");
 }
 
 }  // namespace

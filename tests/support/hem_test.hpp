@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hem/error.hpp"
+
 #include <sys/wait.h>
 #include <array>
 #include <cmath>
@@ -34,6 +36,41 @@ inline const nlohmann::json& paper() {
     return nlohmann::json::parse(in);
   }();
   return json;
+}
+
+// The message of the hem::InvalidInput that `action` throws; a failure if it throws none.
+template <typename Action>
+std::string invalid_input_message(Action&& action) {
+  try {
+    action();
+  } catch (const hem::InvalidInput& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no hem::InvalidInput thrown";
+  return {};
+}
+
+inline ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
+
+// Where g changes sign in [lo, hi], by bisection to `iterations` halvings or the last bit.
+template <typename Function>
+double bisect(Function&& g, double lo, double hi, int iterations = 200) {
+  double g_lo = g(lo);
+  if (g_lo * g(hi) > 0) throw std::runtime_error("bisect: no sign change");
+  for (int i = 0; i < iterations && hi - lo > 1e-15 * std::abs(hi); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double g_mid = g(mid);
+    if ((g_mid > 0) == (g_lo > 0)) {
+      lo = mid;
+      g_lo = g_mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
 }
 
 // |actual - expected| <= tolerance * |expected|.
@@ -80,24 +117,12 @@ inline std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
-// A small, independent reader for the golden CSV files of shared/data: rows as column -> value,
-// plus the `# params: {...}` header line as JSON.
-struct ReferenceTable {
-  nlohmann::json params;
-  std::vector<std::map<std::string, double>> rows;
-};
-
-inline ReferenceTable read_reference_csv(const std::string& name) {
-  std::ifstream in(data_file(name));
-  if (!in) throw std::runtime_error("cannot open " + data_file(name).string());
-  ReferenceTable table;
+// The data rows of CSV text (comment lines skipped) as column -> value.
+inline std::vector<std::map<std::string, double>> parse_csv_text(const std::string& text) {
+  std::istringstream in(text);
   std::vector<std::string> header;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("# params:", 0) == 0) {
-      table.params = nlohmann::json::parse(line.substr(9));
-      continue;
-    }
+  std::vector<std::map<std::string, double>> rows;
+  for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> cells;
     std::stringstream fields(line);
@@ -108,11 +133,31 @@ inline ReferenceTable read_reference_csv(const std::string& name) {
       continue;
     }
     std::map<std::string, double> row;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) {
-      row[header[i]] = std::stod(cells[i]);
-    }
-    table.rows.push_back(std::move(row));
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      row[header.at(i)] = std::stod(cells[i]);
+    rows.push_back(std::move(row));
   }
+  return rows;
+}
+
+// A small, independent reader for the golden CSV files of shared/data: rows as column -> value,
+// plus the `# params: {...}` header line as JSON.
+struct ReferenceTable {
+  nlohmann::json params;
+  std::vector<std::map<std::string, double>> rows;
+};
+
+inline ReferenceTable read_reference_csv(const std::string& name) {
+  std::ifstream in(data_file(name), std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + data_file(name).string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  ReferenceTable table;
+  const std::string content = text.str();
+  if (const auto at = content.find("# params:"); at != std::string::npos) {
+    table.params = nlohmann::json::parse(content.substr(at + 9, content.find('\n', at) - at - 9));
+  }
+  table.rows = parse_csv_text(content);
   return table;
 }
 

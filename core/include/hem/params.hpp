@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "hem/effects.hpp"
+
 namespace hem {
 
 struct MountParams {
@@ -23,10 +25,12 @@ struct MountParams {
   double mu_pa_s = 0;        // fluid dynamic viscosity
   double Df = 1;             // modified coefficient of the local loss, xi'_d = Df xi_d (Eq. 45)
   double xi_d = 1.5;         // local loss factor, entrance 0.5 + outlet 1.0 (Section 2.2)
+  Effects effects;           // what the paper's model leaves out (effects.md); none by default
 };
 
 // Throws InvalidInput naming the first field that is not finite or outside its physical range
-// (positive lengths, areas, stiffnesses and density; non-negative damping, mass, viscosity).
+// (positive lengths, areas, stiffnesses and density; non-negative damping, mass, viscosity),
+// effects included.
 void validate(const MountParams& params);
 
 // The same parameters with every field optional: what a hem-params file or a geometry file
@@ -34,6 +38,7 @@ void validate(const MountParams& params);
 struct PartialMountParams {
   std::optional<double> kr_n_per_m, br_ns_per_m, mr_kg, Ap_m2, Ku_n_per_m5, Kl_n_per_m5, Ai_m2,
       li_m, di_m, rho_kg_per_m3, mu_pa_s, Df, xi_d;
+  Effects effects;
 
   // Keys that have no physical default and must be given (mr, Kl, xi_d default to 0, 0, 1.5).
   [[nodiscard]] std::vector<std::string> missing_keys() const;

@@ -3,6 +3,10 @@
 // y1 = Y1 sin(w t):
 //     y2'' + (C + xi'_d |y2'| / (2 li)) y2' + wn^2 y2 = wn^2 E y1                  (16)
 //     f1 = mr y1'' + kr y1 + br y1' + Ap^2 Ku y1 - Ap Ai Ku y2                      (17)
+// extended by the effects of effects.md present in the parameters (MountParams::effects):
+// the chambers are written with their pressures, p1 (upper, from the volume change
+// V = Ai y2 + Ad xd - Ap y1) and p2 (lower), so that every effect enters where its physics
+// does; with no effect the equations are exactly (16)-(17).
 // integrated with Boost.Odeint's classic Runge-Kutta stepper on a grid that divides the
 // period exactly, started from the equivalent-linear steady state and run until the
 // per-period K* has settled. The fundamental of force over displacement is then the exact
@@ -23,6 +27,9 @@ struct TimeDomainOptions {
   // Integration steps per period of the fluid's free oscillation (fn), at least: at low
   // excitation frequency the step is set by the track, not by the drive.
   int min_steps_per_natural_period = 128;
+  // Integration steps per period of the decoupler membrane against its cage (contact
+  // stiffness), at least: the stiffest time scale when the decoupler effect is present.
+  int min_steps_per_contact_period = 32;
   // Samples per period in the recorded signals (the paper's rig: 32).
   int samples_per_period = 32;
   // Periods recorded after settling, over which the harmonics are taken (the paper: 32).

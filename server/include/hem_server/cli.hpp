@@ -18,5 +18,7 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
 // Subcommands (args without the subcommand name). They throw hem::InvalidInput for bad input;
 // run_cli maps exceptions to exit codes.
 int simulate_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int rig_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int frf_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 }  // namespace hem::server

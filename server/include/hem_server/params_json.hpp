@@ -12,8 +12,7 @@
 namespace hem::server {
 
 struct ParamsDocument {
-  PartialMountParams params;
-  nlohmann::json effects = nlohmann::json::object();  // model extensions by effects.md id
+  PartialMountParams params;  // effects included (PartialMountParams::effects)
 };
 
 // `source` names the document in messages (a file name, "request body").

@@ -1,0 +1,90 @@
+#pragma once
+// What the paper's model leaves out (../shared/docs/effects.md): each effect by its id, with
+// the parameters of the form the virtual rig uses. SI units; the unit is in every name.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hem {
+
+// F_r = kr y1 + br y1' + sum k_i z_i,  z_i' = y1' - z_i / tau_i (Maxwell elements), so that
+// K_r*(w) = kr + j w br + sum k_i j w tau_i / (1 + j w tau_i).
+struct MaxwellElement {
+  double k_n_per_m = 0;
+  double tau_s = 0;
+};
+struct RubberViscoelasticity {
+  std::vector<MaxwellElement> elements;
+};
+
+// A mass at the top not cancelled by the rig: F_meas = F + mr y1''.
+struct DrivePointMass {
+  double mr_kg = 0;
+};
+
+// The bellow is not free: p2 = -Kl (Ai y2 + Ad xd).
+struct LowerChamberCompliance {
+  double Kl_n_per_m5 = 0;
+};
+
+// Track friction beyond laminar: Darcy factor max(64/Re, scale 0.3164 Re^-1/4) in
+// dp = f (li/di) rho |v| v / 2.
+struct TurbulentTrackFlow {
+  double scale = 1;  // 1 = Blasius
+};
+
+// Lossy upper-chamber walls: p1 = Ku V + cu V'.
+struct ChamberWallDamping {
+  double cu_pa_s_per_m3 = 0;
+};
+
+// A second, parallel fluid path through a free membrane of area Ad in a cage of half-gap h:
+// fluid inertance rho ld / Ad, membrane stiffness kd inside the gap and kd + kc outside it,
+// local loss xi (rho xi |u| u / 2 across the membrane).
+struct Decoupler {
+  double Ad_m2 = 0;
+  double ld_m = 0;
+  double gap_m = 0;
+  double kd_n_per_m = 0;
+  double kc_n_per_m = 0;
+  double xi = 0;
+};
+
+// Air in the upper chamber softens it as the pressure swings grow: p1 = Ku V / (1 + |V|/V0).
+struct EntrainedAir {
+  double V0_m3 = 0;
+};
+
+// Measurement artefact: the force channel lags, F_meas(t) = F(t - tau).
+struct ForceSensorLag {
+  double tau_s = 0;
+};
+
+struct Effects {
+  std::optional<RubberViscoelasticity> rubber_viscoelasticity;
+  std::optional<DrivePointMass> drive_point_mass;
+  std::optional<LowerChamberCompliance> lower_chamber_compliance;
+  std::optional<TurbulentTrackFlow> turbulent_track_flow;
+  std::optional<ChamberWallDamping> chamber_wall_damping;
+  std::optional<Decoupler> decoupler;
+  std::optional<EntrainedAir> entrained_air;
+  std::optional<ForceSensorLag> force_sensor_lag;
+
+  bool empty() const { return active_ids().empty(); }
+  // Ids of the effects present, in catalogue order.
+  std::vector<std::string_view> active_ids() const;
+  // Present effects that make the model nonlinear in the amplitude beyond the paper's quadratic
+  // track loss (turbulent_track_flow, decoupler, entrained_air).
+  bool has_nonlinear() const;
+};
+
+// Every effect id of effects.md, in catalogue order.
+const std::vector<std::string_view>& effect_ids();
+
+// Throws InvalidInput naming the effect and field of the first value that is not finite or
+// outside its physical range.
+void validate(const Effects& effects);
+
+}  // namespace hem

@@ -1,0 +1,31 @@
+#pragma once
+// Pieces shared by the `hem` subcommands: where the mount's parameters come from, and the
+// amplitude and frequency lists.
+
+#include <string>
+#include <vector>
+
+#include "hem/params.hpp"
+#include "hem_server/cli_args.hpp"
+
+namespace hem::server {
+
+// The two ways of naming the mount, shared by every subcommand's option table.
+inline constexpr OptionSpec kParamsOption{"params", true,
+                                          "hem-params v1 JSON file (its `effects` included)"};
+inline constexpr OptionSpec kPresetOption{
+    "preset", true, "one of the paper's samples instead of --params (see `hem presets`)"};
+
+struct ParamsSource {
+  MountParams params;
+  std::string name;  // the preset's name or the file's path
+};
+
+// From --params P.json or --preset NAME (exactly one); throws InvalidInput naming the problem.
+ParamsSource load_params_source(const Arguments& args);
+
+// --amplitude-mm A[,B...] in metres and --freq-hz LO:HI:STEP in Hz, every value positive.
+std::vector<double> amplitudes_m_option(const Arguments& args);
+std::vector<double> frequencies_hz_option(const Arguments& args);
+
+}  // namespace hem::server
