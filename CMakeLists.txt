@@ -15,9 +15,10 @@ option(HEM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench"
 set(HEM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder with docs/ and data/ of the project")
 
 # Every target of ours compiles with these; third-party headers come in as system headers.
+# (-Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O3.)
 add_library(hem_warnings INTERFACE)
 target_compile_options(hem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-                                              -Wcast-align -Woverloaded-virtual -Wnull-dereference
+                                              -Wcast-align -Woverloaded-virtual
                                               -Wdouble-promotion -Wformat=2 -Werror)
 
 if(HEM_SANITIZE)

@@ -15,6 +15,7 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <vector>
 
 #include "hem/units.hpp"
@@ -38,6 +39,18 @@ struct PeriodicOptions {
   int harmonics = 5;
   bool keep_signals = false;
   int max_newton_iterations = 8;  // 0: no shooting, settle by marching alone
+  // For nonsmooth, lightly damped systems (the decoupler membrane on its cage), where the full
+  // Newton step often overshoots: halve the step up to this many times until the residual
+  // falls (0: give up at the first full step that does not contract).
+  int newton_backtracks = 0;
+  // When shooting fails, march this many periods (the transient decays toward the attractor,
+  // into Newton's basin) and shoot again, up to shooting_retries times.
+  int shooting_retries = 0;
+  int retry_march_periods = 0;
+  // Accept a shot orbit only if it is stable (spectral radius of the monodromy matrix below 1):
+  // a hardening resonance has an unstable middle branch that Newton can find but that a rig
+  // never shows.
+  bool require_stable_orbit = false;
 };
 
 struct PeriodicResponse {
@@ -49,6 +62,7 @@ struct PeriodicResponse {
   int settle_periods = 0;
   double settle_change_rel = 0;
   int newton_iterations = 0;
+  bool unstable_orbit = false;  // shooting found a periodic orbit but it is unstable (marched)
 };
 
 // Unit phasors e^{-j 2 pi m / N}, m = 0..N-1, and the drive grid helpers.
@@ -87,6 +101,18 @@ class PeriodicSolver {
     PeriodicResponse response;
     periods_integrated_ = 0;
     response.newton_iterations = shoot(x);
+    for (int retry = 0;
+         response.newton_iterations == kNotConverged && retry < options_.shooting_retries;
+         ++retry) {
+      for (int k = 0; k < options_.retry_march_periods; ++k)
+        integrate_period(x);
+      response.newton_iterations = shoot(x);
+    }
+    if (response.newton_iterations == kUnstable) {
+      // Shooting again would find the same orbit; march off it toward the attractor.
+      response.unstable_orbit = true;
+      response.newton_iterations = kNotConverged;
+    }
 
     // March until the per-period fundamental of the output has settled. After shooting one
     // quiet period suffices. Marching alone, the change is extrapolated to the end of the
@@ -149,7 +175,7 @@ class PeriodicSolver {
   // Newton on the period map; returns the iterations used, or -1 if it did not converge (the
   // state is then left at the best iterate and marching does the rest).
   int shoot(State& x) const {
-    if (options_.max_newton_iterations == 0) return -1;
+    if (options_.max_newton_iterations == 0) return kNotConverged;
     const State scale = system_.scale();
     const std::vector<int> active = system_.active();
     const auto n = static_cast<Eigen::Index>(active.size());
@@ -162,34 +188,81 @@ class PeriodicSolver {
         r[i] = x1[at(active[i])] - x0[at(active[i])];
       return r;
     };
+    // A trial state whose period blew up (not finite) has an infinite residual, so that the
+    // line search rejects it (std::max would drop a NaN).
     const auto norm = [&](const Eigen::VectorXd& r) {
       double largest = 0;
       for (Eigen::Index i = 0; i < n; ++i) {
-        largest = std::max(largest, std::abs(r[i]) / scale[at(active[i])]);
+        const double scaled = std::abs(r[i]) / scale[at(active[i])];
+        if (!std::isfinite(scaled)) return std::numeric_limits<double>::infinity();
+        largest = std::max(largest, scaled);
       }
       return largest;
     };
-    Eigen::VectorXd r = residual(x);
-    for (int iteration = 0; iteration < options_.max_newton_iterations; ++iteration) {
-      if (norm(r) < 1e-13) return iteration;
+    const auto jacobian_at = [&](const State& x0, const Eigen::VectorXd& r0) {
       Eigen::MatrixXd jacobian(n, n);
       for (Eigen::Index j = 0; j < n; ++j) {
-        State xp = x;
+        State xp = x0;
         const double h = 1e-7 * scale[at(active[j])];
         xp[at(active[j])] += h;
-        jacobian.col(j) = (residual(xp) - r) / h;
+        jacobian.col(j) = (residual(xp) - r0) / h;
       }
+      return jacobian;
+    };
+    // The monodromy matrix is I + dr/dx0; its eigenvalues are the Floquet multipliers.
+    const auto stable = [&](const Eigen::MatrixXd& jacobian) {
+      if (!options_.require_stable_orbit) return true;
+      const Eigen::MatrixXd monodromy = jacobian + Eigen::MatrixXd::Identity(n, n);
+      const Eigen::VectorXcd multipliers = monodromy.eigenvalues();
+      double radius = 0;
+      for (Eigen::Index i = 0; i < multipliers.size(); ++i) {
+        radius = std::max(radius, std::hypot(multipliers[i].real(), multipliers[i].imag()));
+      }
+      return radius < 1.0;
+    };
+    Eigen::VectorXd r = residual(x);
+    Eigen::MatrixXd jacobian;
+    for (int iteration = 0; iteration < options_.max_newton_iterations; ++iteration) {
+      if (norm(r) < 1e-13) {
+        if (jacobian.size() == 0 && options_.require_stable_orbit) jacobian = jacobian_at(x, r);
+        return stable(jacobian) ? iteration : leave_unstable(x);
+      }
+      jacobian = jacobian_at(x, r);
       const Eigen::VectorXd delta = jacobian.partialPivLu().solve(-r);
-      State candidate = x;
-      for (Eigen::Index i = 0; i < n; ++i)
-        candidate[at(active[i])] += delta[i];
-      const Eigen::VectorXd r_candidate = residual(candidate);
-      if (!(norm(r_candidate) < norm(r))) return -1;  // not contracting: let marching settle
-      x = candidate;
-      r = r_candidate;
+      // Backtracking line search on the scaled max-norm of the residual: a full step that does
+      // not contract is halved (the period map of a membrane hitting its cage is strongly
+      // nonlinear far from the orbit).
+      double fraction = 1;
+      bool accepted = false;
+      for (int cut = 0; cut <= options_.newton_backtracks; ++cut, fraction *= 0.5) {
+        State candidate = x;
+        for (Eigen::Index i = 0; i < n; ++i)
+          candidate[at(active[i])] += fraction * delta[i];
+        const Eigen::VectorXd r_candidate = residual(candidate);
+        if (norm(r_candidate) < norm(r)) {
+          x = candidate;
+          r = r_candidate;
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) return kNotConverged;  // not contracting: let marching settle
     }
-    return norm(r) < 1e-9 ? options_.max_newton_iterations : -1;
+    if (!(norm(r) < 1e-9)) return kNotConverged;
+    if (options_.require_stable_orbit && !stable(jacobian_at(x, r))) return leave_unstable(x);
+    return options_.max_newton_iterations;
   }
+
+  // An unstable orbit is a fixed point of marching too, up to round-off: nudge the state off it
+  // (by 1e-3 of each variable's scale) so that the transient to the attractor is seen.
+  int leave_unstable(State& x) const {
+    const State scale = system_.scale();
+    for (const int i : system_.active())
+      x[static_cast<std::size_t>(i)] += 1e-3 * scale[static_cast<std::size_t>(i)];
+    return kUnstable;
+  }
+
+  static constexpr int kNotConverged = -1, kUnstable = -2;
 
   void record(State& x, PeriodicResponse& response) const {
     const int harmonics = options_.harmonics;

@@ -21,7 +21,7 @@ class MountSystem {
   static constexpr std::size_t kTrack = 0, kDecoupler = 2, kMaxwell = 4;
 
   MountSystem(const MountParams& p, double frequency_hz, double amplitude_m, int steps_per_period,
-              double fluid_scale_m)
+              double fluid_scale_m, double contact_smoothing)
       : p_(p),
         omega_(units::hz_to_rad_per_s(frequency_hz)),
         amplitude_(amplitude_m),
@@ -32,6 +32,7 @@ class MountSystem {
         laminar_(32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m)),
         local_(p.Df * p.xi_d / (2.0 * p.li_m)),
         fluid_scale_(fluid_scale_m),
+        contact_width_(p.effects.decoupler ? contact_smoothing * p.effects.decoupler->gap_m : 0.0),
         sin_(static_cast<std::size_t>(2 * steps_per_period + 1)),
         cos_(sin_.size()) {
     for (std::size_t j = 0; j < sin_.size(); ++j) {
@@ -127,14 +128,25 @@ class MountSystem {
     return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
   }
 
+  // kd xd inside the gap, plus kc (|xd| - h) sign(xd) beyond it. With a smoothing width w the
+  // contact term is kc w (t^3 - t^4 / 2), t = (|xd| - h) / w, over 0 < t < 1: the force starts
+  // where the membrane touches the cage (not before), its slope rises as smoothstep(t) from 0 to
+  // kc, and it joins kc (|xd| - h - w/2) with equal value, slope and curvature (C2): once
+  // seated, the sharp law with the gap lengthened by w/2.
   double membrane_force(double xd) const {
     const auto& d = *p_.effects.decoupler;
     const double beyond = std::abs(xd) - d.gap_m;
-    return d.kd_n_per_m * xd + (beyond > 0 ? std::copysign(d.kc_n_per_m * beyond, xd) : 0.0);
+    if (beyond <= 0) return d.kd_n_per_m * xd;
+    double seated = beyond - 0.5 * contact_width_;
+    if (beyond < contact_width_) {
+      const double t = beyond / contact_width_;
+      seated = contact_width_ * t * t * t * (1.0 - 0.5 * t);
+    }
+    return d.kd_n_per_m * xd + std::copysign(d.kc_n_per_m * seated, xd);
   }
 
   const MountParams& p_;
-  double omega_, amplitude_, Kl_, mass_, laminar_, local_, fluid_scale_;
+  double omega_, amplitude_, Kl_, mass_, laminar_, local_, fluid_scale_, contact_width_;
   std::vector<MaxwellElement> maxwell_;
   std::vector<double> sin_, cos_;
 };
@@ -178,6 +190,57 @@ int steps_per_period(const TimeDomainOptions& options, const TimeScales& scales,
   return (static_cast<int>(wanted) + block - 1) / block * block;
 }
 
+// A start for the mount with a decoupler: the harmonic-balance (describing-function) solution
+// of track and decoupler in parallel, y2 = Im(Y2 e^{jwt}), xd = Im(Xd e^{jwt}) for y1 = Y1 sin wt.
+// Quadratic losses are replaced by their energy-equivalent linear damping (8/(3 pi)) w |X|, the
+// contact by the describing function of the dead-zone spring,
+//   kc [1 - (2/pi)(asin(h/X) + (h/X) sqrt(1 - (h/X)^2))]  for X > h,
+// and the amplitudes by a damped fixed-point iteration. Only the start of shooting: it puts
+// Newton in the basin of the orbit also when the membrane bottoms.
+std::pair<std::complex<double>, std::complex<double>> decoupler_start(const MountParams& p,
+                                                                      double frequency_hz,
+                                                                      double amplitude_m) {
+  using Complex = std::complex<double>;
+  const auto& d = *p.effects.decoupler;
+  const double w = units::hz_to_rad_per_s(frequency_hz);
+  const double Kl =
+      p.Kl_n_per_m5 +
+      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const double rho = p.rho_kg_per_m3;
+  const double laminar = 32.0 * p.mu_pa_s / (rho * p.di_m * p.di_m);
+  const double local = p.Df * p.xi_d / (2.0 * p.li_m);
+  const double quadratic = 8.0 / (3.0 * units::kPi);
+  double y2 = 0, xd = 0;  // amplitudes of the iteration
+  Complex Y2, Xd;
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    // Pressure-per-displacement impedances of the two paths (track, decoupler), with
+    // p2 - p1 = -(Ku + Kl)(Ai Y2 + Ad Xd) + Ku Ap Y1.
+    const Complex track =
+        rho * p.li_m * Complex(-w * w, w * (laminar + local * quadratic * w * y2));
+    double contact = 0;
+    if (xd > d.gap_m) {
+      const double r = d.gap_m / xd;
+      contact =
+          d.kc_n_per_m * (1.0 - 2.0 / units::kPi * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
+    }
+    const Complex membrane = Complex(-rho * d.ld_m * w * w + (d.kd_n_per_m + contact) / d.Ad_m2,
+                                     w * 0.5 * rho * d.xi * quadratic * w * xd);
+    const double bulk = p.Ku_n_per_m5 + Kl;
+    // [track + bulk Ai, bulk Ad; bulk Ai, membrane + bulk Ad] [Y2; Xd] = Ku Ap Y1 [1; 1]
+    // by Cramer's rule.
+    const Complex a11 = track + bulk * p.Ai_m2, a12 = bulk * d.Ad_m2;
+    const Complex a21 = bulk * p.Ai_m2, a22 = membrane + bulk * d.Ad_m2;
+    const double load = p.Ku_n_per_m5 * p.Ap_m2 * amplitude_m;
+    const Complex det = a11 * a22 - a12 * a21;
+    Y2 = load * (a22 - a12) / det;
+    Xd = load * (a11 - a21) / det;
+    const double relax = iteration == 0 ? 1.0 : 0.5;
+    y2 += relax * (std::abs(Y2) - y2);
+    xd += relax * (std::abs(Xd) - xd);
+  }
+  return {Y2, Xd};
+}
+
 void check_options(const TimeDomainOptions& o) {
   if (o.samples_per_period < 4) throw InvalidInput("samples_per_period must be at least 4");
   if (o.min_steps_per_period < o.samples_per_period) {
@@ -186,6 +249,9 @@ void check_options(const TimeDomainOptions& o) {
   if (o.recorded_periods < 1) throw InvalidInput("recorded_periods must be at least 1");
   if (o.harmonics < 1) throw InvalidInput("harmonics must be at least 1");
   if (!(o.settle_tolerance_rel > 0)) throw InvalidInput("settle_tolerance_rel must be positive");
+  if (!(o.decoupler_contact_smoothing >= 0 && o.decoupler_contact_smoothing <= 1)) {
+    throw InvalidInput("decoupler_contact_smoothing must be in [0, 1] (a fraction of the gap)");
+  }
 }
 
 // F(t - tau) on the recorded samples, from the steady period's output at every grid step by
@@ -232,10 +298,18 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   const std::complex<double> hf = linear.fluid_transfer(frequency_hz, y2_lin);
   const double fluid_scale =
       std::abs(hf) * amplitude_m > 0 ? std::abs(hf) * amplitude_m : amplitude_m;
-  const MountSystem system(params, frequency_hz, amplitude_m, steps, fluid_scale);
+  const MountSystem system(params, frequency_hz, amplitude_m, steps, fluid_scale,
+                           options.decoupler_contact_smoothing);
   MountSystem::State start{};
   start[0] = amplitude_m * hf.imag();
   start[1] = omega * amplitude_m * hf.real();
+  if (params.effects.decoupler) {
+    const auto [y2, xd] = decoupler_start(params, frequency_hz, amplitude_m);
+    start[0] = y2.imag();
+    start[1] = omega * y2.real();
+    start[MountSystem::kDecoupler] = xd.imag();
+    start[MountSystem::kDecoupler + 1] = omega * xd.real();
+  }
   if (const auto& v = params.effects.rubber_viscoelasticity) {
     for (std::size_t i = 0; i < v->elements.size(); ++i) {
       const std::complex<double> jwt(0, omega * v->elements[i].tau_s);
@@ -251,6 +325,16 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   periodic.max_settle_periods = options.max_settle_periods;
   periodic.harmonics = options.harmonics;
   periodic.keep_signals = options.keep_signals;
+  if (params.effects.decoupler) {
+    // The membrane on its cage: a lightly damped, strongly nonlinear period map. Shoot with a
+    // line search and more iterations, march a little and retry if that fails, and accept
+    // only a stable orbit.
+    periodic.max_newton_iterations = 30;
+    periodic.newton_backtracks = 6;
+    periodic.shooting_retries = 3;
+    periodic.retry_march_periods = 20;
+    periodic.require_stable_orbit = true;
+  }
   if (!options.shooting) periodic.max_newton_iterations = 0;
   auto response = detail::PeriodicSolver<MountSystem>(system, frequency_hz, periodic).solve(start);
 
@@ -286,7 +370,9 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
           << response.settle_periods << " periods (shooting "
           << (response.newton_iterations >= 0
                   ? std::to_string(response.newton_iterations) + " Newton steps"
-                  : std::string(options.shooting ? "did not converge; marched" : "off; marched"))
+                  : std::string(!options.shooting         ? "off; marched"
+                                : response.unstable_orbit ? "found an unstable orbit; marched"
+                                                          : "did not converge; marched"))
           << "), last per-period change " << response.settle_change_rel << ", " << steps
           << " RK4 steps per period";
   summary.message = message.str();

@@ -17,7 +17,7 @@ using test::near_rel;
 using test::paper;
 
 TEST(Presets, EveryPresetValidates) {
-  EXPECT_EQ(presets().size(), 10u);
+  EXPECT_EQ(presets().size(), 12u);
   for (const auto& p : presets())
     EXPECT_NO_THROW(validate(p.params)) << p.name;
 }

@@ -30,6 +30,13 @@ struct TimeDomainOptions {
   // Integration steps per period of the decoupler membrane against its cage (contact
   // stiffness), at least: the stiffest time scale when the decoupler effect is present.
   int min_steps_per_contact_period = 32;
+  // The decoupler membrane's contact with its cage, kc (|xd| - h) beyond the gap, is switched on
+  // over this fraction of the gap h from the moment of touching (a C2 ramp, like a rubber
+  // membrane's progressive seating; once seated the sharp law with the gap longer by half the
+  // band) instead of at a kink: the period map is then smooth, so Newton shooting converges and
+  // RK4 keeps its order (for a membrane near the edge of rattling the sharp law took ~9x longer
+  // on the Table 3 protocol and left 10 of 174 dwells unsettled). 0: the sharp law.
+  double decoupler_contact_smoothing = 0.1;
   // Samples per period in the recorded signals (the paper's rig: 32).
   int samples_per_period = 32;
   // Periods recorded after settling, over which the harmonics are taken (the paper: 32).
