@@ -11,12 +11,15 @@ packages=(
   g++ cmake ninja-build pkg-config   # toolchain (CMake presets use Ninja)
   libeigen3-dev                      # dense linear algebra (shooting Newton, fits)
   libboost-dev                       # Boost.Odeint, header-only ODE steppers
-  nlohmann-json3-dev                 # hem-params JSON, CLI and (later) REST bodies
+  nlohmann-json3-dev                 # hem-params JSON, CLI and REST bodies
+  libcpp-httplib-dev                 # cpp-httplib 0.11: the HTTP server of `hem serve`
+  libsqlite3-dev                     # hem_db storage (SQLite 3, WAL) for `hem serve`
   libgtest-dev libgmock-dev          # GoogleTest (built with the project's tests)
   libbenchmark-dev                   # Google Benchmark (tests/bench)
 )
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(clang-format)           # the suite checks formatting
+  packages+=(libxml2-utils)          # xmllint: the plot tests parse every SVG as XML
 fi
 
 missing=()

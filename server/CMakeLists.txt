@@ -1,19 +1,34 @@
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(hem_server
   src/cli.cpp
   src/effects_json.cpp
   src/cli_args.cpp
   src/cli_common.cpp
+  src/cli_fixed_points.cpp
   src/cli_frf.cpp
   src/cli_rig.cpp
+  src/cli_serve.cpp
   src/cli_simulate.cpp
+  src/api_model.cpp
+  src/api_openapi.cpp
+  src/api_rig.cpp
+  src/api_samples.cpp
+  src/core_json.cpp
+  src/http_server.cpp
+  src/json_body.cpp
+  src/property_plot.cpp
+  src/svg_plot.cpp
   src/params_json.cpp
 )
 add_library(hem::server ALIAS hem_server)
 target_include_directories(hem_server PUBLIC include)
-target_link_libraries(hem_server PUBLIC hem::core nlohmann_json::nlohmann_json PRIVATE hem_warnings)
-target_compile_definitions(hem_server PUBLIC HEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hem_server PUBLIC hem::core hem::db nlohmann_json::nlohmann_json
+                                  PRIVATE PkgConfig::HTTPLIB hem_warnings)
+target_compile_definitions(hem_server PUBLIC HEM_VERSION="${PROJECT_VERSION}"
+                           PRIVATE HEM_DEFAULT_WEB_DIR="${CMAKE_SOURCE_DIR}/web")
 
 add_executable(hem src/main.cpp)
 target_link_libraries(hem PRIVATE hem::server hem_warnings)

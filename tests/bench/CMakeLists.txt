@@ -5,7 +5,7 @@ file(GLOB HEM_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench
 foreach(source IN LISTS HEM_BENCH_SOURCES)
   get_filename_component(target "${source}" NAME_WE)
   add_executable(${target} "${source}")
-  target_link_libraries(${target} PRIVATE hem::core benchmark::benchmark hem_warnings)
+  target_link_libraries(${target} PRIVATE hem::core hem::db benchmark::benchmark hem_warnings)
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endforeach()

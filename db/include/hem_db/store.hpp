@@ -1,0 +1,65 @@
+#pragma once
+// The repository of hem serve: samples, runs with their dwells, and computed results, over one
+// SQLite connection. Opening runs the schema migrations. Every write is one transaction: an
+// upload that fails anywhere (a bad 3rd dwell, an exception) stores nothing.
+//
+// Errors: hem::NotFound for an unknown id, hem::InvalidInput for values the schema refuses (the
+// message names the entity and the constraint), DatabaseError for the rest.
+// Like its Connection, a Store is used by one thread at a time; open one per thread.
+
+#include <filesystem>
+#include <vector>
+
+#include "hem/measurement.hpp"
+#include "hem_db/connection.hpp"
+#include "hem_db/records.hpp"
+
+namespace hem::db {
+
+class Store {
+ public:
+  // Opens (creating if missing) and migrates the database at `path`.
+  explicit Store(const std::filesystem::path& path, const ConnectionOptions& options = {});
+  // Migrates the database of an open connection and takes it over.
+  explicit Store(Connection connection);
+
+  // ---- samples
+  Sample create_sample(const NewSample& sample);
+  std::vector<SampleSummary> list_samples();  // by id
+  Sample sample(Id id);
+  // Returns the sample as stored after the patch.
+  Sample update_sample(Id id, const SamplePatch& patch);
+  // Deletes the sample with its runs, dwells, identifications, models and diagnoses.
+  void delete_sample(Id id);
+
+  // ---- runs
+  // Stores the run with all its dwells in one transaction; returns its summary.
+  RunSummary add_run(Id sample_id, const NewRun& run);
+  std::vector<RunSummary> runs_of_sample(Id sample_id);  // by id (upload order)
+  Run run(Id run_id, SignalsWanted signals = SignalsWanted::omit);
+  // Every dwell's point of every run of the sample, by run then position.
+  std::vector<FrfPoint> frf_points_of_sample(Id sample_id);
+
+  // ---- computed results (lists by id: oldest first)
+  Identification add_identification(Id sample_id, const NewIdentification& identification);
+  std::vector<Identification> identifications_of_sample(Id sample_id);
+  Identification identification(Id id);
+
+  Model add_model(Id sample_id, const NewModel& model);
+  std::vector<Model> models_of_sample(Id sample_id);
+  Model model(Id id);
+
+  Diagnosis add_diagnosis(Id sample_id, const NewDiagnosis& diagnosis);
+  std::vector<Diagnosis> diagnoses_of_sample(Id sample_id);
+  Diagnosis diagnosis(Id id);
+
+  // For what the repository does not cover (and for tests that count rows).
+  Connection& connection() noexcept { return connection_; }
+
+ private:
+  void require_sample(Id sample_id);
+
+  Connection connection_;
+};
+
+}  // namespace hem::db

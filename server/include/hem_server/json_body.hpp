@@ -1,0 +1,38 @@
+#pragma once
+// Strict reading of JSON request bodies: every key must be known, every value of its type.
+// Errors are hem::InvalidInput naming the key, so the API answers 400 with a useful message.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace hem::server {
+
+class JsonObjectReader {
+ public:
+  // `where` names the object in messages ("request body", "params").
+  JsonObjectReader(const nlohmann::json& object, std::string where);
+
+  bool has(const std::string& key) const;
+  std::string string(const std::string& key);
+  std::optional<std::string> optional_string(const std::string& key);
+  double number(const std::string& key);
+  std::optional<double> optional_number(const std::string& key);
+  std::optional<long long> optional_integer(const std::string& key);
+  std::optional<bool> optional_boolean(const std::string& key);
+  std::vector<double> number_list(const std::string& key);
+  std::optional<std::vector<double>> optional_number_list(const std::string& key);
+  // The raw value (marked as known), or nullptr if absent.
+  const nlohmann::json* raw(const std::string& key);
+  // Throws InvalidInput naming the first key that no getter asked for.
+  void finish() const;
+
+ private:
+  const nlohmann::json& object_;
+  std::string where_;
+  std::set<std::string> known_;
+};
+
+}  // namespace hem::server

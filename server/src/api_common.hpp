@@ -1,0 +1,33 @@
+#pragma once
+// Internal to the HTTP server: what the stored-data handlers share.
+
+#include <span>
+#include <vector>
+
+#include "hem/measurement.hpp"
+#include "hem_db/records.hpp"
+#include "http_common.hpp"
+#include "store_pool.hpp"
+
+namespace hem::server::http {
+
+struct ApiContext {
+  explicit ApiContext(std::filesystem::path database) : stores(std::move(database)) {}
+  StorePool stores;
+};
+
+nlohmann::json sample_json(const db::Sample& sample);
+nlohmann::json run_summary_json(const db::RunSummary& run);
+// A sample from a POST body: name, kind, notes and hem-params fields (flat or under geometry).
+db::NewSample new_sample_from(const nlohmann::json& body);
+// A CSV upload (either format) as a run; throws InvalidInput naming line and column.
+db::NewRun parse_upload(const std::string& body, const std::string& file_name,
+                        const std::string& protocol);
+std::vector<FrfPoint> model_curves(const db::Sample& sample, std::span<const FrfPoint> measured);
+
+void register_sample_routes(httplib::Server& server, ApiContext& context);
+void register_rig_routes(httplib::Server& server, ApiContext& context);
+// Stores demo samples made by the virtual rig if the database has none.
+void seed_demo_data(ApiContext& context, std::ostream* log);
+
+}  // namespace hem::server::http

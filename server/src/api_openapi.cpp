@@ -1,0 +1,118 @@
+// GET /api/openapi.json: every endpoint of the API, for scripts and for people.
+
+#include "http_common.hpp"
+
+namespace hem::server::http {
+namespace {
+
+using nlohmann::json;
+
+json error_responses() {
+  return {{"400",
+           {{"description", "the caller's mistake: bad JSON, unknown key, bad CSV (line, column)"},
+            {"content",
+             {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}}},
+          {"401", {{"description", "a write without the bearer token, where one is required"}}},
+          {"404", {{"description", "unknown id or path"}}},
+          {"413", {{"description", "body over the server's limit"}}},
+          {"415", {{"description", "wrong Content-Type"}}}};
+}
+
+json operation(const std::string& summary, const std::string& success, bool with_errors = true) {
+  json responses = with_errors ? error_responses() : json::object();
+  responses["200"] = {{"description", success}};
+  return {{"summary", summary}, {"responses", responses}};
+}
+
+json id_parameter(const std::string& name) {
+  return {{"name", name}, {"in", "path"}, {"required", true}, {"schema", {{"type", "integer"}}}};
+}
+
+json build() {
+  json paths;
+  paths["/api/health"]["get"] = operation("liveness and version", "{status, version}", false);
+  paths["/api/openapi.json"]["get"] = operation("this document", "OpenAPI 3.0", false);
+  paths["/api/presets"]["get"] = operation("the paper's samples as hem-params", "{presets: [...]}");
+  paths["/api/samples"]["get"] =
+      operation("list samples (kind, run count, last change)", "{samples: [...]}");
+  paths["/api/samples"]["post"] = operation(
+      "create a sample: name, kind (effects.md sample kinds), notes, geometry as hem-params fields",
+      "201: the sample");
+  const json sample_id = json::array({id_parameter("id")});
+  paths["/api/samples/{id}"]["parameters"] = sample_id;
+  paths["/api/samples/{id}"]["get"] = operation("one sample with its runs", "the sample");
+  paths["/api/samples/{id}"]["patch"] =
+      operation("change name, kind, notes, geometry (null clears a key)", "the sample");
+  paths["/api/samples/{id}"]["delete"] = operation("delete a sample and everything of it", "204");
+  paths["/api/samples/{id}/runs"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/runs"]["get"] = operation("runs of a sample", "{runs: [...]}");
+  paths["/api/samples/{id}/runs"]["post"] = operation(
+      "upload a run: body hem-timeseries v1 or hem-frf v1 as text/csv; query file_name, protocol; "
+      "a bad file stores nothing",
+      "201: the run");
+  paths["/api/runs/{id}"]["parameters"] = sample_id;
+  paths["/api/runs/{id}"]["get"] =
+      operation("a run and its dwells (?signals=1: the time signals)", "the run");
+  paths["/api/samples/{id}/frf"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/frf"]["get"] =
+      operation("all dynamic-stiffness points of the sample", "{points: [...]}");
+  paths["/api/samples/{id}/fixed-points"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/fixed-points"]["get"] =
+      operation("fixed points P, Q, R, S, T (as hem fixed-points --json)", "{P, Q, R, S, T}");
+  paths["/api/samples/{id}/identify"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/identify"]["post"] =
+      operation("the paper's PIM and the global fit; body may name rubber_sample_id",
+                "as hem identify --json");
+  paths["/api/samples/{id}/diagnose"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/diagnose"]["post"] = operation(
+      "what the model gets wrong, its cause, the gain (as hem diagnose --json)", "the diagnosis");
+  paths["/api/samples/{id}/plots/{property}.svg"]["parameters"] =
+      json::array({id_parameter("id"),
+                   {{"name", "property"},
+                    {"in", "path"},
+                    {"required", true},
+                    {"schema", {{"type", "string"}, {"enum", {"K", "k", "phi", "k2", "b"}}}}}});
+  paths["/api/samples/{id}/plots/{property}.svg"]["get"] = operation(
+      "the property against frequency, a curve per amplitude, fixed points, model overlaid; ?log=1",
+      "image/svg+xml");
+  paths["/api/samples/{id}/plots/{property}.json"]["parameters"] =
+      paths["/api/samples/{id}/plots/{property}.svg"]["parameters"];
+  paths["/api/samples/{id}/plots/{property}.json"]["get"] =
+      operation("the same series as JSON, for the page", "{series, fixed_points}");
+  paths["/api/simulate"]["post"] = operation(
+      "model FRF: params or preset, amplitudes_mm, frequencies_hz or freq_hz LO:HI:STEP, method",
+      "{method, points}");
+  paths["/api/rig"]["post"] = operation(
+      "run the virtual rig (preset or params, effects, protocol, noise, scatter, seed) and store "
+      "a new sample with its run",
+      "201: {sample, run}");
+  return {{"openapi", "3.0.3"},
+          {"info",
+           {{"title", "hem REST API"},
+            {"version", HEM_VERSION},
+            {"description",
+             "Hydraulic engine mounts: stored samples and runs, dynamic stiffness, "
+             "fixed points, identification, simulation, the virtual rig."}}},
+          {"paths", paths},
+          {"components",
+           {{"schemas",
+             {{"Error",
+               {{"type", "object"},
+                {"properties",
+                 {{"error",
+                   {{"type", "object"},
+                    {"properties",
+                     {{"code", {{"type", "string"}}}, {"message", {{"type", "string"}}}}}}}}}}}}},
+            {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
+}
+
+}  // namespace
+
+void register_openapi_route(httplib::Server& server) {
+  server.Get("/api/openapi.json",
+             [document = build().dump()](const httplib::Request&, httplib::Response& res) {
+               res.set_content(document, "application/json");
+             });
+}
+
+}  // namespace hem::server::http

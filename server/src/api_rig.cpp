@@ -1,0 +1,195 @@
+// POST /api/rig (a virtual test stored as a new sample with its run) and the demo data.
+
+#include <algorithm>
+#include <atomic>
+#include <optional>
+#include <ostream>
+#include <thread>
+
+#include "api_common.hpp"
+#include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/presets.hpp"
+#include "hem/rig.hpp"
+#include "hem/signal.hpp"
+#include "hem/units.hpp"
+#include "hem_db/sha256.hpp"
+#include "hem_server/cli_args.hpp"
+#include "hem_server/effects_json.hpp"
+#include "hem_server/json_body.hpp"
+#include "hem_server/params_json.hpp"
+
+namespace hem::server::http {
+namespace {
+
+struct RigRequest {
+  std::string name;
+  MountKind kind = MountKind::inertia_track;
+  std::string notes;
+  MountParams params;
+  std::string protocol = "paper-table3";
+  std::vector<DwellPlan> plan;
+  RigOptions options;
+};
+
+// What an engineer knows of a sample before testing it: the geometry and the fluid.
+PartialMountParams known_geometry(const MountParams& p) {
+  PartialMountParams g;
+  g.Ai_m2 = p.Ai_m2;
+  g.li_m = p.li_m;
+  g.di_m = p.di_m;
+  g.rho_kg_per_m3 = p.rho_kg_per_m3;
+  g.mu_pa_s = p.mu_pa_s;
+  return g;
+}
+
+// Stores sample + run in one go; returns both as JSON.
+nlohmann::json store_rig_run(ApiContext& context, const RigRequest& request, const RigRun& run) {
+  db::NewRun stored;
+  stored.protocol = request.protocol;
+  stored.source = db::RunSource::rig;
+  stored.format = "hem-timeseries v1";
+  stored.file_name = "rig-seed-" + std::to_string(request.options.seed) + ".csv";
+  const std::string truth = params_to_json(run.truth).dump();
+  stored.file_sha256_hex = db::sha256_hex(truth + std::to_string(request.options.seed));
+  stored.metadata = {{"truth", truth},
+                     {"noise_rel", format_number(request.options.noise_rel)},
+                     {"scatter_rel", format_number(request.options.scatter_rel)},
+                     {"seed", std::to_string(request.options.seed)}};
+  for (const auto& dwell : run.dwells)
+    stored.dwells.push_back({estimate_dwell(dwell).point, dwell});
+  db::NewSample sample;
+  sample.name = request.name;
+  sample.kind = request.kind;
+  sample.notes = request.notes;
+  sample.geometry = known_geometry(run.truth);
+  auto store = context.stores.lease();
+  const db::Sample created = store->create_sample(sample);
+  try {
+    const db::RunSummary summary = store->add_run(created.id, stored);
+    return {{"sample", sample_json(created)}, {"run", run_summary_json(summary)}};
+  } catch (...) {
+    store->delete_sample(created.id);  // the pair is stored whole or not at all
+    throw;
+  }
+}
+
+void rig(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
+  const nlohmann::json json = json_body(req);
+  JsonObjectReader body(json, "request body");
+  RigRequest request;
+  const auto* params = body.raw("params");
+  const auto preset_name = body.optional_string("preset");
+  if ((params != nullptr) == preset_name.has_value()) {
+    throw InvalidInput("request body: give either params (hem-params v1) or preset");
+  }
+  if (preset_name) {
+    const Preset& p = preset(*preset_name);
+    request.params = p.params;
+    request.kind = p.kind;
+  } else {
+    request.params = params_from_json(*params, "params").params.complete();
+  }
+  if (const auto* effects = body.raw("effects")) {
+    request.params.effects = effects_from_json(*effects, "effects");
+  }
+  if (const auto kind = body.optional_string("kind")) request.kind = mount_kind_from_string(*kind);
+  request.name = body.optional_string("name").value_or(preset_name.value_or("rig sample"));
+  if (request.name.empty()) throw InvalidInput("request body: name may not be empty");
+  request.notes = body.optional_string("notes").value_or("");
+  request.protocol = body.optional_string("protocol").value_or("paper-table3");
+  const auto amplitudes = body.optional_number_list("amplitudes_mm");
+  const auto range = body.optional_string("freq_hz");
+  if (request.protocol == "custom") {
+    if (!amplitudes || !range)
+      throw InvalidInput("request body: custom needs amplitudes_mm and freq_hz");
+    std::vector<double> a_m;
+    for (const double a : *amplitudes) {
+      if (!(a > 0)) throw InvalidInput("request body: amplitudes_mm must be positive");
+      a_m.push_back(units::mm_to_m(a));
+    }
+    const auto frequencies = parse_range(*range, "freq_hz");
+    for (const double f : frequencies) {
+      if (!(f > 0)) throw InvalidInput("request body: frequencies must be positive");
+    }
+    request.plan = protocol_grid(a_m, frequencies);
+    if (request.plan.size() > 400)
+      throw InvalidInput("request body: at most 400 dwells per rig run");
+  } else {
+    if (amplitudes || range)
+      throw InvalidInput("request body: amplitudes_mm and freq_hz go with protocol custom");
+    request.plan = protocol(request.protocol);
+  }
+  request.options.noise_rel = body.optional_number("noise").value_or(0.01);
+  request.options.scatter_rel = body.optional_number("scatter").value_or(0.0);
+  const auto seed = body.optional_integer("seed").value_or(1);
+  if (seed < 0) throw InvalidInput("request body: seed must not be negative");
+  request.options.seed = static_cast<std::uint64_t>(seed);
+  body.finish();
+  send_json(res,
+            store_rig_run(context, request, run_rig(request.params, request.plan, request.options)),
+            201);
+}
+
+}  // namespace
+
+void register_rig_routes(httplib::Server& server, ApiContext& context) {
+  server.Post("/api/rig", [&context](const httplib::Request& req, httplib::Response& res) {
+    rig(context, req, res);
+  });
+}
+
+void seed_demo_data(ApiContext& context, std::ostream* log) {
+  {
+    auto store = context.stores.lease();
+    if (!store->list_samples().empty()) return;
+  }
+  // The paper's Table 2: two samples of every configuration, a few percent apart.
+  struct Configuration {
+    const char* preset;
+    int first_sample;
+  };
+  const Configuration table2[] = {
+      {"inertia-track-216", 1},     {"track-decoupler", 3},
+      {"track-decoupler-plate", 5}, {"rubber", 7},
+      {"inertia-track-121", 9},     {"inertia-track-76", 11},
+      {"orifice-144", 13},          {"orifice-785", 15},
+      {"orifice-785-plate", 17},
+  };
+  std::vector<RigRequest> requests;
+  for (const auto& configuration : table2) {
+    const Preset& p = preset(configuration.preset);
+    for (int i = 0; i < 2; ++i) {
+      RigRequest request;
+      request.params = p.params;
+      request.kind = p.kind;
+      const int number = configuration.first_sample + i;
+      request.name = "sample " + std::to_string(number) + " (" + std::string(p.name) + ")";
+      request.notes = "demo data from the virtual rig: " + std::string(p.description);
+      request.plan = protocol("paper-table3");
+      request.options.noise_rel = 0.01;
+      request.options.scatter_rel = 0.02;
+      request.options.seed = static_cast<std::uint64_t>(number);
+      requests.push_back(std::move(request));
+    }
+  }
+  // The rig runs on every core (one worker a core); the samples are stored in Table 2's order.
+  std::vector<std::optional<RigRun>> runs(requests.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < std::max(1u, std::thread::hardware_concurrency()); ++w) {
+    workers.emplace_back([&] {
+      for (std::size_t i; (i = next++) < requests.size();) {
+        runs[i] = run_rig(requests[i].params, requests[i].plan, requests[i].options);
+      }
+    });
+  }
+  for (auto& worker : workers)
+    worker.join();
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    store_rig_run(context, requests[i], *runs[i]);
+    if (log != nullptr) *log << "hem serve: demo " << requests[i].name << " stored\n" << std::flush;
+  }
+}
+
+}  // namespace hem::server::http

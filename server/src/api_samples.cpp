@@ -1,0 +1,378 @@
+// Stored data: samples, runs (CSV uploads), their FRF points, fixed points and plots.
+
+#include <chrono>
+#include <sstream>
+
+#include "api_common.hpp"
+#include "hem/csv_reader.hpp"
+#include "hem/equivalent_linear.hpp"
+#include "hem/error.hpp"
+#include "hem/fixed_points.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/signal.hpp"
+#include "hem/timeseries_csv.hpp"
+#include "hem/units.hpp"
+#include "hem_db/sha256.hpp"
+#include "hem_server/core_json.hpp"
+#include "hem_server/effects_json.hpp"
+#include "hem_server/json_body.hpp"
+#include "hem_server/params_json.hpp"
+#include "hem_server/property_plot.hpp"
+#include "hem_server/svg_plot.hpp"
+
+namespace hem::server::http {
+namespace {
+
+std::string iso_time(db::Timestamp t) {
+  const auto seconds = std::chrono::time_point_cast<std::chrono::seconds>(t);
+  const std::time_t tt = std::chrono::system_clock::to_time_t(seconds);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buffer[40];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
+  const auto ms = (t - seconds).count();
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03lldZ", buffer, static_cast<long long>(ms));
+  return out;
+}
+
+nlohmann::json geometry_json(const PartialMountParams& geometry) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto key : params_keys()) {
+    if (const auto& v = field_by_key(geometry, key)) json[std::string(key)] = *v;
+  }
+  return json;
+}
+
+// Splits a sample body into its own fields and hem-params fields (flat, or under "geometry").
+struct SampleFields {
+  std::optional<std::string> name, kind, notes;
+  PartialMountParams geometry;
+  std::vector<std::string> cleared;  // geometry keys given as null (PATCH)
+  std::optional<std::string> effects_json;
+};
+
+SampleFields sample_fields(const nlohmann::json& body, bool allow_null) {
+  if (!body.is_object()) throw InvalidInput("request body must be a JSON object");
+  SampleFields fields;
+  nlohmann::json params = nlohmann::json::object();
+  const auto take_params = [&](const nlohmann::json& object) {
+    for (const auto& [key, value] : object.items()) {
+      if (value.is_null() && allow_null && key != "effects") {
+        (void)field_by_key(fields.geometry, key);  // names an unknown key
+        fields.cleared.push_back(key);
+      } else {
+        params[key] = value;
+      }
+    }
+  };
+  for (const auto& [key, value] : body.items()) {
+    if (key == "name" || key == "kind" || key == "notes") {
+      if (!value.is_string()) throw InvalidInput("request body: " + key + " must be a string");
+      (key == "name"   ? fields.name
+       : key == "kind" ? fields.kind
+                       : fields.notes) = value.get<std::string>();
+    } else if (key == "geometry") {
+      if (!value.is_object()) throw InvalidInput("request body: geometry must be a JSON object");
+      take_params(value);
+    } else if (key == "id" || key == "created_at" || key == "updated_at") {
+      throw InvalidInput("request body: " + key + " is set by the server");
+    } else {
+      take_params(nlohmann::json{{key, value}});
+    }
+  }
+  if (params.contains("effects")) {
+    (void)effects_from_json(params["effects"], "request body");
+    fields.effects_json = params["effects"].dump();
+    params.erase("effects");
+  }
+  fields.geometry = params_from_json(params, "request body").params;
+  return fields;
+}
+
+}  // namespace
+
+nlohmann::json sample_json(const db::Sample& s) {
+  nlohmann::json json = {{"id", s.id},
+                         {"name", s.name},
+                         {"kind", to_string(s.kind)},
+                         {"notes", s.notes},
+                         {"geometry", geometry_json(s.geometry)},
+                         {"created_at", iso_time(s.created_at)},
+                         {"updated_at", iso_time(s.updated_at)}};
+  if (!s.effects_json.empty()) json["effects"] = nlohmann::json::parse(s.effects_json);
+  return json;
+}
+
+nlohmann::json run_summary_json(const db::RunSummary& r) {
+  return {{"id", r.id},
+          {"sample_id", r.sample_id},
+          {"protocol", r.protocol},
+          {"source", to_string(r.source)},
+          {"format", r.format},
+          {"file_name", r.file_name},
+          {"file_sha256", r.file_sha256_hex},
+          {"file_size_bytes", r.file_size_bytes},
+          {"metadata", r.metadata},
+          {"dwell_count", r.dwell_count},
+          {"created_at", iso_time(r.created_at)}};
+}
+
+db::NewSample new_sample_from(const nlohmann::json& body) {
+  const SampleFields fields = sample_fields(body, false);
+  if (!fields.name || fields.name->empty()) throw InvalidInput("request body: missing name");
+  db::NewSample sample;
+  sample.name = *fields.name;
+  sample.kind = mount_kind_from_string(fields.kind.value_or("inertia_track"));
+  sample.notes = fields.notes.value_or("");
+  sample.geometry = fields.geometry;
+  sample.effects_json = fields.effects_json.value_or("");
+  return sample;
+}
+
+db::NewRun parse_upload(const std::string& body, const std::string& file_name,
+                        const std::string& protocol) {
+  // The header decides the format: read the comment lines and the header row.
+  std::istringstream head(body);
+  std::string line, first_comment;
+  std::vector<std::string> columns;
+  while (std::getline(head, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (first_comment.empty()) first_comment = line.substr(line.find_first_not_of("# "));
+      continue;
+    }
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');)
+      columns.push_back(cell);
+    break;
+  }
+  const auto format = detect_csv_format(columns, first_comment);
+  if (!format) {
+    throw InvalidInput("the body is neither hem-timeseries v1 nor hem-frf v1 (header: " +
+                       line.substr(0, 200) + ")");
+  }
+  db::NewRun run;
+  run.protocol = protocol;
+  run.source = db::RunSource::upload;
+  run.file_name = file_name;
+  run.file_sha256_hex = db::sha256_hex(body);
+  run.file_size_bytes = static_cast<std::int64_t>(body.size());
+  std::istringstream in(body);
+  CsvHeader header;
+  if (*format == CsvFormat::timeseries) {
+    run.format = "hem-timeseries v1";
+    header = stream_timeseries_csv(in, [&](DwellSignals&& dwell) {
+      db::NewDwell stored;
+      stored.point = estimate_dwell(dwell).point;
+      stored.signals = std::move(dwell);
+      run.dwells.push_back(std::move(stored));
+    });
+  } else {
+    run.format = "hem-frf v1";
+    FrfCsv frf = read_frf_csv(in);
+    header = frf.header;
+    for (auto& point : frf.points)
+      run.dwells.push_back({std::move(point), std::nullopt});
+  }
+  for (const auto& [key, value] : header.metadata)
+    run.metadata.emplace(key, value);
+  if (run.protocol.empty()) {
+    if (const auto p = find_metadata(header.metadata, "protocol")) run.protocol = *p;
+  }
+  if (run.dwells.empty()) throw InvalidInput("the file has no data rows");
+  return run;
+}
+
+void register_sample_routes(httplib::Server& server, ApiContext& context) {
+  server.Get("/api/samples", [&context](const httplib::Request&, httplib::Response& res) {
+    auto store = context.stores.lease();
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& summary : store->list_samples()) {
+      nlohmann::json entry = sample_json(summary.sample);
+      entry["run_count"] = summary.run_count;
+      entry["last_change_at"] = iso_time(summary.last_change_at);
+      list.push_back(std::move(entry));
+    }
+    send_json(res, {{"samples", list}});
+  });
+  server.Post("/api/samples", [&context](const httplib::Request& req, httplib::Response& res) {
+    const db::NewSample sample = new_sample_from(json_body(req));
+    auto store = context.stores.lease();
+    send_json(res, sample_json(store->create_sample(sample)), 201);
+  });
+  server.Get(R"(/api/samples/(\d+))",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               auto store = context.stores.lease();
+               const db::Sample sample = store->sample(path_id(req));
+               nlohmann::json json = sample_json(sample);
+               nlohmann::json runs = nlohmann::json::array();
+               for (const auto& run : store->runs_of_sample(sample.id))
+                 runs.push_back(run_summary_json(run));
+               json["runs"] = runs;
+               send_json(res, json);
+             });
+  server.Patch(R"(/api/samples/(\d+))",
+               [&context](const httplib::Request& req, httplib::Response& res) {
+                 const SampleFields fields = sample_fields(json_body(req), true);
+                 db::SamplePatch patch;
+                 patch.name = fields.name;
+                 if (fields.name && fields.name->empty())
+                   throw InvalidInput("request body: name may not be empty");
+                 if (fields.kind) patch.kind = mount_kind_from_string(*fields.kind);
+                 patch.notes = fields.notes;
+                 patch.geometry = fields.geometry;
+                 patch.geometry_keys_to_clear = fields.cleared;
+                 patch.effects_json = fields.effects_json;
+                 auto store = context.stores.lease();
+                 send_json(res, sample_json(store->update_sample(path_id(req), patch)));
+               });
+  server.Delete(R"(/api/samples/(\d+))",
+                [&context](const httplib::Request& req, httplib::Response& res) {
+                  auto store = context.stores.lease();
+                  store->delete_sample(path_id(req));
+                  res.status = 204;
+                });
+
+  server.Post(R"(/api/samples/(\d+)/runs)", [&context](const httplib::Request& req,
+                                                       httplib::Response& res) {
+    const std::string type = req.get_header_value("Content-Type");
+    if (type.rfind("text/csv", 0) != 0) {
+      throw HttpError(
+          415, "unsupported_media_type",
+          "upload a run as text/csv (hem-timeseries v1 or hem-frf v1), got '" + type + "'");
+    }
+    const long long id = path_id(req);
+    {
+      auto store = context.stores.lease();
+      (void)store->sample(id);  // 404 before the work of parsing
+    }
+    const db::NewRun run =
+        parse_upload(req.body, req.get_param_value("file_name"), req.get_param_value("protocol"));
+    auto store = context.stores.lease();
+    send_json(res, run_summary_json(store->add_run(id, run)), 201);
+  });
+  server.Get(R"(/api/samples/(\d+)/runs)",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               auto store = context.stores.lease();
+               nlohmann::json list = nlohmann::json::array();
+               for (const auto& run : store->runs_of_sample(path_id(req)))
+                 list.push_back(run_summary_json(run));
+               send_json(res, {{"runs", list}});
+             });
+  server.Get(R"(/api/runs/(\d+))", [&context](const httplib::Request& req, httplib::Response& res) {
+    const bool signals = req.get_param_value("signals") == "1";
+    auto store = context.stores.lease();
+    const db::Run run =
+        store->run(path_id(req), signals ? db::SignalsWanted::include : db::SignalsWanted::omit);
+    nlohmann::json dwells = nlohmann::json::array();
+    for (const auto& dwell : run.dwells) {
+      nlohmann::json entry = frf_point_to_json(dwell.point);
+      entry["id"] = dwell.id;
+      entry["samples"] = dwell.sample_count;
+      if (dwell.signals) {
+        nlohmann::json displacement = nlohmann::json::array(), force = nlohmann::json::array();
+        for (const double y : dwell.signals->displacement_m)
+          displacement.push_back(units::m_to_mm(y));
+        for (const double f : dwell.signals->force_n)
+          force.push_back(f);
+        entry["time_s"] = dwell.signals->time_s;
+        entry["displacement_mm"] = displacement;
+        entry["force_n"] = force;
+      }
+      dwells.push_back(std::move(entry));
+    }
+    nlohmann::json json = run_summary_json(run.summary);
+    json["dwells"] = dwells;
+    send_json(res, json);
+  });
+
+  server.Get(R"(/api/samples/(\d+)/frf)",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               auto store = context.stores.lease();
+               const auto points = store->frf_points_of_sample(path_id(req));
+               send_json(res, {{"points", frf_points_to_json(points)}});
+             });
+  server.Get(R"(/api/samples/(\d+)/fixed-points)",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               std::vector<FrfPoint> points;
+               {
+                 auto store = context.stores.lease();
+                 points = store->frf_points_of_sample(path_id(req));
+               }
+               send_json(res, fixed_points_to_json(find_fixed_points(points)));
+             });
+  server.Get(R"(/api/samples/(\d+)/plots/(K|k|phi|k2|b)\.(svg|json))",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               db::Sample sample;
+               std::vector<FrfPoint> points;
+               {
+                 auto store = context.stores.lease();
+                 sample = store->sample(id);
+                 points = store->frf_points_of_sample(id);
+               }
+               if (points.empty())
+                 throw NotFound("sample " + std::to_string(id) + " has no dwells yet");
+               const FixedPointReport fixed = find_fixed_points(points);
+               const std::vector<FrfPoint> model = model_curves(sample, points);
+               PropertyPlotInput input;
+               input.property = property_from_string(req.matches[2].str());
+               input.title = sample.name;
+               input.measured = points;
+               input.model = model;
+               input.fixed_points = &fixed;
+               input.log_x = req.get_param_value("log") == "1";
+               if (req.matches[3] == "svg") {
+                 res.set_content(render_svg(property_plot_spec(input)), "image/svg+xml");
+               } else {
+                 send_json(res, property_plot_json(input));
+               }
+             });
+}
+
+// Model curves for the plot: the sample's latest model (hem-params), else its geometry if it is
+// complete, at every measured amplitude on a dense grid over the measured band.
+std::vector<FrfPoint> model_curves(const db::Sample& sample, std::span<const FrfPoint> measured) {
+  std::optional<MountParams> params;
+  try {
+    PartialMountParams geometry = sample.geometry;
+    if (!sample.effects_json.empty()) {
+      geometry.effects = effects_from_json(nlohmann::json::parse(sample.effects_json), "effects");
+    }
+    if (geometry.missing_keys().empty()) params = geometry.complete();
+  } catch (const InvalidInput&) {
+    return {};
+  }
+  if (!params || params->effects.has_nonlinear()) return {};
+  const EquivalentLinearModel model(*params);
+  double lo = measured.front().frequency_hz, hi = lo;
+  std::vector<double> amplitudes;
+  for (const auto& p : measured) {
+    lo = std::min(lo, p.frequency_hz);
+    hi = std::max(hi, p.frequency_hz);
+    if (std::find(amplitudes.begin(), amplitudes.end(), p.amplitude_m) == amplitudes.end()) {
+      amplitudes.push_back(p.amplitude_m);
+    }
+  }
+  std::vector<FrfPoint> curves;
+  constexpr int kSteps = 240;
+  for (const double a : amplitudes) {
+    double a_lo = hi, a_hi = lo;
+    for (const auto& p : measured) {
+      if (p.amplitude_m == a)
+        a_lo = std::min(a_lo, p.frequency_hz), a_hi = std::max(a_hi, p.frequency_hz);
+    }
+    for (int i = 0; i <= kSteps; ++i) {
+      FrfPoint point;
+      point.amplitude_m = a;
+      point.frequency_hz = a_lo + (a_hi - a_lo) * i / kSteps;
+      point.stiffness_n_per_m = model.stiffness(point.frequency_hz, a);
+      curves.push_back(std::move(point));
+    }
+  }
+  return curves;
+}
+
+}  // namespace hem::server::http

@@ -1,0 +1,248 @@
+// `hem fixed-points DATA.csv`: the fixed points P, Q, R, S, T of measured curves (Fan & Lu 2007,
+// Section 2.3), optionally beside the model's for the same amplitudes and band.
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "hem/csv_reader.hpp"
+#include "hem/error.hpp"
+#include "hem/fixed_points.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/signal.hpp"
+#include "hem/timeseries_csv.hpp"
+#include "hem/units.hpp"
+#include "hem_server/cli.hpp"
+#include "hem_server/cli_args.hpp"
+#include "hem_server/cli_common.hpp"
+#include "hem_server/core_json.hpp"
+
+namespace hem::server {
+namespace {
+
+constexpr std::array<OptionSpec, 6> kOptions{{
+    {"json", false, "print JSON (interfaces.md) instead of a table"},
+    kParamsOption,
+    kPresetOption,
+    {"max-bytes", true, "refuse inputs larger than this many bytes (default 4 GiB)"},
+    {"sigma", true, "significance of a crossing's sides, in standard uncertainties (default 2)"},
+    {"help", false, "this text"},
+}};
+
+constexpr std::string_view kUsage =
+    "usage: hem fixed-points DATA.csv [--json] [--params P.json | --preset NAME]\n"
+    "DATA.csv: hem-frf v1, or hem-timeseries v1 (each dwell reduced to K* first); - for stdin.\n"
+    "Finds every crossing of the curves of two amplitudes for K, k, k', phi and b and clusters\n"
+    "them into the fixed points P, Q, R, S, T. With --params or --preset, also prints the\n"
+    "model's fixed points for the same amplitudes and band.\n";
+
+std::string_view display_unit(Property property) {
+  switch (property) {
+    case Property::loss_angle:
+      return "deg";
+    case Property::damping:
+      return "N s/mm";
+    default:
+      return "N/mm";
+  }
+}
+
+nlohmann::json finite_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
+// The stable fields (core_json.hpp, shared with the REST API) plus what a person checking a
+// fixed point wants: each member crossing, the band, what was left out.
+nlohmann::json report_to_json(const FixedPointReport& report) {
+  nlohmann::json json = fixed_points_to_json(report);
+  for (const Property property : kProperties) {
+    auto& list = json[std::string(1, fixed_point_label(property))];
+    const auto& points = report.of(property);
+    for (std::size_t i = 0; i < points.size() && i < list.size(); ++i) {
+      list[i]["property"] = std::string(to_string(property));
+      list[i]["closed_form"] = points[i].closed_form;
+      nlohmann::json members = nlohmann::json::array();
+      for (const auto& c : points[i].members) {
+        members.push_back({{"amplitude_a_mm", units::m_to_mm(c.amplitude_a_m)},
+                           {"amplitude_b_mm", units::m_to_mm(c.amplitude_b_m)},
+                           {"frequency_hz", c.frequency_hz},
+                           {"value", to_display_units(property, c.value)},
+                           {"frequency_uncertainty_hz", finite_or_null(c.frequency_uncertainty_hz)},
+                           {"value_uncertainty",
+                            finite_or_null(to_display_units(property, c.value_uncertainty))}});
+      }
+      list[i]["members"] = members;
+    }
+  }
+  json["lo_hz"] = report.lo_hz;
+  json["hi_hz"] = report.hi_hz;
+  json["coincident_stretches"] = report.coincident_stretches;
+  json["shallow_crossings"] = report.shallow_crossings;
+  json["units"] = {{"frequency_hz", "Hz"}, {"P", "N/mm"},   {"Q", "N/mm"},          {"R", "deg"},
+                   {"S", "N/mm"},          {"T", "N s/mm"}, {"amplitudes_mm", "mm"}};
+  return json;
+}
+
+std::string number(double value, int precision) {
+  if (!std::isfinite(value)) return "-";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(precision) << value;
+  return text.str();
+}
+
+void print_table(std::ostream& out, const FixedPointReport& report, std::string_view title) {
+  out << title << '\n';
+  out << std::left << std::setw(4) << "" << std::setw(6) << "prop" << std::right << std::setw(11)
+      << "f_hz" << std::setw(9) << "+-" << std::setw(12) << "value" << std::setw(10) << "+-"
+      << "  " << std::left << std::setw(8) << "unit" << std::right << std::setw(10) << "spread_hz"
+      << std::setw(10) << "crossings" << '\n';
+  for (const Property property : kProperties) {
+    for (const auto& fp : report.of(property)) {
+      out << std::left << std::setw(4) << fixed_point_label(property) << std::setw(6)
+          << to_string(property) << std::right << std::setw(11) << number(fp.frequency_hz, 3)
+          << std::setw(9) << number(fp.frequency_uncertainty_hz, 3) << std::setw(12)
+          << number(to_display_units(property, fp.value), 3) << std::setw(10)
+          << number(to_display_units(property, fp.value_uncertainty), 3) << "  " << std::left
+          << std::setw(8) << display_unit(property) << std::right << std::setw(10)
+          << number(fp.spread_hz, 3) << std::setw(10) << fp.crossings
+          << (fp.closed_form ? "  closed form" : "") << '\n';
+    }
+  }
+  out << report.message << '\n';
+}
+
+// The dynamic-stiffness points of either CSV format. A file is opened twice (its header tells
+// the format, then it is streamed: a time-series file may be hundreds of MB); stdin is kept.
+std::vector<FrfPoint> read_points(const std::string& path, const CsvReaderOptions& csv,
+                                  std::ostream& err) {
+  std::string stdin_text;
+  if (path == "-") {
+    stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+  }
+  const auto open = [&]() -> std::unique_ptr<std::istream> {
+    if (path == "-") return std::make_unique<std::istringstream>(stdin_text);
+    auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
+    if (!*file) throw InvalidInput("cannot open " + path);
+    return file;
+  };
+  std::optional<CsvFormat> format;
+  {
+    const auto head = open();
+    format = detect_csv_format(CsvReader(*head, csv).header());
+  }
+  if (!format) {
+    throw InvalidInput(path + ": neither hem-frf v1 nor hem-timeseries v1 (see interfaces.md)");
+  }
+  const auto body = open();
+  try {
+    if (*format == CsvFormat::frf) {
+      FrfCsvReadOptions options;
+      options.csv = csv;
+      return read_frf_csv(*body, options).points;
+    }
+    std::vector<FrfPoint> points;
+    int flagged = 0;
+    TimeseriesCsvReadOptions options;
+    options.csv = csv;
+    stream_timeseries_csv(
+        *body,
+        [&](DwellSignals&& dwell) {
+          auto estimate = estimate_dwell(dwell);
+          if (!estimate.point.flags.empty()) ++flagged;
+          points.push_back(std::move(estimate.point));
+        },
+        options);
+    err << "hem fixed-points: " << path << ": " << points.size() << " dwells reduced to K*, "
+        << flagged << " flagged (see hem frf)\n";
+    return points;
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+int fixed_points_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
+  const Arguments args(raw, kOptions);
+  if (args.has("help")) {
+    out << kUsage << options_help(kOptions);
+    return kExitOk;
+  }
+  if (args.positional().size() != 1) {
+    throw InvalidInput("give one DATA.csv (see hem fixed-points --help)");
+  }
+  const std::string path = args.positional().front();
+  CsvReaderOptions csv;
+  if (const auto limit = args.value("max-bytes")) {
+    const double bytes = parse_number(*limit, "--max-bytes");
+    if (!(bytes >= 1)) throw InvalidInput("--max-bytes must be at least 1");
+    csv.max_bytes = static_cast<std::size_t>(bytes);
+  }
+  FixedPointOptions options;
+  if (const auto sigma = args.value("sigma")) {
+    options.significance_sigma = parse_number(*sigma, "--sigma");
+    if (!(options.significance_sigma >= 0)) throw InvalidInput("--sigma must be non-negative");
+  }
+  std::optional<ParamsSource> source;
+  if (args.has("params") || args.has("preset")) source = load_params_source(args);
+
+  std::vector<FrfPoint> points;
+  try {
+    points = read_points(path, csv, err);
+  } catch (const InvalidInput& e) {
+    const std::string what = e.what();
+    // Header errors of CsvReader name no file; the readers' own errors already do.
+    throw InvalidInput(what.rfind(path, 0) == 0 ? what : path + ": " + what);
+  }
+  if (points.empty()) throw InvalidInput(path + ": no points");
+  FixedPointReport report;
+  try {
+    report = find_fixed_points(points, options);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path + ": " + e.what());
+  }
+
+  // The model's fixed points for the same amplitudes and band; a model that cannot give them
+  // (nonlinear effects, one frequency) says so in place of the numbers.
+  std::optional<FixedPointReport> predicted;
+  std::string predicted_error;
+  if (source) {
+    try {
+      predicted =
+          predicted_fixed_points(source->params, report.amplitudes_m, report.lo_hz, report.hi_hz);
+    } catch (const InvalidInput& e) {
+      predicted_error = e.what();
+    }
+  }
+
+  if (args.has("json")) {
+    nlohmann::json json = report_to_json(report);
+    json["source"] = path;
+    if (source) {
+      json["predicted"] =
+          predicted ? report_to_json(*predicted) : nlohmann::json{{"message", predicted_error}};
+      json["predicted"]["params_source"] = source->name;
+    }
+    out << json.dump(2) << '\n';
+    return kExitOk;
+  }
+  print_table(out, report, "fixed points of " + path + ":");
+  if (source) {
+    out << '\n';
+    if (predicted) {
+      print_table(out, *predicted, "the model's (" + source->name + "):");
+    } else {
+      out << "the model's (" << source->name << "): " << predicted_error << '\n';
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace hem::server

@@ -1,0 +1,242 @@
+#include "hem_server/http_server.hpp"
+
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <mutex>
+#include <ostream>
+
+#include "api_common.hpp"
+#include "hem/error.hpp"
+#include "http_common.hpp"
+
+namespace hem::server {
+namespace http {
+
+void send_json(httplib::Response& res, const nlohmann::json& body, int status) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& code,
+                const std::string& message) {
+  send_json(res, {{"error", {{"code", code}, {"message", message}}}}, status);
+}
+
+nlohmann::json json_body(const httplib::Request& req) {
+  const std::string type = req.get_header_value("Content-Type");
+  if (type.rfind("application/json", 0) != 0) {
+    throw HttpError(415, "unsupported_media_type",
+                    "the body must be application/json, got '" + type + "'");
+  }
+  try {
+    return nlohmann::json::parse(req.body);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw HttpError(400, "invalid_json", std::string("the body is not valid JSON: ") + e.what());
+  }
+}
+
+long long path_id(const httplib::Request& req, std::size_t index) {
+  const std::string text = req.matches[static_cast<int>(index)];
+  long long id = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (ec != std::errc{} || end != text.data() + text.size() || id <= 0) {
+    throw HttpError(400, "invalid_id", "'" + text + "' is not an id");
+  }
+  return id;
+}
+
+}  // namespace http
+
+namespace {
+
+std::string content_type_of(const std::filesystem::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".json") return "application/json";
+  if (ext == ".png") return "image/png";
+  if (ext == ".ico") return "image/x-icon";
+  return "application/octet-stream";
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+}  // namespace
+
+bool is_loopback_host(const std::string& host) {
+  if (host == "localhost" || host == "::1") return true;
+  in_addr address{};
+  return inet_pton(AF_INET, host.c_str(), &address) == 1 && (ntohl(address.s_addr) >> 24) == 127;
+}
+
+struct HttpServer::Impl {
+  ServerOptions options;
+  std::unique_ptr<http::ApiContext> api;
+  httplib::Server http;
+  int port = 0;
+  std::mutex log_mutex;
+
+  void log_request(const httplib::Request& req, const httplib::Response& res) {
+    if (options.log == nullptr) return;
+    const std::lock_guard lock(log_mutex);
+    *options.log << utc_now() << ' ' << req.remote_addr << ' ' << req.method << ' ' << req.path
+                 << ' ' << res.status << ' ' << res.body.size() << '\n'
+                 << std::flush;
+  }
+
+  // Files below the web root only: the decoded path may not climb out (.., symlinks).
+  void serve_static(const httplib::Request& req, httplib::Response& res) {
+    std::string relative = req.path;
+    if (relative.empty() || relative.back() == '/') relative += "index.html";
+    if (relative.find('\0') != std::string::npos || relative.find("..") != std::string::npos) {
+      http::send_error(res, 400, "bad_path", "the path may not contain '..'");
+      return;
+    }
+    std::error_code ec;
+    const auto root = std::filesystem::canonical(options.web_root, ec);
+    const auto file = std::filesystem::weakly_canonical(root / relative.substr(1), ec);
+    const auto [root_end, file_it] =
+        std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+    if (ec || root_end != root.end() || !std::filesystem::is_regular_file(file)) {
+      http::send_error(res, 404, "not_found", "no file " + req.path);
+      return;
+    }
+    std::ifstream in(file, std::ios::binary);
+    std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    res.set_content(std::move(body), content_type_of(file).c_str());
+  }
+
+  void configure() {
+    http.new_task_queue = [threads = options.threads] {
+      return new httplib::ThreadPool(static_cast<std::size_t>(threads));
+    };
+    http.set_payload_max_length(options.max_body_bytes);
+    http.set_read_timeout(options.timeout_s, 0);
+    http.set_write_timeout(options.timeout_s, 0);
+    http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+      log_request(req, res);
+    });
+    // Writes need the token when one is configured.
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      const bool write = req.method != "GET" && req.method != "HEAD" && req.method != "OPTIONS";
+      if (write && options.api_token &&
+          req.get_header_value("Authorization") != "Bearer " + *options.api_token) {
+        http::send_error(res, 401, "unauthorized",
+                         "writes need the header Authorization: Bearer <HEM_API_TOKEN>");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+    http.set_exception_handler(
+        [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+          try {
+            std::rethrow_exception(error);
+          } catch (const http::HttpError& e) {
+            http::send_error(res, e.status(), e.code(), e.what());
+          } catch (const InvalidInput& e) {
+            http::send_error(res, 400, "invalid_input", e.what());
+          } catch (const NotFound& e) {
+            http::send_error(res, 404, "not_found", e.what());
+          } catch (const std::exception& e) {
+            http::send_error(res, 500, "internal", e.what());
+          } catch (...) {
+            http::send_error(res, 500, "internal", "unknown failure");
+          }
+        });
+    // Statuses httplib sets itself (404 without a route, 413, 400 on bad requests) get the
+    // API's error shape too.
+    http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+      if (!res.body.empty()) return;
+      const bool is_api = req.path.rfind("/api/", 0) == 0;
+      switch (res.status) {
+        case 404:
+          http::send_error(
+              res, 404, "not_found",
+              is_api ? "no endpoint " + req.method + " " + req.path : "no file " + req.path);
+          break;
+        case 413:
+          http::send_error(res, 413, "payload_too_large",
+                           "the body is larger than the server accepts");
+          break;
+        default:
+          http::send_error(
+              res, res.status, "http_" + std::to_string(res.status),
+              "the request could not be served (HTTP " + std::to_string(res.status) + ")");
+      }
+    });
+
+    http.Get("/api/health", [](const httplib::Request&, httplib::Response& res) {
+      http::send_json(res, {{"status", "ok"}, {"version", HEM_VERSION}});
+    });
+    http::register_model_routes(http);
+    http::register_openapi_route(http);
+    http::register_sample_routes(http, *api);
+    http::register_rig_routes(http, *api);
+    http.Get(R"(/(?!api/).*)", [this](const httplib::Request& req, httplib::Response& res) {
+      serve_static(req, res);
+    });
+    http.Get("/", [this](const httplib::Request& req, httplib::Response& res) {
+      serve_static(req, res);
+    });
+  }
+};
+
+HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  auto& o = impl_->options;
+  if (!is_loopback_host(o.host) && !o.api_token) {
+    throw InvalidInput("listening on " + o.host +
+                       " (not loopback) needs a token: set HEM_API_TOKEN");
+  }
+  if (o.api_token && o.api_token->empty()) throw InvalidInput("HEM_API_TOKEN is empty");
+  if (!std::filesystem::is_directory(o.web_root)) {
+    throw InvalidInput("web folder " + o.web_root.string() + " does not exist (--web)");
+  }
+  if (o.threads < 1 || o.threads > 256) throw InvalidInput("threads must be from 1 to 256");
+  if (o.database.has_parent_path()) std::filesystem::create_directories(o.database.parent_path());
+  impl_->api = std::make_unique<http::ApiContext>(o.database);
+  if (o.seed_demo_data) http::seed_demo_data(*impl_->api, o.log);
+  impl_->configure();
+  if (o.port == 0) {
+    impl_->port = impl_->http.bind_to_any_port(o.host);
+    if (impl_->port <= 0) throw Error("cannot bind any port on " + o.host);
+  } else {
+    if (!impl_->http.bind_to_port(o.host, o.port)) {
+      throw Error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                  " (in use, or not an address of this machine)");
+    }
+    impl_->port = o.port;
+  }
+}
+
+HttpServer::~HttpServer() {
+  stop();
+}
+
+int HttpServer::port() const {
+  return impl_->port;
+}
+
+void HttpServer::run() {
+  impl_->http.listen_after_bind();
+}
+
+void HttpServer::stop() {
+  if (impl_ && impl_->http.is_running()) impl_->http.stop();
+}
+
+}  // namespace hem::server

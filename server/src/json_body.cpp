@@ -1,0 +1,100 @@
+#include "hem_server/json_body.hpp"
+
+#include <cmath>
+
+#include "hem/error.hpp"
+
+namespace hem::server {
+
+JsonObjectReader::JsonObjectReader(const nlohmann::json& object, std::string where)
+    : object_(object), where_(std::move(where)) {
+  if (!object_.is_object()) throw InvalidInput(where_ + " must be a JSON object");
+}
+
+bool JsonObjectReader::has(const std::string& key) const {
+  return object_.contains(key);
+}
+
+const nlohmann::json* JsonObjectReader::raw(const std::string& key) {
+  known_.insert(key);
+  const auto it = object_.find(key);
+  return it == object_.end() ? nullptr : &*it;
+}
+
+std::optional<std::string> JsonObjectReader::optional_string(const std::string& key) {
+  const auto* value = raw(key);
+  if (value == nullptr) return std::nullopt;
+  if (!value->is_string()) {
+    throw InvalidInput(where_ + ": " + key + " must be a string, got " + value->dump());
+  }
+  return value->get<std::string>();
+}
+
+std::string JsonObjectReader::string(const std::string& key) {
+  if (auto v = optional_string(key)) return *v;
+  throw InvalidInput(where_ + ": missing " + key);
+}
+
+std::optional<double> JsonObjectReader::optional_number(const std::string& key) {
+  const auto* value = raw(key);
+  if (value == nullptr) return std::nullopt;
+  if (!value->is_number()) {
+    throw InvalidInput(where_ + ": " + key + " must be a number, got " + value->dump());
+  }
+  const double number = value->get<double>();
+  if (!std::isfinite(number)) throw InvalidInput(where_ + ": " + key + " must be finite");
+  return number;
+}
+
+double JsonObjectReader::number(const std::string& key) {
+  if (auto v = optional_number(key)) return *v;
+  throw InvalidInput(where_ + ": missing " + key);
+}
+
+std::optional<long long> JsonObjectReader::optional_integer(const std::string& key) {
+  const auto* value = raw(key);
+  if (value == nullptr) return std::nullopt;
+  if (!value->is_number_integer()) {
+    throw InvalidInput(where_ + ": " + key + " must be a whole number, got " + value->dump());
+  }
+  return value->get<long long>();
+}
+
+std::optional<bool> JsonObjectReader::optional_boolean(const std::string& key) {
+  const auto* value = raw(key);
+  if (value == nullptr) return std::nullopt;
+  if (!value->is_boolean()) {
+    throw InvalidInput(where_ + ": " + key + " must be true or false, got " + value->dump());
+  }
+  return value->get<bool>();
+}
+
+std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const std::string& key) {
+  const auto* value = raw(key);
+  if (value == nullptr) return std::nullopt;
+  if (!value->is_array()) {
+    throw InvalidInput(where_ + ": " + key + " must be a list of numbers, got " + value->dump());
+  }
+  std::vector<double> numbers;
+  for (const auto& item : *value) {
+    if (!item.is_number() || !std::isfinite(item.get<double>())) {
+      throw InvalidInput(where_ + ": " + key + " must be a list of finite numbers, got " +
+                         item.dump());
+    }
+    numbers.push_back(item.get<double>());
+  }
+  return numbers;
+}
+
+std::vector<double> JsonObjectReader::number_list(const std::string& key) {
+  if (auto v = optional_number_list(key)) return *v;
+  throw InvalidInput(where_ + ": missing " + key);
+}
+
+void JsonObjectReader::finish() const {
+  for (const auto& [key, value] : object_.items()) {
+    if (!known_.contains(key)) throw InvalidInput(where_ + ": unknown key '" + key + "'");
+  }
+}
+
+}  // namespace hem::server

@@ -1,0 +1,55 @@
+#pragma once
+// A real `hem serve` on loopback for the HTTP tests: started on a free port in a thread,
+// stopped and joined when the guard goes (cpp-httplib's own tests do the same).
+
+#include <httplib.h>
+
+#include <chrono>
+#include <thread>
+
+#include "hem_server/http_server.hpp"
+#include "hem_test.hpp"
+
+namespace hem::test {
+
+class TestServer {
+ public:
+  explicit TestServer(server::ServerOptions options) : server_(with_defaults(std::move(options))) {
+    thread_ = std::thread([this] { server_.run(); });
+    // Wait until it answers.
+    for (int i = 0; i < 200; ++i) {
+      if (client().Get("/api/health")) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  ~TestServer() {
+    server_.stop();
+    thread_.join();
+  }
+  TestServer(const TestServer&) = delete;
+  TestServer& operator=(const TestServer&) = delete;
+
+  int port() const { return server_.port(); }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port());
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+
+  static server::ServerOptions with_defaults(server::ServerOptions o) {
+    o.port = 0;
+    if (o.web_root == "web") o.web_root = std::filesystem::path(HEM_SOURCE_DIR) / "web";
+    return o;
+  }
+
+ private:
+  server::HttpServer server_;
+  std::thread thread_;
+};
+
+inline nlohmann::json json_of(const httplib::Result& r) {
+  if (!r) throw std::runtime_error("no response");
+  return nlohmann::json::parse(r->body);
+}
+
+}  // namespace hem::test

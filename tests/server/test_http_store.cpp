@@ -1,0 +1,247 @@
+// The stored-data API over loopback against a real SQLite file: samples, uploads, FRF, fixed
+// points, plots, the rig; a restart reads everything back; bad requests store nothing; many
+// clients at once.
+
+#include <httplib.h>
+
+#include <atomic>
+#include <set>
+#include <thread>
+
+#include "hem/presets.hpp"
+#include "http_test_server.hpp"
+
+namespace hem::server {
+namespace {
+
+using test::json_of;
+using test::TestServer;
+
+ServerOptions options_at(const std::filesystem::path& database) {
+  ServerOptions o;
+  o.database = database;
+  o.seed_demo_data = false;
+  return o;
+}
+
+long long create_sample(httplib::Client& c, const std::string& name) {
+  const nlohmann::json body = {{"name", name},
+                               {"kind", "inertia_track"},
+                               {"Ai_m2", 5.69e-5},
+                               {"li_m", 0.21659},
+                               {"notes", "from a test"}};
+  const auto r = c.Post("/api/samples", body.dump(), "application/json");
+  EXPECT_TRUE(r && r->status == 201) << (r ? r->body : "no response");
+  return json_of(r)["id"].get<long long>();
+}
+
+std::string rig_csv(const std::string& extra = "") {
+  const auto r = test::run_hem(
+      "rig --preset sample1 --protocol custom --amplitude-mm 0.4,1 "
+      "--freq-hz 10:22:2 --noise 0.01 --seed 5" +
+      extra);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.out;
+}
+
+TEST(HttpStore, UploadReadBackAndRestart) {
+  const auto dir = test::scratch_dir();
+  const auto database = dir / "hem.sqlite";
+  const std::string csv = rig_csv();
+  test::write_file(dir / "run.csv", csv);
+  const auto cli = test::run_hem("frf " + (dir / "run.csv").string());
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const auto cli_points = test::parse_csv_text(cli.out);
+
+  nlohmann::json sample, runs, frf, fixed, svg_ok;
+  std::string plot;
+  long long id = 0;
+  {
+    TestServer server(options_at(database));
+    auto c = server.client();
+    id = create_sample(c, "track 216 #1");
+    const auto upload =
+        c.Post("/api/samples/" + std::to_string(id) + "/runs?file_name=run.csv&protocol=custom",
+               csv, "text/csv");
+    ASSERT_TRUE(upload);
+    ASSERT_EQ(upload->status, 201) << upload->body;
+    EXPECT_EQ(json_of(upload)["dwell_count"], 14);
+    EXPECT_EQ(json_of(upload)["file_name"], "run.csv");
+    EXPECT_EQ(json_of(upload)["format"], "hem-timeseries v1");
+    sample = json_of(c.Get("/api/samples/" + std::to_string(id)));
+    frf = json_of(c.Get("/api/samples/" + std::to_string(id) + "/frf"));
+    fixed = json_of(c.Get("/api/samples/" + std::to_string(id) + "/fixed-points"));
+    runs = json_of(c.Get("/api/samples/" + std::to_string(id) + "/runs"));
+    const auto p = c.Get("/api/samples/" + std::to_string(id) + "/plots/k.svg");
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->status, 200);
+    EXPECT_EQ(p->get_header_value("Content-Type"), "image/svg+xml");
+    plot = p->body;
+    // The FRF equals `hem frf` on the same file.
+    ASSERT_EQ(frf["points"].size(), cli_points.size());
+    for (std::size_t i = 0; i < cli_points.size(); ++i) {
+      EXPECT_DOUBLE_EQ(frf["points"][i]["k_n_per_mm"].get<double>(),
+                       cli_points[i].at("k_n_per_mm"));
+      EXPECT_DOUBLE_EQ(frf["points"][i]["k2_n_per_mm"].get<double>(),
+                       cli_points[i].at("k2_n_per_mm"));
+    }
+    ASSERT_FALSE(fixed["Q"].empty());
+    EXPECT_NEAR(fixed["Q"][0]["frequency_hz"].get<double>(), 16.5, 1.0);
+    // The stored signals come back exactly.
+    const auto run = json_of(c.Get(
+        "/api/runs/" + std::to_string(runs["runs"][0]["id"].get<long long>()) + "?signals=1"));
+    EXPECT_EQ(run["dwells"][0]["force_n"].size(), 1024u);
+  }
+  // A new server on the same file sees the same data.
+  TestServer server(options_at(database));
+  auto c = server.client();
+  EXPECT_EQ(json_of(c.Get("/api/samples/" + std::to_string(id))), sample);
+  EXPECT_EQ(json_of(c.Get("/api/samples/" + std::to_string(id) + "/frf")), frf);
+  EXPECT_EQ(json_of(c.Get("/api/samples/" + std::to_string(id) + "/fixed-points")), fixed);
+  EXPECT_EQ(json_of(c.Get("/api/samples/" + std::to_string(id) + "/runs")), runs);
+  EXPECT_EQ(c.Get("/api/samples/" + std::to_string(id) + "/plots/k.svg")->body, plot);
+  const auto list = json_of(c.Get("/api/samples"))["samples"];
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["run_count"], 1);
+}
+
+TEST(HttpStore, SamplesPatchAndDelete) {
+  TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
+  auto c = server.client();
+  const std::string name = "Robert'); DROP TABLE samples;--";
+  const long long id = create_sample(c, name);
+  EXPECT_EQ(json_of(c.Get("/api/samples/" + std::to_string(id)))["name"], name);  // verbatim
+  const auto patched = c.Patch("/api/samples/" + std::to_string(id),
+                               R"({"notes": "re-tested", "li_m": null, "Ku_n_per_m5": 3.86e10})",
+                               "application/json");
+  ASSERT_EQ(patched->status, 200) << patched->body;
+  const auto s = json_of(patched);
+  EXPECT_EQ(s["notes"], "re-tested");
+  EXPECT_FALSE(s["geometry"].contains("li_m"));
+  EXPECT_EQ(s["geometry"]["Ku_n_per_m5"], 3.86e10);
+  EXPECT_EQ(s["name"], name);
+  EXPECT_EQ(c.Delete("/api/samples/" + std::to_string(id))->status, 204);
+  EXPECT_EQ(c.Get("/api/samples/" + std::to_string(id))->status, 404);
+  EXPECT_EQ(json_of(c.Get("/api/samples"))["samples"].size(), 0u);
+}
+
+TEST(HttpStore, BadRequestsStoreNothing) {
+  TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
+  auto c = server.client();
+  const long long id = create_sample(c, "s");
+  const std::string runs = "/api/samples/" + std::to_string(id) + "/runs";
+  // Malformed CSV: a text in a number on line 6 of the upload.
+  std::string bad = rig_csv();
+  const auto at = bad.find('\n', bad.find("amplitude_mm,"));
+  const auto line_end = bad.find('\n', bad.find('\n', at + 1) + 1);
+  bad.replace(line_end + 1, bad.find(',', line_end + 1) - line_end - 1, "zero.four");
+  const auto r = c.Post(runs, bad, "text/csv");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  EXPECT_NE(r->body.find("column 1 (amplitude_mm)"), std::string::npos) << r->body;
+  EXPECT_EQ(json_of(c.Get(runs))["runs"].size(), 0u);
+  // Wrong content type.
+  EXPECT_EQ(c.Post(runs, rig_csv(), "application/json")->status, 415);
+  EXPECT_EQ(json_of(c.Get(runs))["runs"].size(), 0u);
+  // Unknown ids.
+  EXPECT_EQ(c.Get("/api/samples/999")->status, 404);
+  EXPECT_EQ(c.Post("/api/samples/999/runs", rig_csv(), "text/csv")->status, 404);
+  EXPECT_EQ(c.Get("/api/runs/999")->status, 404);
+  EXPECT_EQ(c.Get("/api/samples/999/plots/K.svg")->status, 404);
+  // Invalid JSON, unknown keys, wrong types, a bad kind.
+  EXPECT_EQ(c.Post("/api/samples", "{", "application/json")->status, 400);
+  EXPECT_EQ(c.Post("/api/samples", R"({"name": "x", "Ku": 1})", "application/json")->status, 400);
+  EXPECT_EQ(c.Post("/api/samples", R"({"name": 3})", "application/json")->status, 400);
+  EXPECT_EQ(c.Post("/api/samples", R"({"name": "x", "kind": "hydro"})", "application/json")->status,
+            400);
+  EXPECT_EQ(c.Post("/api/samples", R"({"kind": "orifice"})", "application/json")->status, 400);
+  EXPECT_EQ(json_of(c.Get("/api/samples"))["samples"].size(), 1u);
+}
+
+TEST(HttpStore, RigCreatesASampleWithItsRun) {
+  TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
+  auto c = server.client();
+  const nlohmann::json body = {{"preset", "orifice-144"},
+                               {"protocol", "case2"},
+                               {"noise", 0.01},
+                               {"seed", 3},
+                               {"effects", {{"drive_point_mass", {{"mr_kg", 0.03}}}}}};
+  const auto r = c.Post("/api/rig", body.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const auto created = json_of(r);
+  EXPECT_EQ(created["sample"]["kind"], "orifice");
+  EXPECT_EQ(created["run"]["dwell_count"], 74);
+  EXPECT_EQ(created["run"]["source"], "rig");
+  const auto truth = nlohmann::json::parse(created["run"]["metadata"]["truth"].get<std::string>());
+  EXPECT_EQ(truth["effects"]["drive_point_mass"]["mr_kg"], 0.03);
+  const auto id = created["sample"]["id"].get<long long>();
+  const auto fixed = json_of(c.Get("/api/samples/" + std::to_string(id) + "/fixed-points"));
+  ASSERT_FALSE(fixed["Q"].empty());
+  EXPECT_NEAR(fixed["Q"][0]["frequency_hz"].get<double>(), 57.0, 2.0);
+  EXPECT_EQ(
+      c.Post("/api/rig", R"({"preset": "sample1", "noise": "lots"})", "application/json")->status,
+      400);
+  EXPECT_EQ(c.Post("/api/rig", R"({"preset": "sample1", "protocol": "case7"})", "application/json")
+                ->status,
+            400);
+}
+
+TEST(HttpStore, ManyClientsAtOnce) {
+  TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
+  auto setup = server.client();
+  const long long id = create_sample(setup, "shared");
+  // A small hem-frf upload, tagged per request so each can be found once.
+  const auto frf_upload = [](int thread, int i) {
+    return "# hem-frf v1\n# tag: " + std::to_string(thread) + "-" + std::to_string(i) +
+           "\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n0.4,10,200,20\n1,10,210,25\n";
+  };
+  constexpr int kThreads = 16, kRequests = 200, kUploadEvery = 10;
+  std::atomic<int> server_errors{0}, failures{0}, uploads{0};
+  std::vector<std::thread> clients;
+  for (int t = 0; t < kThreads; ++t) {
+    clients.emplace_back([&, t] {
+      auto c = server.client();
+      for (int i = 0; i < kRequests; ++i) {
+        httplib::Result r = i % kUploadEvery == 0
+                                ? c.Post("/api/samples/" + std::to_string(id) + "/runs",
+                                         frf_upload(t, i), "text/csv")
+                            : i % 3 == 0 ? c.Get("/api/samples/" + std::to_string(id) + "/frf")
+                            : i % 3 == 1 ? c.Get("/api/samples")
+                                         : c.Get("/api/health");
+        if (!r) {
+          ++failures;
+          continue;
+        }
+        if (r->status >= 500) ++server_errors;
+        if (i % kUploadEvery == 0 && r->status == 201) ++uploads;
+      }
+    });
+  }
+  for (auto& c : clients)
+    c.join();
+  EXPECT_EQ(server_errors.load(), 0);
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(uploads.load(), kThreads * kRequests / kUploadEvery);
+  const auto runs = json_of(setup.Get("/api/samples/" + std::to_string(id) + "/runs"))["runs"];
+  ASSERT_EQ(runs.size(), static_cast<std::size_t>(kThreads * kRequests / kUploadEvery));
+  std::set<std::string> tags;
+  for (const auto& run : runs)
+    tags.insert(run["metadata"]["tag"].get<std::string>());
+  EXPECT_EQ(tags.size(), runs.size());  // every upload stored exactly once
+}
+
+TEST(HttpStore, DemoDataOnFirstStart) {
+  ServerOptions o = options_at(test::scratch_dir() / "hem.sqlite");
+  o.seed_demo_data = true;
+  TestServer server(o);
+  const auto samples = json_of(server.client().Get("/api/samples"))["samples"];
+  ASSERT_EQ(samples.size(), 18u);  // Table 2: nine configurations, two samples each
+  EXPECT_EQ(samples[0]["name"], "sample 1 (inertia-track-216)");
+  EXPECT_EQ(samples[0]["run_count"], 1);
+  const auto svg = server.client().Get("/api/samples/1/plots/K.svg");
+  EXPECT_EQ(svg->status, 200);
+}
+
+}  // namespace
+}  // namespace hem::server
