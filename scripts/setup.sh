@@ -11,6 +11,7 @@ packages=(
   g++ cmake ninja-build pkg-config   # toolchain (CMake presets use Ninja)
   libeigen3-dev                      # dense linear algebra (shooting Newton, fits)
   libboost-dev                       # Boost.Odeint, header-only ODE steppers
+  libceres-dev                       # Ceres Solver: global fit of the identification
   nlohmann-json3-dev                 # hem-params JSON, CLI and REST bodies
   libcpp-httplib-dev                 # cpp-httplib 0.11: the HTTP server of `hem serve`
   libsqlite3-dev                     # hem_db storage (SQLite 3, WAL) for `hem serve`

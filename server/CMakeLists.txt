@@ -9,15 +9,18 @@ add_library(hem_server
   src/cli_common.cpp
   src/cli_fixed_points.cpp
   src/cli_frf.cpp
+  src/cli_identify.cpp
   src/cli_rig.cpp
   src/cli_serve.cpp
   src/cli_simulate.cpp
+  src/api_identify.cpp
   src/api_model.cpp
   src/api_openapi.cpp
   src/api_rig.cpp
   src/api_samples.cpp
   src/core_json.cpp
   src/http_server.cpp
+  src/identify_json.cpp
   src/json_body.cpp
   src/property_plot.cpp
   src/svg_plot.cpp

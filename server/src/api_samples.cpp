@@ -308,15 +308,18 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
                const long long id = path_id(req);
                db::Sample sample;
                std::vector<FrfPoint> points;
+               std::string latest_model;
                {
                  auto store = context.stores.lease();
                  sample = store->sample(id);
                  points = store->frf_points_of_sample(id);
+                 const auto models = store->models_of_sample(id);
+                 if (!models.empty()) latest_model = models.back().params_json;
                }
                if (points.empty())
                  throw NotFound("sample " + std::to_string(id) + " has no dwells yet");
                const FixedPointReport fixed = find_fixed_points(points);
-               const std::vector<FrfPoint> model = model_curves(sample, points);
+               const std::vector<FrfPoint> model = model_curves(sample, latest_model, points);
                PropertyPlotInput input;
                input.property = property_from_string(req.matches[2].str());
                input.title = sample.name;
@@ -334,14 +337,19 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
 
 // Model curves for the plot: the sample's latest model (hem-params), else its geometry if it is
 // complete, at every measured amplitude on a dense grid over the measured band.
-std::vector<FrfPoint> model_curves(const db::Sample& sample, std::span<const FrfPoint> measured) {
+std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
+                                   std::span<const FrfPoint> measured) {
   std::optional<MountParams> params;
   try {
+    if (!latest_model_json.empty()) {
+      params =
+          params_from_json(nlohmann::json::parse(latest_model_json), "model").params.complete();
+    }
     PartialMountParams geometry = sample.geometry;
     if (!sample.effects_json.empty()) {
       geometry.effects = effects_from_json(nlohmann::json::parse(sample.effects_json), "effects");
     }
-    if (geometry.missing_keys().empty()) params = geometry.complete();
+    if (!params && geometry.missing_keys().empty()) params = geometry.complete();
   } catch (const InvalidInput&) {
     return {};
   }

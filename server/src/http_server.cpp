@@ -186,6 +186,7 @@ struct HttpServer::Impl {
     http::register_openapi_route(http);
     http::register_sample_routes(http, *api);
     http::register_rig_routes(http, *api);
+    http::register_identify_routes(http, *api);
     http.Get(R"(/(?!api/).*)", [this](const httplib::Request& req, httplib::Response& res) {
       serve_static(req, res);
     });

@@ -24,6 +24,12 @@ ServerOptions options_at(const std::filesystem::path& database) {
   return o;
 }
 
+void expect_api_error_shape(const std::string& body) {
+  const auto json = nlohmann::json::parse(body);
+  EXPECT_TRUE(json["error"]["code"].is_string()) << body;
+  EXPECT_TRUE(json["error"]["message"].is_string()) << body;
+}
+
 long long create_sample(httplib::Client& c, const std::string& name) {
   const nlohmann::json body = {{"name", name},
                                {"kind", "inertia_track"},
@@ -185,6 +191,43 @@ TEST(HttpStore, RigCreatesASampleWithItsRun) {
   EXPECT_EQ(c.Post("/api/rig", R"({"preset": "sample1", "protocol": "case7"})", "application/json")
                 ->status,
             400);
+}
+
+TEST(HttpStore, IdentifyStoresTheModelAndThePlotsShowIt) {
+  TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
+  auto c = server.client();
+  const auto created =
+      json_of(c.Post("/api/rig", R"({"preset": "sample1", "seed": 4})", "application/json"));
+  const std::string sample =
+      "/api/samples/" + std::to_string(created["sample"]["id"].get<long long>());
+  EXPECT_EQ(json_of(c.Get(sample + "/plots/k.json"))["series"].size(), 6u);  // no model yet
+  const auto r = c.Post(sample + "/identify", "", "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const auto id = json_of(r);
+  const auto& truth = preset("sample1").params;
+  EXPECT_NEAR(id["fn_hz"].get<double>(), 16.50, 0.1);
+  EXPECT_NEAR(id["Ku_n_per_m5"].get<double>(), truth.Ku_n_per_m5, 0.02 * truth.Ku_n_per_m5);
+  EXPECT_NEAR(id["Ap_m2"].get<double>(), truth.Ap_m2, 0.01 * truth.Ap_m2);
+  EXPECT_GT(id["uncertainty"]["Ku_n_per_m5"].get<double>(), 0);
+  EXPECT_TRUE(id.contains("model_id"));
+  // The plots now overlay the identified model on the measured curves.
+  const auto plot = json_of(c.Get(sample + "/plots/k.json"));
+  ASSERT_EQ(plot["series"].size(), 12u);
+  EXPECT_EQ(plot["series"][6]["kind"], "model");
+  EXPECT_EQ(c.Post("/api/samples/999/identify", "", "application/json")->status, 404);
+  EXPECT_EQ(c.Post(sample + "/identify", R"({"rubber": 3})", "application/json")->status, 400);
+  // One amplitude only: no fixed point Q, so no identification, and nothing made up.
+  const auto single = json_of(c.Post(
+      "/api/rig",
+      R"({"preset": "sample1", "protocol": "custom", "amplitudes_mm": [1], "freq_hz": "2:50:2"})",
+      "application/json"));
+  const auto one = c.Post(
+      "/api/samples/" + std::to_string(single["sample"]["id"].get<long long>()) + "/identify", "",
+      "application/json");
+  EXPECT_GE(one->status, 400) << one->body;
+  EXPECT_LT(one->status, 500) << one->body;
+  expect_api_error_shape(one->body);
 }
 
 TEST(HttpStore, ManyClientsAtOnce) {

@@ -1,0 +1,96 @@
+#pragma once
+// The second identification route, beyond the paper (model.md): a nonlinear least-squares fit
+// of the lumped parameters to every measured point of a sample at once, residuals Re and Im of
+// K*_model - K*_measured (Eq. 24 with the exact fluid amplitude) divided by each point's
+// standard uncertainty, started from the PIM values. Parameters are fitted in log units
+// (p = p0 exp(x)) for conditioning; the covariance comes from the Jacobian at the solution.
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hem/measurement.hpp"
+#include "hem/params.hpp"
+
+namespace hem {
+
+// The parameters a fit may free; the others stay as in the start parameters.
+enum class FitParameter { kr, br, Ap, Ku, Kl, li, Df };
+
+// hem-params key of a parameter ("kr_n_per_m", ...).
+std::string_view params_key(FitParameter parameter);
+
+// A frequency band for the residual report: [lo_hz, hi_hz).
+struct ResidualBand {
+  std::string name;
+  double lo_hz = 0;
+  double hi_hz = 0;
+};
+
+struct GlobalFitOptions {
+  // Parameters fitted; Kl is fitted in linear units (it may be 0), relative to Ku.
+  std::vector<FitParameter> free{FitParameter::kr, FitParameter::br, FitParameter::Ap,
+                                 FitParameter::Ku, FitParameter::Df};
+  // Standard uncertainty of k and k' as a fraction of |K*|, for points that carry none (then the
+  // chi-square measures misfit against this guess, not against the noise).
+  double fallback_relative_uncertainty = 0.01;
+  // Levenberg-Marquardt iterations at most.
+  int max_iterations = 100;
+  // Stop when the cost changes by less than this fraction in one step.
+  double function_tolerance = 1e-12;
+  // Stop when the step in log units is below this (relative change of every parameter).
+  double parameter_tolerance = 1e-10;
+  // Stop when the max-norm of the gradient is below this.
+  double gradient_tolerance = 1e-14;
+  // Multiply the covariance by the reduced chi-square when it exceeds 1 (Birge ratio): honest
+  // uncertainties when the model does not describe the data to within the noise.
+  bool scale_covariance_by_chi2 = false;
+  // Bands of the residual report (per property k and k').
+  std::vector<ResidualBand> bands{{"below 50 Hz", 0, 50}, {"50 Hz and above", 50, 1e30}};
+};
+
+// Residual statistics of one property in one band.
+struct BandResidual {
+  std::string property;  // "k" or "k2"
+  std::string band;
+  int points = 0;
+  double rms_n_per_m = 0;     // RMS of model - measured
+  double mean_n_per_m = 0;    // mean of model - measured (bias)
+  double rms_normalised = 0;  // RMS of (model - measured) / uncertainty
+};
+
+struct GlobalFitSummary {
+  std::string termination;  // Ceres' termination type, e.g. "CONVERGENCE"
+  std::string message;      // Ceres' message
+  bool usable = false;      // converged (or stopped with a usable solution)
+  int iterations = 0;
+  double initial_cost = 0;  // 1/2 chi-square at the start
+  double final_cost = 0;
+  bool covariance_ok = false;  // the Jacobian had full rank at the solution
+  std::string brief_report;
+};
+
+struct GlobalFitResult {
+  MountParams params;                 // start with the fitted values in place
+  std::vector<FitParameter> free;     // in the order of values, uncertainties, correlation
+  std::vector<double> values;         // SI
+  std::vector<double> uncertainties;  // one standard deviation, SI
+  std::vector<std::vector<double>> correlation;
+  double chi2 = 0;
+  int degrees_of_freedom = 0;  // 2 x points - free parameters
+  double reduced_chi2 = 0;
+  std::vector<BandResidual> residuals;
+  GlobalFitSummary summary;
+
+  // Value and uncertainty of a parameter (the start value and 0 if it was not free).
+  double value(FitParameter parameter) const;
+  double uncertainty(FitParameter parameter) const;
+};
+
+// Throws InvalidInput when there are fewer residuals than free parameters or the start is not a
+// valid parameter set; a fit that does not converge is reported in the summary, not thrown.
+GlobalFitResult fit_global(std::span<const FrfPoint> points, const MountParams& start,
+                           const GlobalFitOptions& options = {});
+
+}  // namespace hem

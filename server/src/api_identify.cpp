@@ -1,0 +1,70 @@
+// POST /api/samples/{id}/identify: the PIM and the global fit on the sample's stored points,
+// stored as an identification with the identified model.
+
+#include "api_common.hpp"
+#include "hem/error.hpp"
+#include "hem/identify.hpp"
+#include "hem_server/identify_json.hpp"
+#include "hem_server/json_body.hpp"
+#include "hem_server/params_json.hpp"
+
+namespace hem::server::http {
+namespace {
+
+void identify_sample(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
+  const long long id = path_id(req);
+  std::optional<long long> rubber_id;
+  bool global_fit = true;
+  if (!req.body.empty()) {
+    const nlohmann::json json = json_body(req);
+    JsonObjectReader body(json, "request body");
+    rubber_id = body.optional_integer("rubber_sample_id");
+    global_fit = body.optional_boolean("global_fit").value_or(true);
+    body.finish();
+  }
+  IdentificationSample sample;
+  std::vector<FrfPoint> rubber;
+  {
+    auto store = context.stores.lease();
+    const db::Sample stored = store->sample(id);
+    sample.name = stored.name;
+    sample.known = stored.geometry;
+    sample.points = store->frf_points_of_sample(id);
+    if (rubber_id) rubber = store->frf_points_of_sample(*rubber_id);
+  }
+  if (sample.points.empty())
+    throw InvalidInput("sample " + std::to_string(id) + " has no dwells yet");
+  if (rubber_id && rubber.empty()) {
+    throw InvalidInput("rubber sample " + std::to_string(*rubber_id) + " has no dwells");
+  }
+  IdentifyOptions options;
+  options.global_fit = global_fit;
+  const IdentificationReport report = identify(std::span(&sample, 1), rubber, options);
+  nlohmann::json result = identification_json(report.samples.front(), report);
+  auto store = context.stores.lease();
+  const db::Identification identification =
+      store->add_identification(id, {global_fit ? "pim+global-fit" : "pim", result.dump()});
+  const db::Model model =
+      store->add_model(id, {"identified (" + report.samples.front().best_source + ")",
+                            params_to_json(report.samples.front().best).dump(), identification.id});
+  result["identification_id"] = identification.id;
+  result["model_id"] = model.id;
+  send_json(res, result, 201);
+}
+
+}  // namespace
+
+void register_identify_routes(httplib::Server& server, ApiContext& context) {
+  server.Post(R"(/api/samples/(\d+)/identify)",
+              [&context](const httplib::Request& req, httplib::Response& res) {
+                identify_sample(context, req, res);
+              });
+  server.Post(
+      R"(/api/samples/(\d+)/diagnose)", [](const httplib::Request& req, httplib::Response& res) {
+        (void)path_id(req);
+        send_error(res, 501, "not_implemented",
+                   "the model diagnosis is not in this version of hem yet (see hem --help)");
+      });
+}
+
+}  // namespace hem::server::http

@@ -1,0 +1,147 @@
+// `hem identify DATA.csv --geometry G.json [--rubber RUBBER.csv] --json`: the paper's PIM, the
+// PIM corrected for the bias of its k_inf, and the global fit (interfaces.md section 3).
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "hem/csv_reader.hpp"
+#include "hem/equivalent_linear.hpp"
+#include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/identify.hpp"
+#include "hem/signal.hpp"
+#include "hem/timeseries_csv.hpp"
+#include "hem/units.hpp"
+#include "hem_server/cli.hpp"
+#include "hem_server/cli_args.hpp"
+#include "hem_server/identify_json.hpp"
+#include "hem_server/params_json.hpp"
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<OptionSpec, 5> kOptions{{
+    {"geometry", true,
+     "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
+     "any further key is held fixed"},
+    {"rubber", true, "data of the main-rubber-only mount (kr, br from it)"},
+    {"json", false, "print JSON (the default output is a short summary)"},
+    {"no-fit", false, "skip the global fit"},
+    {"help", false, "this text"},
+}};
+
+constexpr std::string_view kUsage =
+    "usage: hem identify DATA.csv --geometry G.json [--rubber RUBBER.csv] [--json]\n"
+    "Identifies fn, Ku, Ap, kr, br, Df (and an orifice's equivalent length) by the paper's PIM\n"
+    "(fixed point Q, Eqs. 2-5 and 47), the PIM with Ap corrected for the bias of its k_inf, and\n"
+    "a global least-squares fit with parameter covariance. DATA.csv: hem-frf v1 or\n"
+    "hem-timeseries v1. With Ku_n_per_m5 and Ap_m2 in G.json the sample is an orifice and li_m\n"
+    "(if given) its physical length. Without --rubber, kr and br come from G.json or are fitted.\n";
+
+// FRF points of a hem-frf or hem-timeseries file (time signals reduced dwell by dwell).
+std::vector<FrfPoint> read_points(const std::string& path) {
+  std::optional<CsvFormat> format;
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InvalidInput("cannot open " + path);
+    try {
+      const CsvReader reader(probe);
+      format = detect_csv_format(reader.header());
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(path + ": " + e.what());
+    }
+  }
+  if (!format) {
+    throw InvalidInput(path +
+                       ": neither hem-frf v1 nor hem-timeseries v1 (see the columns of "
+                       "interfaces.md)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::vector<FrfPoint> points;
+  try {
+    if (*format == CsvFormat::frf) {
+      points = read_frf_csv(in).points;
+    } else {
+      stream_timeseries_csv(
+          in, [&](DwellSignals&& dwell) { points.push_back(estimate_dwell(dwell).point); });
+    }
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path + ": " + e.what());
+  }
+  if (points.empty()) throw InvalidInput(path + ": no data points");
+  return average_repeated_points(points);
+}
+
+void print_summary(std::ostream& out, const json& j) {
+  const auto& u = j["uncertainty"];
+  const auto line = [&](const char* name, const char* key, double scale, const char* unit) {
+    out << "  " << name << " = " << std::setprecision(6) << j[key].get<double>() * scale << " +- "
+        << std::setprecision(2) << u[key].get<double>() * scale << ' ' << unit << '\n';
+  };
+  out << j["sample"].get<std::string>() << " (" << j["route"].get<std::string>()
+      << ", best estimate: " << j["source"].get<std::string>() << ")\n";
+  line("fn", "fn_hz", 1, "Hz");
+  line("Ku", "Ku_n_per_m5", 1e-9, "GN/m^5");
+  line("Ap", "Ap_m2", 1e6, "mm^2");
+  line("kr", "kr_n_per_m", 1e-3, "N/mm");
+  line("br", "br_ns_per_m", 1e-3, "N s/mm");
+  line("k_inf", "k_inf_n_per_m", 1e-3, "N/mm");
+  line("Df", "Df", 1, "");
+  line("li (equivalent)", "li_equivalent_m", 1e3, "mm");
+  out << std::setprecision(6) << "  paper's PIM: Ap = " << j["pim"]["Ap_m2"].get<double>() * 1e6
+      << " mm^2, Df = " << j["pim"]["Df"].get<double>()
+      << "; k_inf bias of the band mean = " << j["k_inf_bias_n_per_m"].get<double>() * 1e-3
+      << " N/mm\n";
+  if (!j["global_fit"].is_null()) {
+    out << "  global fit: " << j["global_fit"]["termination"].get<std::string>()
+        << ", reduced chi2 " << std::setprecision(4)
+        << j["global_fit"]["reduced_chi2"].get<double>() << '\n';
+  }
+}
+
+}  // namespace
+
+int identify_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
+  const Arguments args(raw, kOptions);
+  if (args.has("help")) {
+    out << kUsage << options_help(kOptions);
+    return kExitOk;
+  }
+  if (args.positional().size() != 1) {
+    throw InvalidInput("give one DATA.csv (see hem identify --help)");
+  }
+  const std::string data_path = args.positional().front();
+  const std::string geometry_path = args.required("geometry");
+
+  IdentificationSample sample;
+  sample.name = data_path;
+  sample.known = load_params_file(geometry_path).params;
+  sample.points = read_points(data_path);
+  std::vector<FrfPoint> rubber;
+  if (const auto path = args.value("rubber")) rubber = read_points(*path);
+
+  IdentifyOptions options;
+  options.global_fit = !args.has("no-fit");
+  const IdentificationReport report = identify(std::span(&sample, 1), rubber, options);
+  const json j = identification_json(report.samples.front(), report);
+  if (args.has("json")) {
+    out << j.dump(2) << '\n';
+  } else {
+    print_summary(out, j);
+  }
+  const auto& s = report.samples.front();
+  err << "hem identify: " << sample.points.size() << " points, fq "
+      << format_number(std::round(s.fq_hz * 1000) / 1000) << " Hz, kr from " << s.kr_source
+      << ", br from " << s.br_source << '\n';
+  return kExitOk;
+}
+
+}  // namespace hem::server
