@@ -125,6 +125,7 @@ struct HttpServer::Impl {
       return new httplib::ThreadPool(static_cast<std::size_t>(threads));
     };
     http.set_payload_max_length(options.max_body_bytes);
+    http.set_tcp_nodelay(true);  // small JSON answers must not wait for delayed ACKs (40 ms)
     http.set_read_timeout(options.timeout_s, 0);
     http.set_write_timeout(options.timeout_s, 0);
     http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
