@@ -8,41 +8,20 @@
 
 #include "bench_compare.hpp"
 #include "hem/presets.hpp"
+#include "hem/rig.hpp"
 #include "hem/time_domain.hpp"
-#include "hem/units.hpp"
 
 namespace {
 
-using hem::units::mm_to_m;
-
-struct Point {
-  double f_hz, a_m;
-};
-
-// Table 3 of the paper: Case 1 (2-50 Hz step 2, 0.4-1.0 mm), Case 2 (20-200 Hz step 5,
-// 0.05 and 0.1 mm).
-std::vector<Point> table3_protocol() {
-  std::vector<Point> points;
-  for (double a : {0.4, 0.6, 0.8, 1.0}) {
-    for (int f = 2; f <= 50; f += 2)
-      points.push_back({double(f), mm_to_m(a)});
-  }
-  for (double a : {0.05, 0.1}) {
-    for (int f = 20; f <= 200; f += 5)
-      points.push_back({double(f), mm_to_m(a)});
-  }
-  return points;
-}
-
-void protocol(benchmark::State& state, const char* preset,
-              const hem::TimeDomainOptions& options = {}) {
+void run_table3(benchmark::State& state, const char* preset,
+                const hem::TimeDomainOptions& options = {}) {
   const auto& params = hem::preset(preset).params;
-  const auto points = table3_protocol();
+  const auto points = hem::protocol("paper-table3");
   int not_converged = 0;
   for (auto _ : state) {
     not_converged = 0;
     for (const auto& p : points) {
-      const auto r = hem::simulate_dwell(params, p.f_hz, p.a_m, options);
+      const auto r = hem::simulate_dwell(params, p.frequency_hz, p.amplitude_m, options);
       if (!r.summary.converged) ++not_converged;
       benchmark::DoNotOptimize(r.stiffness_n_per_m);
     }
@@ -53,24 +32,24 @@ void protocol(benchmark::State& state, const char* preset,
 }
 
 void BM_Table3_InertiaTrack(benchmark::State& state) {
-  protocol(state, "inertia-track-216");
+  run_table3(state, "inertia-track-216");
 }
 BENCHMARK(BM_Table3_InertiaTrack)->Unit(benchmark::kMillisecond);
 
 void BM_Table3_TrackDecoupler(benchmark::State& state) {
-  protocol(state, "track-decoupler");
+  run_table3(state, "track-decoupler");
 }
 BENCHMARK(BM_Table3_TrackDecoupler)->Unit(benchmark::kMillisecond);
 
 void BM_Table3_TrackDecouplerPlate(benchmark::State& state) {
-  protocol(state, "track-decoupler-plate");
+  run_table3(state, "track-decoupler-plate");
 }
 BENCHMARK(BM_Table3_TrackDecouplerPlate)->Unit(benchmark::kMillisecond);
 
 void BM_Table3_TrackDecoupler_SharpContact(benchmark::State& state) {
   hem::TimeDomainOptions sharp;
   sharp.decoupler_contact_smoothing = 0;
-  protocol(state, "track-decoupler", sharp);
+  run_table3(state, "track-decoupler", sharp);
 }
 BENCHMARK(BM_Table3_TrackDecoupler_SharpContact)->Iterations(1)->Unit(benchmark::kMillisecond);
 

@@ -7,6 +7,7 @@
 #include "hem/equivalent_linear.hpp"
 #include "hem/paper_search.hpp"
 #include "hem/presets.hpp"
+#include "hem/rig.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 
@@ -17,21 +18,6 @@ using hem::units::mm_to_m;
 struct Point {
   double f_hz, a_m;
 };
-
-// Table 3 of the paper: Case 1 (2-50 Hz step 2, 0.4-1.0 mm), Case 2 (20-200 Hz step 5,
-// 0.05 and 0.1 mm).
-std::vector<Point> table3_protocol() {
-  std::vector<Point> points;
-  for (double a : {0.4, 0.6, 0.8, 1.0}) {
-    for (int f = 2; f <= 50; f += 2)
-      points.push_back({double(f), mm_to_m(a)});
-  }
-  for (double a : {0.05, 0.1}) {
-    for (int f = 20; f <= 200; f += 5)
-      points.push_back({double(f), mm_to_m(a)});
-  }
-  return points;
-}
 
 void BM_EquivalentLinear(benchmark::State& state) {
   const hem::EquivalentLinearModel model(hem::preset("sample1").params);
@@ -64,12 +50,12 @@ BENCHMARK(BM_PaperSearch_1e9)->Iterations(1)->Unit(benchmark::kSecond);
 
 void time_domain_protocol(benchmark::State& state, bool shooting) {
   const auto& params = hem::preset("sample1").params;
-  const auto protocol = table3_protocol();
+  const auto protocol = hem::protocol("paper-table3");
   hem::TimeDomainOptions options;
   options.shooting = shooting;
   for (auto _ : state) {
     for (const auto& p : protocol) {
-      benchmark::DoNotOptimize(hem::simulate_dwell(params, p.f_hz, p.a_m, options));
+      benchmark::DoNotOptimize(hem::simulate_dwell(params, p.frequency_hz, p.amplitude_m, options));
     }
   }
   state.SetItemsProcessed(state.iterations());  // one item = the whole protocol
