@@ -1,8 +1,16 @@
 #include "hem_server/cli_common.hpp"
 
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "hem/csv_reader.hpp"
 #include "hem/error.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
+#include "hem/signal.hpp"
+#include "hem/timeseries_csv.hpp"
 #include "hem/units.hpp"
 #include "hem_server/params_json.hpp"
 
@@ -41,6 +49,71 @@ std::vector<double> frequencies_hz_option(const Arguments& args) {
     }
   }
   return frequencies;
+}
+
+namespace {
+
+// The dynamic-stiffness points of either CSV format. A file is opened twice (its header tells
+// the format, then it is streamed: a time-series file may be hundreds of MB); stdin is kept.
+std::vector<FrfPoint> read_frf_points_unprefixed(const std::string& path,
+                                                 const CsvReaderOptions& csv, std::ostream& err,
+                                                 std::string_view command) {
+  std::string stdin_text;
+  if (path == "-") {
+    stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+  }
+  const auto open = [&]() -> std::unique_ptr<std::istream> {
+    if (path == "-") return std::make_unique<std::istringstream>(stdin_text);
+    auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
+    if (!*file) throw InvalidInput("cannot open " + path);
+    return file;
+  };
+  std::optional<CsvFormat> format;
+  {
+    const auto head = open();
+    format = detect_csv_format(CsvReader(*head, csv).header());
+  }
+  if (!format) {
+    throw InvalidInput(path + ": neither hem-frf v1 nor hem-timeseries v1 (see interfaces.md)");
+  }
+  const auto body = open();
+  try {
+    if (*format == CsvFormat::frf) {
+      FrfCsvReadOptions options;
+      options.csv = csv;
+      return read_frf_csv(*body, options).points;
+    }
+    std::vector<FrfPoint> points;
+    int flagged = 0;
+    TimeseriesCsvReadOptions options;
+    options.csv = csv;
+    stream_timeseries_csv(
+        *body,
+        [&](DwellSignals&& dwell) {
+          auto estimate = estimate_dwell(dwell);
+          if (!estimate.point.flags.empty()) ++flagged;
+          points.push_back(std::move(estimate.point));
+        },
+        options);
+    err << "hem " << command << ": " << path << ": " << points.size() << " dwells reduced to K*, "
+        << flagged << " flagged (see hem frf)\n";
+    return points;
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<FrfPoint> read_frf_points(const std::string& path, const CsvReaderOptions& csv,
+                                      std::ostream& err, std::string_view command) {
+  try {
+    return read_frf_points_unprefixed(path, csv, err, command);
+  } catch (const InvalidInput& e) {
+    const std::string what = e.what();
+    // Header errors of CsvReader name no file; the readers' own errors already do.
+    throw InvalidInput(what.rfind(path, 0) == 0 ? what : path + ": " + what);
+  }
 }
 
 }  // namespace hem::server

@@ -118,55 +118,6 @@ void print_table(std::ostream& out, const FixedPointReport& report, std::string_
   out << report.message << '\n';
 }
 
-// The dynamic-stiffness points of either CSV format. A file is opened twice (its header tells
-// the format, then it is streamed: a time-series file may be hundreds of MB); stdin is kept.
-std::vector<FrfPoint> read_points(const std::string& path, const CsvReaderOptions& csv,
-                                  std::ostream& err) {
-  std::string stdin_text;
-  if (path == "-") {
-    stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-  }
-  const auto open = [&]() -> std::unique_ptr<std::istream> {
-    if (path == "-") return std::make_unique<std::istringstream>(stdin_text);
-    auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
-    if (!*file) throw InvalidInput("cannot open " + path);
-    return file;
-  };
-  std::optional<CsvFormat> format;
-  {
-    const auto head = open();
-    format = detect_csv_format(CsvReader(*head, csv).header());
-  }
-  if (!format) {
-    throw InvalidInput(path + ": neither hem-frf v1 nor hem-timeseries v1 (see interfaces.md)");
-  }
-  const auto body = open();
-  try {
-    if (*format == CsvFormat::frf) {
-      FrfCsvReadOptions options;
-      options.csv = csv;
-      return read_frf_csv(*body, options).points;
-    }
-    std::vector<FrfPoint> points;
-    int flagged = 0;
-    TimeseriesCsvReadOptions options;
-    options.csv = csv;
-    stream_timeseries_csv(
-        *body,
-        [&](DwellSignals&& dwell) {
-          auto estimate = estimate_dwell(dwell);
-          if (!estimate.point.flags.empty()) ++flagged;
-          points.push_back(std::move(estimate.point));
-        },
-        options);
-    err << "hem fixed-points: " << path << ": " << points.size() << " dwells reduced to K*, "
-        << flagged << " flagged (see hem frf)\n";
-    return points;
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(path + ": " + e.what());
-  }
-}
-
 }  // namespace
 
 int fixed_points_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
@@ -193,14 +144,7 @@ int fixed_points_command(std::span<const std::string> raw, std::ostream& out, st
   std::optional<ParamsSource> source;
   if (args.has("params") || args.has("preset")) source = load_params_source(args);
 
-  std::vector<FrfPoint> points;
-  try {
-    points = read_points(path, csv, err);
-  } catch (const InvalidInput& e) {
-    const std::string what = e.what();
-    // Header errors of CsvReader name no file; the readers' own errors already do.
-    throw InvalidInput(what.rfind(path, 0) == 0 ? what : path + ": " + what);
-  }
+  const std::vector<FrfPoint> points = read_frf_points(path, csv, err, "fixed-points");
   if (points.empty()) throw InvalidInput(path + ": no points");
   FixedPointReport report;
   try {

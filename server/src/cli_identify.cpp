@@ -20,6 +20,7 @@
 #include "hem/units.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
+#include "hem_server/cli_common.hpp"
 #include "hem_server/identify_json.hpp"
 #include "hem_server/params_json.hpp"
 
@@ -46,36 +47,9 @@ constexpr std::string_view kUsage =
     "hem-timeseries v1. With Ku_n_per_m5 and Ap_m2 in G.json the sample is an orifice and li_m\n"
     "(if given) its physical length. Without --rubber, kr and br come from G.json or are fitted.\n";
 
-// FRF points of a hem-frf or hem-timeseries file (time signals reduced dwell by dwell).
-std::vector<FrfPoint> read_points(const std::string& path) {
-  std::optional<CsvFormat> format;
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InvalidInput("cannot open " + path);
-    try {
-      const CsvReader reader(probe);
-      format = detect_csv_format(reader.header());
-    } catch (const InvalidInput& e) {
-      throw InvalidInput(path + ": " + e.what());
-    }
-  }
-  if (!format) {
-    throw InvalidInput(path +
-                       ": neither hem-frf v1 nor hem-timeseries v1 (see the columns of "
-                       "interfaces.md)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::vector<FrfPoint> points;
-  try {
-    if (*format == CsvFormat::frf) {
-      points = read_frf_csv(in).points;
-    } else {
-      stream_timeseries_csv(
-          in, [&](DwellSignals&& dwell) { points.push_back(estimate_dwell(dwell).point); });
-    }
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(path + ": " + e.what());
-  }
+// FRF points of a hem-frf or hem-timeseries file, repeated dwells averaged.
+std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
+  const auto points = read_frf_points(path, {}, err, "identify");
   if (points.empty()) throw InvalidInput(path + ": no data points");
   return average_repeated_points(points);
 }
@@ -124,9 +98,9 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   IdentificationSample sample;
   sample.name = data_path;
   sample.known = load_params_file(geometry_path).params;
-  sample.points = read_points(data_path);
+  sample.points = read_points(data_path, err);
   std::vector<FrfPoint> rubber;
-  if (const auto path = args.value("rubber")) rubber = read_points(*path);
+  if (const auto path = args.value("rubber")) rubber = read_points(*path, err);
 
   IdentifyOptions options;
   options.global_fit = !args.has("no-fit");

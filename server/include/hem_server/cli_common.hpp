@@ -2,9 +2,13 @@
 // Pieces shared by the `hem` subcommands: where the mount's parameters come from, and the
 // amplitude and frequency lists.
 
+#include <iosfwd>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "hem/csv_reader.hpp"
+#include "hem/measurement.hpp"
 #include "hem/params.hpp"
 #include "hem_server/cli_args.hpp"
 
@@ -27,5 +31,11 @@ ParamsSource load_params_source(const Arguments& args);
 // --amplitude-mm A[,B...] in metres and --freq-hz LO:HI:STEP in Hz, every value positive.
 std::vector<double> amplitudes_m_option(const Arguments& args);
 std::vector<double> frequencies_hz_option(const Arguments& args);
+
+// The dynamic-stiffness points of a file in either CSV format ("-": stdin): hem-frf as it is,
+// hem-timeseries reduced dwell by dwell (a count of flagged dwells goes to `err`, prefixed by
+// "hem <command>:"). Errors name the file, line and column.
+std::vector<FrfPoint> read_frf_points(const std::string& path, const CsvReaderOptions& csv,
+                                      std::ostream& err, std::string_view command);
 
 }  // namespace hem::server
