@@ -21,6 +21,10 @@ packages=(
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(clang-format)           # the suite checks formatting
   packages+=(libxml2-utils)          # xmllint: the plot tests parse every SVG as XML
+  packages+=(wrk)                    # HTTP load generator of the REST benchmark
+  packages+=(chromium)               # the browser of the end-to-end tests (tests/e2e)
+  command -v npm >/dev/null ||       # npm (and Node) for tests/e2e, unless one is there already
+    packages+=(npm)                  #   (nodesource's nodejs brings its own npm)
 fi
 
 missing=()
@@ -35,6 +39,19 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get update -q
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends \
     "${missing[@]}"
+fi
+
+# The end-to-end tests' npm package (playwright-core, pinned in tests/e2e/package-lock.json):
+# npm ci only when node_modules is missing or the lock changed. No browser download: the tests
+# drive Debian's chromium.
+if [[ "${1:-}" == "--tests" ]]; then
+  lock_sum=$(sha256sum tests/e2e/package-lock.json | cut -d' ' -f1)
+  stamp=tests/e2e/node_modules/.hem-lock-sha256
+  if [[ ! -f $stamp || "$(cat "$stamp")" != "$lock_sum" ]]; then
+    echo "setup: npm ci in tests/e2e"
+    (cd tests/e2e && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
+    echo "$lock_sum" >"$stamp"
+  fi
 fi
 
 cmake --preset release >/dev/null

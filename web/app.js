@@ -1,86 +1,78 @@
-// The sample list and, for a chosen sample, its five plots (server-rendered SVG) and its
-// fixed points. Plain ES module, no build step.
+// The hem dashboard: plain ES modules, no build step. The views are in js/; this file routes
+// between them and keeps the sample list.
 
-const properties = [
-  ['K', 'modulus K'], ['k', "in-phase k"], ['k2', "out-of-phase k'"], ['phi', 'loss angle φ'],
-  ['b', 'damping b'],
-];
-const units = { P: 'N/mm', Q: 'N/mm', S: 'N/mm', R: 'deg', T: 'N·s/mm' };
-let current = { id: null, property: 'K' };
+import { getJson } from './js/api.js';
+import { loadCapabilities } from './js/capabilities.js';
+import { compareView } from './js/compare-view.js';
+import { h } from './js/dom.js';
+import { newSampleView } from './js/new-sample-view.js';
+import { rigView } from './js/rig-view.js';
+import { currentRoute, go, onRouteChange } from './js/router.js';
+import { samplesView } from './js/samples-view.js';
+import { sampleView } from './js/sample-view.js';
 
-async function json(path) {
-  const response = await fetch(path);
-  const body = await response.json();
-  if (!response.ok) throw new Error(body.error ? body.error.message : response.statusText);
-  return body;
+const main = document.getElementById('main');
+let samples = [];
+let shown = 0;
+
+async function loadSamples() {
+  samples = (await getJson('/api/samples')).samples;
 }
 
-function cell(row, text) {
-  const td = document.createElement('td');
-  td.textContent = text;
-  row.appendChild(td);
-}
-
-function showPlot() {
-  const log = document.getElementById('log-axis').checked ? '?log=1' : '';
-  const img = document.getElementById('plot');
-  img.src = `/api/samples/${current.id}/plots/${current.property}.svg${log}`;
-  img.alt = `${current.property} against frequency`;
-  for (const button of document.querySelectorAll('[role=tab]')) {
-    button.setAttribute('aria-selected', String(button.dataset.property === current.property));
+function markNavigation(route) {
+  for (const link of document.querySelectorAll('nav a')) {
+    const current = link.dataset.view === route.view || (link.dataset.view === 'samples' && route.view === 'sample');
+    if (current) link.setAttribute('aria-current', 'page'); else link.removeAttribute('aria-current');
   }
 }
 
-async function showSample(sample) {
-  current.id = sample.id;
-  document.getElementById('sample').hidden = false;
-  document.getElementById('sample-title').textContent = `${sample.name} (${sample.kind})`;
-  showPlot();
-  const fixed = await json(`/api/samples/${sample.id}/fixed-points`);
-  const body = document.querySelector('#fixed-points tbody');
-  body.replaceChildren();
-  for (const label of ['P', 'Q', 'R', 'S', 'T']) {
-    for (const point of fixed[label]) {
-      const row = document.createElement('tr');
-      cell(row, label);
-      cell(row, point.frequency_hz.toFixed(2));
-      cell(row, `${point.value.toPrecision(4)} ${units[label]}`);
-      cell(row, point.spread_hz.toFixed(3));
-      cell(row, point.crossings);
-      body.appendChild(row);
-    }
+async function build(route) {
+  switch (route.view) {
+    case 'samples':
+      await loadSamples();
+      return samplesView(samples);
+    case 'sample':
+      if (!samples.length) await loadSamples();
+      return sampleView(route.id, { samples, reload: () => show(currentRoute(), { keepScroll: true }) });
+    case 'compare':
+      await loadSamples();
+      return compareView(samples, { figure: route.figure });
+    case 'rig':
+      return rigView({ onCreated: async (sample) => { await loadSamples(); go(`#/samples/${sample.id}`); } });
+    case 'new':
+      return newSampleView({ onCreated: async (sample) => { await loadSamples(); go(`#/samples/${sample.id}`); } });
+    default:
+      return h('section', { class: 'view' }, h('h2', { tabindex: '-1' }, 'Not found'),
+        h('p', {}, `Nothing at ${route.hash}. `, h('a', { href: '#/' }, 'All samples')));
   }
 }
 
-async function main() {
-  const tabs = document.getElementById('tabs');
-  for (const [property, label] of properties) {
-    const button = document.createElement('button');
-    button.setAttribute('role', 'tab');
-    button.dataset.property = property;
-    button.textContent = label;
-    button.addEventListener('click', () => { current.property = property; showPlot(); });
-    tabs.appendChild(button);
+async function show(route, { keepScroll = false } = {}) {
+  const request = ++shown;
+  markNavigation(route);
+  main.setAttribute('aria-busy', 'true');
+  let view;
+  try {
+    view = await build(route);
+  } catch (error) {
+    view = h('section', { class: 'view' }, h('h2', { tabindex: '-1' }, 'Something went wrong'),
+      h('p', { role: 'alert', class: 'error' }, error.message));
   }
-  document.getElementById('log-axis').addEventListener('change', showPlot);
-  const { samples } = await json('/api/samples');
-  const body = document.querySelector('#samples tbody');
-  for (const sample of samples) {
-    const row = document.createElement('tr');
-    row.tabIndex = 0;
-    cell(row, sample.id);
-    cell(row, sample.name);
-    cell(row, sample.kind);
-    cell(row, sample.run_count);
-    cell(row, sample.last_change_at.replace('T', ' ').slice(0, 16));
-    row.addEventListener('click', () => showSample(sample));
-    row.addEventListener('keydown', (e) => { if (e.key === 'Enter') showSample(sample); });
-    body.appendChild(row);
-  }
-  if (samples.length) showSample(samples[0]);
+  if (request !== shown) return;
+  const scroll = window.scrollY;
+  main.replaceChildren(view);
+  main.setAttribute('aria-busy', 'false');
+  const heading = view.querySelector('h2');
+  document.title = `${heading ? heading.textContent : 'hem'} · hem`;
+  if (keepScroll) window.scrollTo(0, scroll);
+  else if (heading) heading.focus({ preventScroll: false });
 }
 
-main().catch((error) => {
-  document.querySelector('main').insertAdjacentHTML('afterbegin', '<p role="alert"></p>');
-  document.querySelector('[role=alert]').textContent = `hem: ${error.message}`;
-});
+// A file dropped outside a drop zone must not replace the page.
+for (const type of ['dragover', 'drop']) {
+  window.addEventListener(type, (event) => { if (!event.target.closest('.dropzone')) event.preventDefault(); });
+}
+
+await loadCapabilities();
+onRouteChange((route) => show(route));
+show(currentRoute());

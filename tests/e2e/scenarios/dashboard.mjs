@@ -1,0 +1,233 @@
+// The dashboard on the demo data: the sample list, a sample's five plots with the model and the
+// identification, the upload of a bad file, the virtual-rig form, the compare view, and (on a
+// second server with HEM_API_TOKEN) the token dialog.
+
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+
+const properties = ['K', 'k', 'k2', 'phi', 'b'];
+const axisLabels = {
+  K: 'dynamic stiffness modulus K (N/mm)', k: 'in-phase stiffness k (N/mm)',
+  k2: "out-of-phase stiffness k' (N/mm)", phi: 'loss angle φ (deg)', b: 'equivalent damping b (N·s/mm)',
+};
+
+async function downloaded(page, click) {
+  const [download] = await Promise.all([page.waitForEvent('download'), click()]);
+  return { name: download.suggestedFilename(), text: await readFile(await download.path(), 'utf8') };
+}
+
+export const scenarios = [
+  {
+    name: 'samples: the list shows the 18 demo samples with kind, runs and last change',
+    async run(page, { url, shot }) {
+      await page.goto(url);
+      const rows = page.locator('#samples tbody tr');
+      await rows.first().waitFor();
+      assert.equal(await rows.count(), 18);
+      const headers = await page.locator('#samples thead th').allTextContents();
+      assert.deepEqual(headers, ['#', 'name', 'kind', 'runs', 'last change']);
+      const first = await rows.first().locator('td').allTextContents();
+      assert.equal(first[1], 'sample 1 (inertia-track-216)');
+      assert.equal(first[2], 'inertia track');
+      assert.equal(first[3], '1');
+      assert.match(first[4], /^\d{4}-\d\d-\d\d \d\d:\d\d$/);
+      await shot(page, 'dashboard-01-samples');
+      // The kind filter, and the list as CSV.
+      await page.selectOption('#kind-filter', 'orifice');
+      assert.equal(await rows.count(), 4);
+      const csv = await downloaded(page, () => page.getByRole('button', { name: 'Export CSV' }).click());
+      assert.equal(csv.text.split('\n')[0], '#,name,kind,runs,last change');
+      assert.equal(csv.text.trim().split('\n').length, 5);
+      // Keyboard only: Tab to a sample's link, Enter opens its page.
+      await page.selectOption('#kind-filter', '');
+      await page.locator('#kind-filter').focus();
+      for (let i = 0; i < 12; i += 1) {
+        await page.keyboard.press('Tab');
+        if (await page.evaluate(() => document.activeElement.closest('#samples tbody') !== null)) break;
+      }
+      assert.equal(await page.evaluate(() => document.activeElement.textContent), 'sample 1 (inertia-track-216)');
+      await page.keyboard.press('Enter');
+      await page.locator('h2#sample-title', { hasText: 'sample 1 (inertia-track-216)' }).waitFor();
+      assert.match(page.url(), /#\/samples\/1$/);
+    },
+  },
+  {
+    name: 'sample: five property plots with curves per amplitude, fixed points, hover read-outs and the identified model',
+    async run(page, { url, shot }) {
+      await page.goto(`${url}#/samples/1`);
+      const plot = page.locator('.plot-card svg.plot');
+      await plot.waitFor();
+      // Before identification: measured curves only.
+      assert.equal(await plot.locator('g.series').count(), 6);
+      await page.getByRole('button', { name: 'Identify' }).click();
+      const identification = page.locator('table.identification');
+      await identification.waitFor();
+      const rowsText = await identification.locator('tbody tr').allTextContents();
+      assert.ok(rowsText.some((r) => r.startsWith('fnHz') && r.includes('±')), rowsText.join('\n'));
+      assert.match(await page.locator('.notes').textContent(), /PIM's bias/);
+      assert.doesNotMatch(await page.locator('section.card:has(table.identification)').textContent(), /\[object Object\]|undefined|NaN/);
+      // The plots now overlay the model: 6 measured + 6 model curves on every property.
+      await page.locator('.plot-note', { hasText: 'Dashed: the model' }).waitFor();
+      for (const property of properties) {
+        await page.locator(`[role=tab][data-tab="${property}"]`).click();
+        await page.locator(`.plot-card svg.plot:has(text:text-is("${axisLabels[property]}"))`).waitFor();
+        const svg = page.locator('.plot-card svg.plot');
+        assert.equal(await svg.locator('g.series').count(), 12, `${property}: curves`);
+        assert.ok(await svg.locator('g.series path[stroke-dasharray]').count() >= 6, `${property}: model curves`);
+        assert.ok(await svg.locator('g.series circle').count() > 100, `${property}: measured markers`);
+        assert.ok(await svg.locator('g.annotation').count() >= 1, `${property}: fixed points`);
+        await shot(page, `dashboard-02-plot-${property}`, page.locator('.plot-card'));
+      }
+      // Hover read-out on a measured point of k.
+      await page.locator('[role=tab][data-tab="k"]').click();
+      await page.locator(`.plot-card svg.plot:has(text:text-is("${axisLabels.k}"))`).waitFor();
+      const marker = page.locator('.plot-card svg.plot g.series').first().locator('circle').nth(6);
+      await marker.waitFor();
+      const box = await marker.boundingBox();
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      const tip = page.locator('.readout-tip');
+      await tip.waitFor();
+      assert.match(await tip.textContent(), /^0\.05 mm measured: 50 Hz, k = \d+(\.\d+)? N\/mm$/);
+      await shot(page, 'dashboard-03-hover-readout', page.locator('.plot-card'));
+      // On a linear frequency axis too, the read-out lands on the points.
+      await page.locator('.plot-card label.check input').uncheck();
+      await page.locator('.plot-card svg.plot g.ticks text', { hasText: /^150$/ }).first().waitFor();
+      const low = page.locator('.plot-card svg.plot g.series').nth(5).locator('circle').nth(1);
+      const lowBox = await low.boundingBox();
+      await page.mouse.move(lowBox.x + lowBox.width / 2, lowBox.y + lowBox.height / 2);
+      await page.locator('.readout-tip', { hasText: /^1 mm measured: 4 Hz, k = / }).waitFor();
+      await shot(page, 'dashboard-03-hover-readout-linear', page.locator('.plot-card'));
+      await page.locator('.plot-card label.check input').check();
+      await page.locator('.plot-card svg.plot g.ticks text', { hasText: /^5$/ }).first().waitFor();
+      // Keyboard read-out: focus the plot, arrow keys walk the points.
+      await page.locator('.plot-card figure').focus();
+      await page.keyboard.press('ArrowRight');
+      await page.keyboard.press('ArrowRight');
+      assert.match(await page.locator('.plot-card .readout').textContent(), /Hz, k = /);
+      // Tabs by keyboard: ArrowRight from k selects k'.
+      await page.locator('[role=tab][data-tab="k"]').focus();
+      await page.keyboard.press('ArrowRight');
+      assert.equal(await page.locator('[role=tab][aria-selected=true]').getAttribute('data-tab'), 'k2');
+      // Exports: the plot as SVG, the identification as CSV.
+      const svgFile = await downloaded(page, () => page.locator('.plot-card [data-export=svg]').click());
+      assert.match(svgFile.name, /^sample-1-inertia-track-216-k2\.svg$/);
+      assert.match(svgFile.text, /^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
+      const csvFile = await downloaded(page, () => page.locator('section.card:has(table.identification) [data-export=csv]').click());
+      assert.match(csvFile.text.split('\n')[0], /^parameter,unit,paper's PIM,"?PIM, bias-corrected"?,global fit,"?reported \(/);
+      await page.locator('[role=tab][data-tab="K"]').click();
+      await page.locator(`.plot-card svg.plot:has(text:text-is("${axisLabels.K}"))`).waitFor();
+      await shot(page, 'dashboard-04-sample-identified', null, { fullPage: true });
+    },
+  },
+  {
+    name: 'upload: a bad file dropped on a sample shows its error in place, a good one is stored',
+    expectHttpErrors: [{ status: 400, url: /\/api\/samples\/2\/runs\?file_name=bad-number\.csv$/ }],
+    async run(page, { url, shot, fixture }) {
+      await page.goto(`${url}#/samples/2`);
+      await page.locator('.plot-card svg.plot').waitFor();
+      const zone = page.locator('[data-testid=dropzone]');
+      const bad = await fixture('bad-number.csv');
+      const transfer = await page.evaluateHandle(({ name, text }) => {
+        const data = new DataTransfer();
+        data.items.add(new File([text], name, { type: 'text/csv' }));
+        return data;
+      }, { name: 'bad-number.csv', text: bad });
+      await zone.dispatchEvent('dragenter', { dataTransfer: transfer });
+      await zone.dispatchEvent('drop', { dataTransfer: transfer });
+      const error = page.locator('.upload-results li.error');
+      await error.waitFor();
+      assert.match(await error.textContent(), /bad-number\.csv: not stored\. line 4, column 2 \(frequency_hz\): '2O' is not a number/);
+      assert.equal(await error.locator('mark').textContent(), '2O');
+      await error.scrollIntoViewIfNeeded();
+      await shot(page, 'dashboard-05-upload-error', page.locator('section[aria-label="upload runs"]'));
+      await shot(page, 'dashboard-05-upload-error-page');
+      // Nothing was stored; a good file through the file chooser is.
+      assert.equal(await page.locator('section:has(> .card-head h3:text("Runs (1)"))').count(), 1);
+      await page.locator('[data-testid=upload-input]').setInputFiles({
+        name: 'good-frf.csv', mimeType: 'text/csv', buffer: Buffer.from(await fixture('good-frf.csv')),
+      });
+      await page.locator('h3', { hasText: 'Runs (2)' }).waitFor();
+    },
+  },
+  {
+    name: 'virtual rig: the form (preset, effect with parameters, noise, seed) creates a sample',
+    async run(page, { url, shot }) {
+      await page.goto(`${url}#/rig`);
+      await page.selectOption('#rig-preset', 'inertia-track-121');
+      await page.fill('#rig-name', 'e2e rig: track 121 with a drive-point mass');
+      await page.selectOption('#rig-protocol', 'paper-table3');
+      await page.fill('#rig-noise', '0.5');
+      await page.fill('#rig-seed', '11');
+      await page.check('[data-effect=drive_point_mass]');
+      await page.fill('[data-param="drive_point_mass.mr_kg"]', '0.04');
+      await shot(page, 'dashboard-06-rig-form');
+      // A bad value is refused in place, before anything is sent.
+      await page.fill('#rig-noise', '');
+      await page.getByRole('button', { name: 'Run the rig and store the sample' }).click();
+      await page.locator('.form-error', { hasText: 'noise' }).waitFor();
+      await page.fill('#rig-noise', '0.5');
+      await page.getByRole('button', { name: 'Run the rig and store the sample' }).click();
+      await page.locator('h2#sample-title', { hasText: 'e2e rig: track 121 with a drive-point mass' }).waitFor();
+      assert.match(page.url(), /#\/samples\/19$/);
+      await page.locator('.plot-card svg.plot g.series').first().waitFor();
+      assert.equal(await page.locator('.plot-card svg.plot g.series').count(), 6);
+      const runs = await page.locator('table.runs tbody td').allTextContents();
+      assert.equal(runs[3], 'rig');
+      await shot(page, 'dashboard-07-rig-sample');
+      await page.goto(`${url}#/`);
+      await page.locator('#samples tbody tr').nth(18).waitFor();
+      assert.equal(await page.locator('#samples tbody tr').count(), 19);
+    },
+  },
+  {
+    name: "compare: the paper's Figs. 5-8 overlay rubber and the three HEM types, track lengths, orifices, the plate",
+    async run(page, { url, shot }) {
+      const expected = {
+        5: ['sample 1 (inertia-track-216)', 'sample 3 (track-decoupler)', 'sample 5 (track-decoupler-plate)', 'sample 7 (rubber)'],
+        6: ['sample 1 (inertia-track-216)', 'sample 9 (inertia-track-121)', 'sample 11 (inertia-track-76)'],
+        7: ['sample 1 (inertia-track-216)', 'sample 13 (orifice-144)', 'sample 15 (orifice-785)'],
+        8: ['sample 15 (orifice-785)', 'sample 17 (orifice-785-plate)'],
+      };
+      await page.goto(`${url}#/compare`);
+      for (const [figure, names] of Object.entries(expected)) {
+        await page.locator(`[data-figure="${figure}"]`).click();
+        const chart = page.locator('.compare-chart svg.plot');
+        await chart.locator('title', { hasText: `Fig. ${figure}:` }).first().waitFor({ state: 'attached' });
+        const legend = await chart.locator('g.legend text').allTextContents();
+        const samples = [...new Set(legend.map((l) => l.split(' · ')[0]))];
+        assert.deepEqual(samples, names, `Fig. ${figure}`);
+        assert.equal(legend.length, names.length * 2, `Fig. ${figure}: 0.1 and 1 mm of each`);
+        assert.equal(await chart.locator('g.series path').count(), names.length * 2);
+        if (figure === '6') {
+          await page.locator('.compare-view [role=tab][data-tab="k"]').click();
+          await chart.locator('text', { hasText: 'in-phase stiffness k (N/mm)' }).waitFor();
+        }
+        await shot(page, `dashboard-08-compare-fig${figure}`, page.locator('.compare-main'));
+        if (figure === '6') await page.locator('.compare-view [role=tab][data-tab="K"]').click();
+      }
+      const svgFile = await downloaded(page, () => page.locator('.compare-chart [data-export=svg]').click());
+      assert.match(svgFile.text, /Fig\. 8: the disturbing plate/);
+    },
+  },
+  {
+    name: 'token: with HEM_API_TOKEN set, a write asks for the token in a dialog and then goes through',
+    expectHttpErrors: [{ status: 401, url: /\/api\/samples$/ }],
+    async run(page, { startServer, shot }) {
+      const server = await startServer({ args: ['--no-demo'], env: { HEM_API_TOKEN: 'e2e-secret' } });
+      try {
+        await page.goto(`${server.url}#/new`);
+        await page.fill('#new-name', 'e2e sample behind a token');
+        await page.getByRole('button', { name: 'Create the sample' }).click();
+        const dialog = page.getByRole('dialog', { name: 'API token needed' });
+        await dialog.waitFor();
+        await page.keyboard.type('e2e-secret');
+        await shot(page, 'dashboard-09-token-dialog');
+        await page.keyboard.press('Enter');
+        await page.locator('h2#sample-title', { hasText: 'e2e sample behind a token' }).waitFor();
+        assert.match(await page.locator('.view').textContent(), /No runs yet/);
+      } finally {
+        await server.stop();
+      }
+    },
+  },
+];

@@ -1,0 +1,54 @@
+// The diagnosis (POST /api/samples/{id}/diagnose, a job polled at GET /api/jobs/{id}): on a rig
+// sample with a hidden drive-point mass, the report names that effect, shows the gain and the
+// before/after plots, and the extended model can be adopted and is then overlaid on the plots.
+
+import assert from 'node:assert/strict';
+
+export const scenarios = [
+  {
+    name: 'diagnosis: a hidden drive-point mass is named, reported with its gain and plots, and adopted',
+    async run(page, { url, shot }) {
+      const response = await fetch(`${url}api/rig`, {
+        method: 'POST',
+        headers: { 'Content-Type': 'application/json' },
+        body: JSON.stringify({
+          preset: 'inertia-track-216', name: 'e2e diagnosis: hidden drive-point mass',
+          effects: { drive_point_mass: { mr_kg: 0.05 } }, noise: 0.01, seed: 5,
+        }),
+      });
+      const created = await response.text();
+      assert.equal(response.status, 201, created);
+      const { sample } = JSON.parse(created);
+      await page.goto(`${url}#/samples/${sample.id}`);
+      await page.locator('.plot-card svg.plot').waitFor();
+      const card = page.locator('section.card:has(> h3:text("Diagnosis: what the model gets wrong"))');
+      await card.getByRole('button', { name: 'Diagnose' }).click();
+      await card.locator('p.status', { hasText: /^(Queued|Running)/ }).waitFor({ timeout: 10000 })
+        .then(() => shot(page, 'diagnosis-00-progress', card)).catch(() => {});
+      // The job runs: its progress shows until the report (or the job's error) replaces it.
+      const failed = card.locator('p.status.error');
+      await card.locator('.report .cause, p.status.error').first().waitFor({ timeout: 600000 });
+      if (await failed.count()) assert.fail(await failed.textContent());
+      const cause = card.locator('.report .cause');
+      assert.equal(await cause.getAttribute('data-cause'), 'drive_point_mass', await cause.textContent());
+      assert.match(await cause.textContent(), /drive-point mass/);
+      assert.match(await page.locator('.report .gain').textContent(), /gain ×\d/);
+      assert.ok(await page.locator('.report table.ranking tbody tr').count() >= 1);
+      assert.ok(await page.locator('.report .findings li').count() >= 1, 'what the model gets wrong');
+      assert.doesNotMatch(await page.locator('.report').textContent(), /\[object Object\]|undefined|NaN/);
+      const charts = page.locator('.report .chart svg.plot');
+      await charts.first().waitFor();
+      assert.ok(await charts.count() >= 2, 'before/after and residual plots');
+      await page.locator('.report').scrollIntoViewIfNeeded();
+      await shot(page, 'diagnosis-01-report', card);
+      // Adopt the extended model: the plots then overlay it.
+      await page.getByRole('button', { name: 'Adopt the extended model' }).click();
+      await page.locator('.report .status', { hasText: 'Adopted as model' }).waitFor();
+      await page.locator('.plot-note', { hasText: 'Dashed: the model' }).waitFor();
+      assert.ok(await page.locator('.plot-card svg.plot g.series path[stroke-dasharray]').count() >= 6);
+      await page.locator('.plot-card [role=tab][data-tab="k"]').click();
+      await page.locator('.plot-card svg.plot:has(text:text-is("in-phase stiffness k (N/mm)"))').waitFor();
+      await shot(page, 'diagnosis-02-adopted-model', page.locator('.plot-card'));
+    },
+  },
+];

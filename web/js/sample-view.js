@@ -1,0 +1,47 @@
+// A sample's page: its five properties as plots, the fixed points, the runs and the upload, the
+// identification and the diagnosis.
+
+import { getJson } from './api.js';
+import { diagnosisCard } from './diagnosis.js';
+import { h } from './dom.js';
+import { fixedPointsCard } from './fixed-points.js';
+import { kindLabel } from './format.js';
+import { identificationCard } from './identification.js';
+import { propertyPlot } from './property-plot.js';
+import { rubberPicker } from './rubber-picker.js';
+import { runsCard } from './runs-card.js';
+import { uploadZone } from './upload.js';
+
+const geometryText = (g) => [
+  g.Ai_m2 !== undefined ? `Ai ${(g.Ai_m2 * 1e6).toFixed(2)} mm²` : null,
+  g.li_m !== undefined ? `li ${(g.li_m * 1e3).toFixed(2)} mm` : null,
+  g.di_m !== undefined ? `di ${(g.di_m * 1e3).toFixed(2)} mm` : null,
+  g.rho_kg_per_m3 !== undefined ? `ρ ${g.rho_kg_per_m3} kg/m³` : null,
+  g.mu_pa_s !== undefined ? `μ ${g.mu_pa_s} Pa·s` : null,
+].filter(Boolean).join(', ');
+
+// samples: the list (for the main-rubber choice); reload(): re-reads the sample after an upload.
+export async function sampleView(id, { samples, reload }) {
+  const sample = await getJson(`/api/samples/${id}`);
+  const head = h('div', { class: 'view-head' },
+    h('div', {},
+      h('p', { class: 'crumbs' }, h('a', { href: '#/' }, 'Samples'), ' / ', `#${sample.id}`),
+      h('h2', { tabindex: '-1', id: 'sample-title' }, sample.name),
+      h('p', { class: 'meta' }, `${kindLabel(sample.kind)} · ${sample.runs.length} run${sample.runs.length === 1 ? '' : 's'}`
+        + `${geometryText(sample.geometry) ? ` · ${geometryText(sample.geometry)}` : ''}`),
+      sample.notes ? h('p', { class: 'muted' }, sample.notes) : null));
+  const upload = uploadZone(sample, { onUploaded: reload });
+  if (!sample.runs.length) {
+    return h('section', { class: 'view' }, head,
+      h('p', { class: 'muted' }, 'No runs yet: upload the sample\'s measurements to see its plots.'), upload);
+  }
+  const plot = propertyPlot(sample);
+  const rubber = rubberPicker(samples, sample);
+  const refresh = () => plot.refresh();
+  return h('section', { class: 'view sample-view', 'data-sample-id': String(sample.id) }, head,
+    h('div', { class: 'sample-grid' },
+      h('div', { class: 'main-column' }, plot.element, runsCard(sample)),
+      h('div', { class: 'side' }, fixedPointsCard(sample), upload)),
+    identificationCard(sample, rubber, { onModelChanged: refresh }).element,
+    diagnosisCard(sample, rubberPicker(samples, sample), { onModelChanged: refresh }).element);
+}
