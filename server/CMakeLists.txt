@@ -10,10 +10,14 @@ add_library(hem_server
   src/cli_fixed_points.cpp
   src/cli_frf.cpp
   src/cli_identify.cpp
+  src/cli_diagnose.cpp
+  src/diagnosis_json.cpp
   src/cli_rig.cpp
   src/cli_serve.cpp
   src/cli_simulate.cpp
   src/api_identify.cpp
+  src/api_diagnose.cpp
+  src/job_queue.cpp
   src/api_model.cpp
   src/api_openapi.cpp
   src/api_rig.cpp

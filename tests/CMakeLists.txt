@@ -8,7 +8,10 @@ target_compile_definitions(hem_test_support INTERFACE
   HEM_SHARED_DIR="${HEM_SHARED_DIR}"
   HEM_BINARY="$<TARGET_FILE:hem>"
   HEM_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  HEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  HEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  # The slow statistical tests run a few cases only under the sanitizers (10x slower there).
+  HEM_TESTS_SANITIZED=$<BOOL:${HEM_SANITIZE}>)
+target_include_directories(hem_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/study")
 find_package(nlohmann_json 3.11 REQUIRED)
 target_link_libraries(hem_test_support INTERFACE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 
@@ -39,6 +42,32 @@ foreach(source IN LISTS HEM_HTTP_TESTS)
   target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB)
 endforeach()
 
+# The dashboard end to end in Debian's chromium (tests/e2e, playwright-core from npm): release
+# builds only, never the sanitizer build. Two tests, each with its own server: the diagnosis
+# scenario apart, so that the others pass or fail on their own. Screenshots go to build/e2e/.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HEM_SANITIZE)
+  find_program(HEM_NODE node)
+  if(NOT HEM_NODE)
+    message(WARNING "node not found: the end-to-end tests (tests/e2e) are not registered; run scripts/setup.sh --tests")
+  else()
+    foreach(group IN ITEMS dashboard diagnosis)
+      add_test(NAME e2e_${group}
+               COMMAND "${HEM_NODE}" "${CMAKE_SOURCE_DIR}/tests/e2e/run.mjs" --group ${group}
+                       --hem "$<TARGET_FILE:hem>" --web "${CMAKE_SOURCE_DIR}/web"
+                       --out "${CMAKE_SOURCE_DIR}/build/e2e")
+      set_tests_properties(e2e_${group} PROPERTIES LABELS e2e TIMEOUT 900)
+    endforeach()
+  endif()
+endif()
+
 if(HEM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# The diagnosis study: every effect hidden in rig data at three magnitudes, seeds, rates.
+# Release builds only: it is a study to run, not a test.
+if(NOT HEM_SANITIZE)
+  add_executable(diagnosis_study study/diagnosis_study.cpp)
+  target_link_libraries(diagnosis_study PRIVATE hem::core hem_warnings)
+  target_include_directories(diagnosis_study PRIVATE study)
 endif()

@@ -9,6 +9,7 @@
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
+#include "hem/model_fit.hpp"
 
 namespace hem {
 namespace {
@@ -68,28 +69,21 @@ class Coordinates {
   std::vector<FitParameter> free_;
 };
 
-// Standard uncertainties of k and k' of a point (the fallback where it has none).
-std::pair<double, double> point_sigmas(const FrfPoint& p, double fallback_relative) {
-  const double fallback = fallback_relative * std::abs(p.stiffness_n_per_m);
-  const auto usable = [&](const std::optional<double>& u) {
-    return u && *u > 0 && std::isfinite(*u) ? *u : fallback;
-  };
-  return {usable(p.k_uncertainty_n_per_m), usable(p.k2_uncertainty_n_per_m)};
-}
-
 // Residuals of every point: (Re, Im) of K*_model - K*_measured over their uncertainties.
 struct WeightedResiduals {
   const Coordinates* coordinates;
   std::span<const FrfPoint> points;
   std::vector<std::pair<double, double>> sigmas;
+  std::span<const std::complex<double>> correction;  // per point, or empty
 
   bool evaluate(const double* x, double* residuals) const {
     try {
       const EquivalentLinearModel model(coordinates->params(x));
       for (std::size_t i = 0; i < points.size(); ++i) {
         const auto& p = points[i];
-        const std::complex<double> r =
-            model.stiffness(p.frequency_hz, p.amplitude_m) - p.stiffness_n_per_m;  // Eq. (24)
+        std::complex<double> k = model.stiffness(p.frequency_hz, p.amplitude_m);  // Eq. (24)
+        if (!correction.empty()) k *= correction[i];
+        const std::complex<double> r = k - p.stiffness_n_per_m;
         residuals[2 * i] = r.real() / sigmas[i].first;
         residuals[2 * i + 1] = r.imag() / sigmas[i].second;
       }
@@ -114,12 +108,14 @@ struct Forwarder {
 std::vector<BandResidual> band_residuals(std::span<const FrfPoint> points,
                                          const MountParams& params,
                                          const std::vector<std::pair<double, double>>& sigmas,
-                                         const std::vector<ResidualBand>& bands) {
+                                         const std::vector<ResidualBand>& bands,
+                                         std::span<const std::complex<double>> correction) {
   const EquivalentLinearModel model(params);
   std::vector<std::complex<double>> r(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    r[i] = model.stiffness(points[i].frequency_hz, points[i].amplitude_m) -
-           points[i].stiffness_n_per_m;
+    std::complex<double> k = model.stiffness(points[i].frequency_hz, points[i].amplitude_m);
+    if (!correction.empty()) k *= correction[i];
+    r[i] = k - points[i].stiffness_n_per_m;
   }
   std::vector<BandResidual> out;
   for (const bool imaginary : {false, true}) {
@@ -203,9 +199,13 @@ GlobalFitResult fit_global(std::span<const FrfPoint> points, const MountParams& 
   }
 
   const Coordinates coordinates(start, options.free);
-  WeightedResiduals residuals{&coordinates, points, {}};
+  if (!options.correction.empty() && options.correction.size() != points.size()) {
+    throw InvalidInput("global fit: " + std::to_string(options.correction.size()) +
+                       " corrections for " + std::to_string(points.size()) + " points");
+  }
+  WeightedResiduals residuals{&coordinates, points, {}, options.correction};
   for (const auto& p : points)
-    residuals.sigmas.push_back(point_sigmas(p, options.fallback_relative_uncertainty));
+    residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
 
   std::vector<double> x(static_cast<std::size_t>(n), 1.0);
   ceres::Problem problem;
@@ -272,7 +272,8 @@ GlobalFitResult fit_global(std::span<const FrfPoint> points, const MountParams& 
       }
     }
   }
-  result.residuals = band_residuals(points, result.params, residuals.sigmas, options.bands);
+  result.residuals =
+      band_residuals(points, result.params, residuals.sigmas, options.bands, options.correction);
   return result;
 }
 

@@ -1,5 +1,7 @@
 #include "hem/identify.hpp"
 
+#include "hem/model_fit.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -255,6 +257,15 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
     if (options.fit_Kl && !known.Kl_n_per_m5) fit.free.push_back(FitParameter::Kl);
     if (!fit.free.empty()) {
       out.global_fit = fit_global(sample.points, c, fit);
+      for (int pass = 0; pass < options.time_domain_passes && out.global_fit->summary.usable;
+           ++pass) {
+        fit.correction = describing_function_correction(out.global_fit->params, sample.points);
+        out.global_fit = fit_global(sample.points, out.global_fit->params, fit);
+      }
+      out.describing_function_max_rel = 0;
+      for (const auto& f : fit.correction)
+        out.describing_function_max_rel =
+            std::max(out.describing_function_max_rel, std::abs(f - 1.0));
       // kr and br that were only a start for the fit take the fit's values (their estimate from
       // the sample is rough), and the corrected PIM is taken again with them.
       if (out.global_fit->summary.usable && !shared.rubber &&

@@ -7,6 +7,8 @@
 #include "hem/measurement.hpp"
 #include "hem_db/records.hpp"
 #include "http_common.hpp"
+#include "job_queue.hpp"
+#include "response_cache.hpp"
 #include "store_pool.hpp"
 
 namespace hem::server::http {
@@ -14,8 +16,14 @@ namespace hem::server::http {
 struct ApiContext {
   explicit ApiContext(std::filesystem::path database) : stores(std::move(database)) {}
   StorePool stores;
+  // Bodies of GET /api/samples/{id}/frf and /plots/..., valid for one generation of `stores`.
+  ResponseCache responses;
+  // Diagnoses in progress; last, so that it stops (and joins its worker) before the stores go.
+  JobQueue jobs;
 };
 
+// ISO 8601 UTC with milliseconds, e.g. 2026-12-12T11:59:55.123Z.
+std::string iso_time(db::Timestamp t);
 nlohmann::json sample_json(const db::Sample& sample);
 nlohmann::json run_summary_json(const db::RunSummary& run);
 // A sample from a POST body: name, kind, notes and hem-params fields (flat or under geometry).
@@ -31,6 +39,7 @@ std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& 
 void register_sample_routes(httplib::Server& server, ApiContext& context);
 void register_rig_routes(httplib::Server& server, ApiContext& context);
 void register_identify_routes(httplib::Server& server, ApiContext& context);
+void register_diagnose_routes(httplib::Server& server, ApiContext& context);
 // Stores demo samples made by the virtual rig if the database has none.
 void seed_demo_data(ApiContext& context, std::ostream* log);
 

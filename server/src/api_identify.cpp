@@ -39,7 +39,17 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
   }
   IdentifyOptions options;
   options.global_fit = global_fit;
-  const IdentificationReport report = identify(std::span(&sample, 1), rubber, options);
+  // Data the paper's method cannot take (no Q crossing, a high band below kr) are the caller's
+  // data, not the server's failure: 422 with the reason.
+  const IdentificationReport report = [&] {
+    try {
+      return identify(std::span(&sample, 1), rubber, options);
+    } catch (const NotFound& e) {
+      throw HttpError(422, "not_identifiable", e.what());
+    } catch (const NumericalFailure& e) {
+      throw HttpError(422, "not_identifiable", e.what());
+    }
+  }();
   nlohmann::json result = identification_json(report.samples.front(), report);
   auto store = context.stores.lease();
   const db::Identification identification =
@@ -55,16 +65,24 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
 }  // namespace
 
 void register_identify_routes(httplib::Server& server, ApiContext& context) {
+  server.Get(R"(/api/samples/(\d+)/identifications)",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               auto store = context.stores.lease();
+               (void)store->sample(id);
+               nlohmann::json list = nlohmann::json::array();
+               for (const auto& i : store->identifications_of_sample(id)) {
+                 nlohmann::json result = nlohmann::json::parse(i.result_json);
+                 result["identification_id"] = i.id;
+                 result["created"] = iso_time(i.created_at);
+                 list.push_back(result);
+               }
+               send_json(res, {{"identifications", list}});
+             });
   server.Post(R"(/api/samples/(\d+)/identify)",
               [&context](const httplib::Request& req, httplib::Response& res) {
                 identify_sample(context, req, res);
               });
-  server.Post(
-      R"(/api/samples/(\d+)/diagnose)", [](const httplib::Request& req, httplib::Response& res) {
-        (void)path_id(req);
-        send_error(res, 501, "not_implemented",
-                   "the model diagnosis is not in this version of hem yet (see hem --help)");
-      });
 }
 
 }  // namespace hem::server::http

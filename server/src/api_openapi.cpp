@@ -63,9 +63,43 @@ json build() {
   paths["/api/samples/{id}/identify"]["post"] =
       operation("the paper's PIM and the global fit; body may name rubber_sample_id",
                 "as hem identify --json");
+  paths["/api/samples/{id}/identifications"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/identifications"]["get"] =
+      operation("stored identifications of a sample, newest last", "{identifications: [...]}");
   paths["/api/samples/{id}/diagnose"]["parameters"] = sample_id;
   paths["/api/samples/{id}/diagnose"]["post"] = operation(
-      "what the model gets wrong, its cause, the gain (as hem diagnose --json)", "the diagnosis");
+      "start a diagnosis: what the model gets wrong, its cause, the gain (as hem diagnose "
+      "--json); body may name rubber_sample_id, candidates (effect ids), pairs (boolean); "
+      "answers 202 {job} with Location /api/jobs/{job id}; 503 when the queue is full",
+      "202: {job}");
+  const json job_id = json::array(
+      {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}});
+  paths["/api/jobs/{id}"]["parameters"] = job_id;
+  paths["/api/jobs/{id}"]["get"] = operation(
+      "a job: status (queued, running, done, failed), progress 0-1, stage; when done "
+      "diagnosis_id and result (the diagnosis); when failed error",
+      "the job");
+  paths["/api/samples/{id}/diagnoses"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/diagnoses"]["get"] =
+      operation("stored diagnoses of a sample", "{diagnoses: [{id, created, cause, gain}]}");
+  paths["/api/diagnoses/{id}"]["parameters"] = sample_id;
+  paths["/api/diagnoses/{id}"]["get"] = operation("a stored diagnosis", "the diagnosis");
+  paths["/api/diagnoses/{id}/plots/{property}.svg"]["parameters"] =
+      json::array({id_parameter("id"),
+                   {{"name", "property"},
+                    {"in", "path"},
+                    {"required", true},
+                    {"schema", {{"type", "string"}, {"enum", {"k", "k2"}}}}}});
+  paths["/api/diagnoses/{id}/plots/{property}.svg"]["get"] = operation(
+      "residuals over the uncertainty, before (the paper's model) and after (extended), per "
+      "amplitude",
+      "image/svg+xml");
+  paths["/api/samples/{id}/models"]["parameters"] = sample_id;
+  paths["/api/samples/{id}/models"]["get"] = operation("models of a sample", "{models: [...]}");
+  paths["/api/samples/{id}/models"]["post"] = operation(
+      "adopt a model: params (hem-params with effects), label, source; the plots overlay the "
+      "latest model",
+      "201: {model}");
   paths["/api/samples/{id}/plots/{property}.svg"]["parameters"] =
       json::array({id_parameter("id"),
                    {{"name", "property"},

@@ -5,7 +5,6 @@
 
 #include "api_common.hpp"
 #include "hem/csv_reader.hpp"
-#include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
 #include "hem/fixed_points.hpp"
 #include "hem/frf_csv.hpp"
@@ -21,7 +20,6 @@
 #include "hem_server/svg_plot.hpp"
 
 namespace hem::server::http {
-namespace {
 
 std::string iso_time(db::Timestamp t) {
   const auto seconds = std::chrono::time_point_cast<std::chrono::seconds>(t);
@@ -35,6 +33,8 @@ std::string iso_time(db::Timestamp t) {
   std::snprintf(out, sizeof out, "%s.%03lldZ", buffer, static_cast<long long>(ms));
   return out;
 }
+
+namespace {
 
 nlohmann::json geometry_json(const PartialMountParams& geometry) {
   nlohmann::json json = nlohmann::json::object();
@@ -88,6 +88,25 @@ SampleFields sample_fields(const nlohmann::json& body, bool allow_null) {
   }
   fields.geometry = params_from_json(params, "request body").params;
   return fields;
+}
+
+// A plot of the stored sample: its measured curves, their fixed points and the model overlaid.
+std::string plot_body(db::Store& store, long long id, Property property, bool log_x, bool svg) {
+  const db::Sample sample = store.sample(id);
+  const std::vector<FrfPoint> points = store.frf_points_of_sample(id);
+  if (points.empty()) throw NotFound("sample " + std::to_string(id) + " has no dwells yet");
+  const auto models = store.models_of_sample(id);
+  const std::string latest_model = models.empty() ? "" : models.back().params_json;
+  const FixedPointReport fixed = find_fixed_points(points);
+  const std::vector<FrfPoint> model = model_curves(sample, latest_model, points);
+  PropertyPlotInput input;
+  input.property = property;
+  input.title = sample.name;
+  input.measured = points;
+  input.model = model;
+  input.fixed_points = &fixed;
+  input.log_x = log_x;
+  return svg ? render_svg(property_plot_spec(input)) : property_plot_json(input).dump();
 }
 
 }  // namespace
@@ -288,12 +307,19 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
     send_json(res, json);
   });
 
-  server.Get(R"(/api/samples/(\d+)/frf)",
-             [&context](const httplib::Request& req, httplib::Response& res) {
-               auto store = context.stores.lease();
-               const auto points = store->frf_points_of_sample(path_id(req));
-               send_json(res, {{"points", frf_points_to_json(points)}});
-             });
+  // The FRF points and the plots are the dashboard's heaviest reads: served from
+  // context.responses until the database changes.
+  server.Get(
+      R"(/api/samples/(\d+)/frf)", [&context](const httplib::Request& req, httplib::Response& res) {
+        const long long id = path_id(req);
+        auto store = context.stores.lease();
+        const auto body =
+            context.responses.get_or_make("frf " + std::to_string(id), store.generation(), [&] {
+              const auto points = store->frf_points_of_sample(id);
+              return nlohmann::json{{"points", frf_points_to_json(points)}}.dump();
+            });
+        send_shared(res, body, "application/json");
+      });
   server.Get(R"(/api/samples/(\d+)/fixed-points)",
              [&context](const httplib::Request& req, httplib::Response& res) {
                std::vector<FrfPoint> points;
@@ -306,37 +332,21 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
   server.Get(R"(/api/samples/(\d+)/plots/(K|k|phi|k2|b)\.(svg|json))",
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
-               db::Sample sample;
-               std::vector<FrfPoint> points;
-               std::string latest_model;
-               {
-                 auto store = context.stores.lease();
-                 sample = store->sample(id);
-                 points = store->frf_points_of_sample(id);
-                 const auto models = store->models_of_sample(id);
-                 if (!models.empty()) latest_model = models.back().params_json;
-               }
-               if (points.empty())
-                 throw NotFound("sample " + std::to_string(id) + " has no dwells yet");
-               const FixedPointReport fixed = find_fixed_points(points);
-               const std::vector<FrfPoint> model = model_curves(sample, latest_model, points);
-               PropertyPlotInput input;
-               input.property = property_from_string(req.matches[2].str());
-               input.title = sample.name;
-               input.measured = points;
-               input.model = model;
-               input.fixed_points = &fixed;
-               input.log_x = req.get_param_value("log") == "1";
-               if (req.matches[3] == "svg") {
-                 res.set_content(render_svg(property_plot_spec(input)), "image/svg+xml");
-               } else {
-                 send_json(res, property_plot_json(input));
-               }
+               const Property property = property_from_string(req.matches[2].str());
+               const bool log_x = req.get_param_value("log") == "1";
+               const bool svg = req.matches[3] == "svg";
+               const std::string key = "plot " + std::to_string(id) + ' ' + req.matches[2].str() +
+                                       (log_x ? " log." : " lin.") + req.matches[3].str();
+               auto store = context.stores.lease();
+               const auto body = context.responses.get_or_make(key, store.generation(), [&] {
+                 return plot_body(*store, id, property, log_x, svg);
+               });
+               send_shared(res, body, svg ? "image/svg+xml" : "application/json");
              });
 }
 
 // Model curves for the plot: the sample's latest model (hem-params), else its geometry if it is
-// complete, at every measured amplitude on a dense grid over the measured band.
+// complete (model_overlay: every measured amplitude on a dense grid over the measured band).
 std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
                                    std::span<const FrfPoint> measured) {
   std::optional<MountParams> params;
@@ -353,34 +363,8 @@ std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& 
   } catch (const InvalidInput&) {
     return {};
   }
-  if (!params || params->effects.has_nonlinear()) return {};
-  const EquivalentLinearModel model(*params);
-  double lo = measured.front().frequency_hz, hi = lo;
-  std::vector<double> amplitudes;
-  for (const auto& p : measured) {
-    lo = std::min(lo, p.frequency_hz);
-    hi = std::max(hi, p.frequency_hz);
-    if (std::find(amplitudes.begin(), amplitudes.end(), p.amplitude_m) == amplitudes.end()) {
-      amplitudes.push_back(p.amplitude_m);
-    }
-  }
-  std::vector<FrfPoint> curves;
-  constexpr int kSteps = 240;
-  for (const double a : amplitudes) {
-    double a_lo = hi, a_hi = lo;
-    for (const auto& p : measured) {
-      if (p.amplitude_m == a)
-        a_lo = std::min(a_lo, p.frequency_hz), a_hi = std::max(a_hi, p.frequency_hz);
-    }
-    for (int i = 0; i <= kSteps; ++i) {
-      FrfPoint point;
-      point.amplitude_m = a;
-      point.frequency_hz = a_lo + (a_hi - a_lo) * i / kSteps;
-      point.stiffness_n_per_m = model.stiffness(point.frequency_hz, a);
-      curves.push_back(std::move(point));
-    }
-  }
-  return curves;
+  if (!params) return {};
+  return model_overlay(*params, measured);
 }
 
 }  // namespace hem::server::http

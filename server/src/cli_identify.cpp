@@ -29,13 +29,16 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 5> kOptions{{
+constexpr std::array<OptionSpec, 6> kOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
     {"rubber", true, "data of the main-rubber-only mount (kr, br from it)"},
     {"json", false, "print JSON (the default output is a short summary)"},
     {"no-fit", false, "skip the global fit"},
+    {"no-time-domain", false,
+     "fit the equivalent-linear model as it is (faster; biased where the describing function "
+     "errs, near fn at large amplitude)"},
     {"help", false, "this text"},
 }};
 
@@ -104,6 +107,7 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
 
   IdentifyOptions options;
   options.global_fit = !args.has("no-fit");
+  if (args.has("no-time-domain")) options.time_domain_passes = 0;
   const IdentificationReport report = identify(std::span(&sample, 1), rubber, options);
   const json j = identification_json(report.samples.front(), report);
   if (args.has("json")) {

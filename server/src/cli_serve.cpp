@@ -21,7 +21,7 @@ constexpr std::array<OptionSpec, 8> kOptions{{
     {"host", true, "address to listen on (default 127.0.0.1; others need HEM_API_TOKEN)"},
     {"db", true, "SQLite file (default data/hem.sqlite, created with demo data)"},
     {"web", true, "folder of the dashboard's static files (default the project's web/)"},
-    {"threads", true, "worker threads (default 8)"},
+    {"threads", true, "worker threads: connections served at once (default 64)"},
     {"max-body-mb", true, "largest request body in MiB (default 64)"},
     {"no-demo", false, "do not seed demo data into an empty database"},
     {"help", false, "this text"},
@@ -57,7 +57,7 @@ int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostr
   options.host = args.value("host").value_or("127.0.0.1");
   options.database = args.value("db").value_or("data/hem.sqlite");
   options.web_root = args.value("web").value_or(HEM_DEFAULT_WEB_DIR);
-  options.threads = whole_number(args, "threads", 8, 1, 256);
+  options.threads = whole_number(args, "threads", ServerOptions{}.threads, 1, 256);
   options.max_body_bytes = static_cast<std::size_t>(whole_number(args, "max-body-mb", 64, 1, 4096))
                            << 20;
   options.seed_demo_data = !args.has("no-demo");

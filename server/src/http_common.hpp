@@ -4,6 +4,7 @@
 
 #include <httplib.h>
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,6 +14,9 @@ namespace hem::server::http {
 
 // Sends `body` as JSON with `status`.
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
+// Sends a shared body (a cached answer) with status 200, without copying it into the response.
+void send_shared(httplib::Response& res, std::shared_ptr<const std::string> body,
+                 const std::string& content_type);
 // The API's error shape {"error": {"code", "message"}}.
 void send_error(httplib::Response& res, int status, const std::string& code,
                 const std::string& message);

@@ -103,6 +103,7 @@ json identification_json(const SampleIdentification& s, const IdentificationRepo
   out["sample"] = s.name;
   out["route"] = s.route == IdentificationRoute::inertia_track ? "inertia_track" : "orifice";
   out["source"] = s.best_source;
+  out["describing_function_max_rel"] = s.describing_function_max_rel;
   add_best(out, s);
   out["kr_source"] = s.kr_source;
   out["br_source"] = s.br_source;

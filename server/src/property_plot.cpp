@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "hem/equivalent_linear.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/units.hpp"
 #include "hem_server/core_json.hpp"
@@ -54,6 +55,37 @@ std::string property_axis_label(Property property) {
 double property_display_value(Property property, const FrfPoint& point) {
   return to_display_units(property,
                           property_value(property, point.stiffness_n_per_m, point.frequency_hz));
+}
+
+std::vector<FrfPoint> model_overlay(const MountParams& params, std::span<const FrfPoint> measured) {
+  if (measured.empty() || params.effects.has_nonlinear()) return {};
+  const EquivalentLinearModel model(params);
+  // Each amplitude's own band, in the order the amplitudes first appear.
+  std::vector<std::pair<double, std::pair<double, double>>> bands;
+  for (const auto& p : measured) {
+    const auto it = std::find_if(bands.begin(), bands.end(),
+                                 [&](const auto& band) { return band.first == p.amplitude_m; });
+    if (it == bands.end()) {
+      bands.push_back({p.amplitude_m, {p.frequency_hz, p.frequency_hz}});
+    } else {
+      it->second.first = std::min(it->second.first, p.frequency_hz);
+      it->second.second = std::max(it->second.second, p.frequency_hz);
+    }
+  }
+  constexpr int kSteps = 240;
+  std::vector<FrfPoint> curves;
+  curves.reserve(bands.size() * (kSteps + 1));
+  for (const auto& [a, band] : bands) {
+    const auto [lo, hi] = band;
+    for (int i = 0; i <= kSteps; ++i) {
+      FrfPoint point;
+      point.amplitude_m = a;
+      point.frequency_hz = lo + (hi - lo) * i / kSteps;
+      point.stiffness_n_per_m = model.stiffness(point.frequency_hz, a);
+      curves.push_back(std::move(point));
+    }
+  }
+  return curves;
 }
 
 PlotSpec property_plot_spec(const PropertyPlotInput& input) {

@@ -1,10 +1,11 @@
 #include "hem_server/svg_plot.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
+#include <string_view>
 
 #include "hem/error.hpp"
 
@@ -37,11 +38,43 @@ std::string escape(std::string_view text) {
   return out;
 }
 
-// Coordinates at 0.01 px: deterministic and small.
-std::string px(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.2f", v);
-  return buffer;
+// The SVG text in one string. A plot of a Table 3 sample with its model has about 3,300
+// numbers: through an ostringstream (locale, sentries) with snprintf for each it took 0.63 ms to
+// draw, with to_chars here 0.20 ms, with the same bytes.
+class SvgText {
+ public:
+  SvgText& operator<<(std::string_view text) {
+    out_.append(text);
+    return *this;
+  }
+  SvgText& operator<<(char c) {
+    out_.push_back(c);
+    return *this;
+  }
+  SvgText& operator<<(int v) {
+    char buffer[16];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+    out_.append(buffer, end);
+    return *this;
+  }
+  std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+// Coordinates at 0.01 px: deterministic and small ("%.2f", which to_chars matches exactly).
+struct Px {
+  double v;
+};
+Px px(double v) {
+  return {v};
+}
+SvgText& operator<<(SvgText& svg, Px p) {
+  char buffer[400];  // the widest double in fixed notation has 309 digits before the point
+  const auto end =
+      std::to_chars(buffer, buffer + sizeof buffer, p.v, std::chars_format::fixed, 2).ptr;
+  return svg << std::string_view(buffer, static_cast<std::size_t>(end - buffer));
 }
 
 // A tick label with the fewest digits that tell neighbouring ticks apart.
@@ -137,7 +170,7 @@ std::string render_svg(const PlotSpec& spec) {
   const double left = 78, right = 170, top = 44, bottom = 62;
   const Axis ax{x_lo, x_hi, spec.log_x, left, spec.width - right};
   const Axis ay{y_lo, y_hi, false, spec.height - bottom, top};
-  std::ostringstream svg;
+  SvgText svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << spec.width << "\" height=\""
       << spec.height << "\" viewBox=\"0 0 " << spec.width << ' ' << spec.height
       << "\" font-family=\"sans-serif\" font-size=\"13\">\n";
@@ -190,18 +223,18 @@ std::string render_svg(const PlotSpec& spec) {
     svg << "<g class=\"series\" clip-path=\"url(#frame)\"><title>" << escape(s.label)
         << "</title>\n";
     if (s.line) {
-      std::string d;
+      svg << "<path d=\"";
       bool pen_down = false;
       for (const auto& [x, y] : s.points) {
         if (!std::isfinite(x) || !std::isfinite(y) || (spec.log_x && x <= 0)) {
           pen_down = false;
           continue;
         }
-        d.append(pen_down ? "L" : "M").append(px(ax.map(x))).append(",").append(px(ay.map(y)));
+        svg << (pen_down ? 'L' : 'M') << px(ax.map(x)) << ',' << px(ay.map(y));
         pen_down = true;
       }
-      svg << "<path d=\"" << d << "\" fill=\"none\" stroke=\"" << escape(colour)
-          << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
+      svg << "\" fill=\"none\" stroke=\"" << escape(colour) << "\" stroke-width=\"2\""
+          << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
     }
     if (s.markers) {
       for (const auto& [x, y] : s.points) {
@@ -241,7 +274,7 @@ std::string render_svg(const PlotSpec& spec) {
     legend_y += 20;
   }
   svg << "</svg>\n";
-  return svg.str();
+  return svg.take();
 }
 
 }  // namespace hem::server

@@ -43,10 +43,11 @@ const DataSet& data() {
   return set;
 }
 
-void identify_benchmark(benchmark::State& state, bool global_fit) {
+void identify_benchmark(benchmark::State& state, bool global_fit, int time_domain_passes = 0) {
   const auto& d = data();
   hem::IdentifyOptions options;
   options.global_fit = global_fit;
+  options.time_domain_passes = time_domain_passes;
   for (auto _ : state) {
     benchmark::DoNotOptimize(hem::identify(std::span(&d.sample, 1), d.rubber, options));
   }
@@ -58,6 +59,13 @@ void BM_IdentifyFixedPointsPimFit(benchmark::State& state) {
   identify_benchmark(state, true);
 }
 BENCHMARK(BM_IdentifyFixedPointsPimFit)->Unit(benchmark::kMillisecond);
+
+// The default of hem identify: the fit repeated twice with the describing function's error
+// taken out by the time-domain model (two Table 3 protocols in the time domain).
+void BM_IdentifyWithTimeDomainCorrection(benchmark::State& state) {
+  identify_benchmark(state, true, 2);
+}
+BENCHMARK(BM_IdentifyWithTimeDomainCorrection)->Unit(benchmark::kMillisecond);
 
 void BM_IdentifyFixedPointsPim(benchmark::State& state) {
   identify_benchmark(state, false);
@@ -104,5 +112,7 @@ int main(int argc, char** argv) {
       {{"BM_IdentifyFixedPointsPimFit", "BM_GlobalFitFromRoughStart",
         "whole identification vs a global fit alone from a 20 % start"},
        {"BM_GlobalFitFromPim", "BM_GlobalFitFromRoughStart",
-        "global fit started from the PIM vs from a 20 % start"}});
+        "global fit started from the PIM vs from a 20 % start"},
+       {"BM_IdentifyWithTimeDomainCorrection", "BM_IdentifyFixedPointsPimFit",
+        "identification with the time-domain correction (hem identify's default) vs without"}});
 }

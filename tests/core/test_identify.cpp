@@ -163,13 +163,65 @@ TEST_F(PaperFlow, GlobalFitRunsFromThePim) {
     EXPECT_TRUE(fit.summary.usable) << fit.summary.message;
     EXPECT_TRUE(fit.summary.covariance_ok);
     EXPECT_FALSE(fit.residuals.empty());
-    // The equivalent-linear model misses the time-domain rig by more than the noise.
-    EXPECT_GT(fit.reduced_chi2, 3) << c.preset;
-    EXPECT_EQ(s.best_source, "pim_corrected");
+    // With the describing function's error taken out by the time-domain model, the fit
+    // describes the rig's data to within their noise and becomes the best estimate.
+    EXPECT_LT(fit.reduced_chi2, 1.5) << c.preset;
+    EXPECT_GT(fit.reduced_chi2, 0.6) << c.preset;
+    EXPECT_GT(s.describing_function_max_rel, c.track ? 0.01 : 0.0) << c.preset;
+    EXPECT_EQ(s.best_source, "global_fit");
     const MountParams& truth = preset(c.preset).params;
     EXPECT_TRUE(test::near_rel(fit.params.Df, truth.Df, 0.05)) << c.preset;
+    // fn of the fit within 0.1 Hz of the rig's (the Q crossing of the orifice with the plate
+    // misses it by 0.17 Hz: the crossing itself moves with the describing function's error).
+    EXPECT_NEAR(natural_frequency_hz(fit.params), natural_frequency_hz(truth), 0.1) << c.preset;
+    for (const auto parameter : fit.free)
+      EXPECT_GT(fit.uncertainty(parameter), 0) << c.preset << " " << params_key(parameter);
   }
 }
+
+#if !HEM_TESTS_SANITIZED
+// The global fit's 1-sigma uncertainties cover the rig's truth in 68 % +- 10 % of 100 seeds
+// (Table 3, 1 % noise, no scatter): they are honest once the describing function's error is
+// taken out; without it they covered Ap, Ku and Df in none.
+TEST(GlobalFitUncertainty, CoversTheTruthInTwoThirdsOfSeeds) {
+  const MountParams& truth = preset("inertia-track-216").params;
+  std::map<std::string, int> covered;
+  const int seeds = 100;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    IdentificationSample s{"seed", rig_points(truth, "paper-table3", 1000 + seed),
+                           geometry(truth, true)};
+    const auto report = identify(std::span(&s, 1), {});
+    const auto& fit = *report.samples.front().global_fit;
+    for (const auto parameter : fit.free) {
+      MountParams t = truth;
+      const double error = std::abs(fit.value(parameter) - [&] {
+        switch (parameter) {
+          case FitParameter::kr:
+            return t.kr_n_per_m;
+          case FitParameter::br:
+            return t.br_ns_per_m;
+          case FitParameter::Ap:
+            return t.Ap_m2;
+          case FitParameter::Ku:
+            return t.Ku_n_per_m5;
+          case FitParameter::Df:
+            return t.Df;
+          default:
+            return 0.0;
+        }
+      }());
+      covered[std::string(params_key(parameter))] += error <= fit.uncertainty(parameter);
+    }
+  }
+  for (const auto& [key, n] : covered) {
+    std::printf("1-sigma coverage of %s over %d seeds: %d %%\n", key.c_str(), seeds,
+                100 * n / seeds);
+    EXPECT_GE(n, 58) << key;
+    EXPECT_LE(n, 78) << key;
+  }
+  EXPECT_EQ(covered.size(), 5u);
+}
+#endif
 
 // ---- Bad input ----
 

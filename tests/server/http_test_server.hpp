@@ -47,6 +47,14 @@ class TestServer {
   std::thread thread_;
 };
 
+// A server on `database` without demo data: what the API tests start from.
+inline server::ServerOptions options_at(const std::filesystem::path& database) {
+  server::ServerOptions o;
+  o.database = database;
+  o.seed_demo_data = false;
+  return o;
+}
+
 inline nlohmann::json json_of(const httplib::Result& r) {
   if (!r) throw std::runtime_error("no response");
   return nlohmann::json::parse(r->body);

@@ -15,14 +15,8 @@ namespace hem::server {
 namespace {
 
 using test::json_of;
+using test::options_at;
 using test::TestServer;
-
-ServerOptions options_at(const std::filesystem::path& database) {
-  ServerOptions o;
-  o.database = database;
-  o.seed_demo_data = false;
-  return o;
-}
 
 void expect_api_error_shape(const std::string& body) {
   const auto json = nlohmann::json::parse(body);

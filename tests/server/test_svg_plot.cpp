@@ -14,13 +14,6 @@
 namespace hem::server {
 namespace {
 
-// xmllint (libxml2-utils) parses the document; exit 0 means well-formed XML.
-bool is_well_formed_xml(const std::string& text) {
-  const auto path = test::test_dir() / "plot.svg";
-  test::write_file(path, text);
-  return std::system(("xmllint --noout \"" + path.string() + "\" 2>/dev/null").c_str()) == 0;
-}
-
 std::size_t count(const std::string& text, const std::string& part) {
   std::size_t n = 0;
   for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + 1))
@@ -49,14 +42,14 @@ TEST(SvgPlot, ValidDeterministicAndComplete) {
   spec.annotations.push_back({"Q", 16.5, 540, "Q 16.5 Hz"});
   const std::string svg = render_svg(spec);
   EXPECT_EQ(svg, render_svg(spec));
-  EXPECT_TRUE(is_well_formed_xml(svg)) << svg.substr(0, 400);
+  EXPECT_TRUE(test::is_well_formed_xml(svg)) << svg.substr(0, 400);
   EXPECT_EQ(count(svg, "<path "), 3u);                                    // one per curve
   EXPECT_EQ(count(svg, "<circle cx=") - count(svg, "r=\"7\""), 8u + 2u);  // markers + legend
   EXPECT_NE(svg.find(">Q</text>"), std::string::npos);
   EXPECT_NE(svg.find("K &lt;sample &amp; &quot;1&quot;&gt;"), std::string::npos);
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
   spec.log_x = true;
-  EXPECT_TRUE(is_well_formed_xml(render_svg(spec)));
+  EXPECT_TRUE(test::is_well_formed_xml(render_svg(spec)));
   spec.series.clear();
   spec.annotations.clear();
   EXPECT_THROW((void)render_svg(spec), InvalidInput);
@@ -75,7 +68,7 @@ TEST(SvgPlot, PropertyPlotsOfRigData) {
     input.measured = points;
     input.fixed_points = &fixed;
     const std::string svg = render_svg(property_plot_spec(input));
-    EXPECT_TRUE(is_well_formed_xml(svg)) << to_string(property);
+    EXPECT_TRUE(test::is_well_formed_xml(svg)) << to_string(property);
     EXPECT_EQ(count(svg, "<path "), 4u) << to_string(property);  // four amplitudes
     const std::string label(1, fixed_point_label(property));
     if (!fixed.of(property).empty()) {

@@ -161,6 +161,13 @@ inline ReferenceTable read_reference_csv(const std::string& name) {
   return table;
 }
 
+// xmllint (libxml2-utils) parses the text; true when it is well-formed XML.
+inline bool is_well_formed_xml(const std::string& text) {
+  const auto path = test_dir() / "document.xml";
+  write_file(path, text);
+  return std::system(("xmllint --noout \"" + path.string() + "\" 2>/dev/null").c_str()) == 0;
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string out, err;

@@ -5,6 +5,7 @@
 // standard uncertainty, started from the PIM values. Parameters are fitted in log units
 // (p = p0 exp(x)) for conditioning; the covariance comes from the Jacobian at the solution.
 
+#include <complex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -46,6 +47,10 @@ struct GlobalFitOptions {
   // Multiply the covariance by the reduced chi-square when it exceeds 1 (Birge ratio): honest
   // uncertainties when the model does not describe the data to within the noise.
   bool scale_covariance_by_chi2 = false;
+  // Per point, a factor on the model's K*: the time-domain model's K* over the
+  // equivalent-linear one at a reference parameter set (model_fit.hpp), so that the fit is not
+  // biased by what the describing function misses (empty: none).
+  std::vector<std::complex<double>> correction;
   // Bands of the residual report (per property k and k').
   std::vector<ResidualBand> bands{{"below 50 Hz", 0, 50}, {"50 Hz and above", 50, 1e30}};
 };

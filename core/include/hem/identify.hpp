@@ -43,6 +43,11 @@ struct IdentifyOptions {
   // stays the best estimate: on data of the time-domain rig the equivalent-linear model's own
   // error exceeds the noise and biases a fit of every point (fn of an orifice by > 1 Hz).
   double global_fit_max_reduced_chi2 = 3;
+  // Take the describing function's error out of the global fit: the time-domain model's K*
+  // over the equivalent-linear one at the fitted parameters multiplies the model, and the fit
+  // is repeated (this many passes; 0: the equivalent-linear model alone). On rig data the
+  // error (up to 2.2 % near fn at 1 mm) is far above the noise and biases every parameter.
+  int time_domain_passes = 2;
   // Also free Kl in the global fit (the paper sets it to 0).
   bool fit_Kl = false;
   // Solver settings of the global fit; its `free` list is set per sample from what is known.
@@ -99,6 +104,8 @@ struct SampleIdentification {
   PimResult pim;
   CorrectedPimResult pim_corrected;
   std::optional<GlobalFitResult> global_fit;
+  // Largest |K_time-domain / K_equivalent-linear - 1| over the points at the fit (0 without).
+  double describing_function_max_rel = 0;
   MountParams best;         // the global fit where it describes the data, else the corrected PIM
   std::string best_source;  // "global_fit" or "pim_corrected"
 };

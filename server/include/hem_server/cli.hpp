@@ -21,6 +21,7 @@ int simulate_command(std::span<const std::string> args, std::ostream& out, std::
 int rig_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int frf_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int identify_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int diagnose_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int fixed_points_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int serve_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 

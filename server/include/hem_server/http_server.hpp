@@ -27,8 +27,11 @@ struct ServerOptions {
   std::optional<std::string> api_token;
   // Request bodies above this many bytes are refused with 413.
   std::size_t max_body_bytes = std::size_t{64} << 20;
-  // Worker threads serving requests (a bounded pool).
-  int threads = 8;
+  // Worker threads serving requests (a bounded pool). httplib 0.11 serves a connection on one
+  // worker for its whole life, an idle keep-alive one too (up to 5 s after its last request),
+  // so this bounds the connections served at once: with 8, a ninth client waited 5 s behind
+  // eight idle browser connections. An idle worker costs a stack, no CPU.
+  int threads = 64;
   // Socket read and write timeouts, seconds.
   int timeout_s = 30;
   // On first start with an empty database, store demo samples made by the virtual rig.

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "hem/fixed_points.hpp"
 #include "hem/measurement.hpp"
@@ -27,6 +28,11 @@ struct PropertyPlotInput {
 std::string property_axis_label(Property property);
 // A property's value in display units (N/mm, degrees, N s/mm).
 double property_display_value(Property property, const FrfPoint& point);
+
+// The model's curves to overlay on measured data: at every measured amplitude, the
+// equivalent-linear model on a dense grid (241 frequencies) over the band measured at that
+// amplitude. Empty if the params carry nonlinear effects, which that model does not describe.
+std::vector<FrfPoint> model_overlay(const MountParams& params, std::span<const FrfPoint> measured);
 
 PlotSpec property_plot_spec(const PropertyPlotInput& input);
 // {"property", "x_label", "y_label", "series": [{"label", "kind", "points": [[f, v], ...]}],

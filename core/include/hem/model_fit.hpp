@@ -1,0 +1,87 @@
+#pragma once
+// Least squares of any subset of a model's parameters, effects' parameters included, to the
+// dynamic stiffness of a mount (and, when given, of its main-rubber-only mount, which shares
+// kr, br and the rig's artefacts), evaluated by the harmonic balance (harmonic_balance.hpp)
+// times a per-point correction: the time-domain model's K* over the harmonic balance's, at a
+// reference parameter set, so that what the one-harmonic approximation misses is not fitted as
+// if it were physics. Residuals Re and Im over each point's standard uncertainty; Ceres'
+// Levenberg-Marquardt; covariance from the Jacobian at the solution.
+
+#include <complex>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hem/measurement.hpp"
+#include "hem/params.hpp"
+
+namespace hem {
+
+// One fitted quantity: where it lives in the parameters and how it is scaled in the fit.
+struct FreeParameter {
+  std::string key;  // "kr_n_per_m", or "<effect id>.<field>" for an effect's parameter
+  std::function<double&(MountParams&)> field;
+  // log: value = start exp(x) (positive, relative steps); linear: value = typical x' >= 0, for
+  // quantities that may be 0 (a mass, a delay, a compliance).
+  bool log_scale = true;
+  double typical = 1;  // linear scale: the size of a step of one in the fit's coordinate
+  // Bounds on the value (log scale: both must be positive), where the physics has a range: a
+  // parameter the data do not determine then stays where the model is valid.
+  std::optional<double> lower, upper;
+};
+
+// The base parameters by key: kr_n_per_m, br_ns_per_m, Ap_m2, Ku_n_per_m5, Df, li_m, Kl_n_per_m5
+// (Kl linear, typical 0.05 Ku of `reference`). Throws InvalidInput on another key.
+FreeParameter base_parameter(std::string_view key, const MountParams& reference);
+
+struct ModelFitData {
+  std::span<const FrfPoint> points;
+  // K*_time-domain / K*_harmonic-balance per point (empty: 1 everywhere).
+  std::span<const std::complex<double>> correction;
+  // The main-rubber-only mount measured on the same rig (may be empty): modelled by the same
+  // parameters with no fluid (Ap = 0) and only the effects of the rubber and of the rig
+  // (rubber_viscoelasticity, drive_point_mass, force_sensor_lag).
+  std::span<const FrfPoint> rubber_points;
+};
+
+struct ModelFitOptions {
+  double fallback_relative_uncertainty = 0.01;  // for points without uncertainties
+  int max_iterations = 60;
+};
+
+struct ModelFitResult {
+  MountParams params;
+  std::vector<std::string> keys;              // free parameters, in the order below
+  std::vector<double> values, uncertainties;  // SI, one standard deviation
+  double chi2 = 0;
+  int residuals = 0;  // 2 x (points + rubber points)
+  double reduced_chi2 = 0;
+  bool usable = false;
+  bool covariance_ok = false;
+  int iterations = 0;
+  std::string message;
+};
+
+// Throws InvalidInput when there are fewer residuals than free parameters or the start is
+// invalid. A fit that fails to converge is reported (usable = false), not thrown.
+ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
+                         std::span<const FreeParameter> free, const ModelFitOptions& options = {});
+
+// Standard uncertainties of k and k' of a point, the fallback where it has none.
+std::pair<double, double> point_uncertainties(const FrfPoint& point, double fallback_relative);
+
+// The model's K* at every point (harmonic balance x correction).
+std::vector<std::complex<double>> predict(const MountParams& params,
+                                          std::span<const FrfPoint> points,
+                                          std::span<const std::complex<double>> correction = {});
+
+// The rubber-only mount of `params` (see ModelFitData::rubber_points).
+MountParams rubber_only(const MountParams& params);
+
+// K*_time-domain / K*_harmonic-balance at every point, for ModelFitData::correction.
+std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
+                                                                 std::span<const FrfPoint> points);
+
+}  // namespace hem

@@ -1,0 +1,314 @@
+#include "hem/model_fit.hpp"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "hem/error.hpp"
+#include "hem/harmonic_balance.hpp"
+#include "hem/time_domain.hpp"
+#include "hem/units.hpp"
+
+namespace hem {
+namespace {
+
+// The fit's coordinates start at 1 (Ceres' numeric derivative steps relative to |x|):
+// log: p = p0 exp(x - 1); linear: p = typical (x - 1), x >= 1 (clamped inside).
+class Coordinates {
+ public:
+  Coordinates(const MountParams& start, std::span<const FreeParameter> free)
+      : start_(start), free_(free.begin(), free.end()) {
+    for (auto& f : free_) {
+      const double v = f.field(start_);
+      start_values_.push_back(v);
+      if (f.log_scale && !(v > 0)) {
+        throw InvalidInput("fit: start value of " + f.key + " must be positive, got " +
+                           std::to_string(v));
+      }
+      if (!f.log_scale && !(f.typical > 0)) {
+        throw InvalidInput("fit: typical size of " + f.key + " must be positive");
+      }
+    }
+  }
+  std::vector<double> start_x() const {
+    std::vector<double> x;
+    for (std::size_t i = 0; i < free_.size(); ++i) {
+      x.push_back(free_[i].log_scale ? 1.0
+                                     : 1.0 + std::max(0.0, start_values_[i]) / free_[i].typical);
+    }
+    return x;
+  }
+  MountParams params(const double* x) const {
+    MountParams p = start_;
+    for (std::size_t i = 0; i < free_.size(); ++i)
+      free_[i].field(p) = value(i, x[i]);
+    return p;
+  }
+  double value(std::size_t i, double x) const {
+    return free_[i].log_scale ? start_values_[i] * std::exp(x - 1.0)
+                              : free_[i].typical * std::max(0.0, x - 1.0);
+  }
+  double derivative(std::size_t i, double x) const {
+    return free_[i].log_scale ? value(i, x) : free_[i].typical;
+  }
+  const std::vector<FreeParameter>& free() const { return free_; }
+
+ private:
+  MountParams start_;
+  std::vector<FreeParameter> free_;
+  std::vector<double> start_values_;
+};
+
+struct Residuals {
+  const Coordinates* coordinates;
+  const ModelFitData* data;
+  std::vector<std::pair<double, double>> sigmas;  // points then rubber points
+
+  bool operator()(double const* const* parameters, double* out) const {
+    try {
+      const MountParams p = coordinates->params(parameters[0]);
+      const HarmonicBalanceModel model(p);
+      std::size_t r = 0;
+      const auto add = [&](const FrfPoint& point, std::complex<double> k) {
+        const std::complex<double> d = k - point.stiffness_n_per_m;
+        out[2 * r] = d.real() / sigmas[r].first;
+        out[2 * r + 1] = d.imag() / sigmas[r].second;
+        ++r;
+      };
+      for (std::size_t i = 0; i < data->points.size(); ++i) {
+        const auto& point = data->points[i];
+        std::complex<double> k = model.stiffness(point.frequency_hz, point.amplitude_m);
+        if (!data->correction.empty()) k *= data->correction[i];
+        add(point, k);
+      }
+      if (!data->rubber_points.empty()) {
+        const HarmonicBalanceModel rubber(rubber_only(p));
+        for (const auto& point : data->rubber_points)
+          add(point, rubber.stiffness(point.frequency_hz, point.amplitude_m));
+      }
+      // A parameter set where the model breaks down (an amplitude solve that overflows) is
+      // outside the valid range as well.
+      for (std::size_t i = 0; i < 2 * r; ++i)
+        if (!std::isfinite(out[i])) return false;
+      return true;
+    } catch (const Error&) {
+      return false;  // outside the valid range: Ceres shortens the step
+    }
+  }
+};
+
+struct Forwarder {
+  const Residuals* residuals;
+  bool operator()(double const* const* parameters, double* out) const {
+    return (*residuals)(parameters, out);
+  }
+};
+
+}  // namespace
+
+FreeParameter base_parameter(std::string_view key, const MountParams& reference) {
+  const auto make = [&](double& (*field)(MountParams&)) {
+    return FreeParameter{std::string(key), field, true, 1, std::nullopt, std::nullopt};
+  };
+  if (key == "kr_n_per_m") return make([](MountParams& p) -> double& { return p.kr_n_per_m; });
+  if (key == "br_ns_per_m") return make([](MountParams& p) -> double& { return p.br_ns_per_m; });
+  if (key == "Ap_m2") return make([](MountParams& p) -> double& { return p.Ap_m2; });
+  if (key == "Ku_n_per_m5") return make([](MountParams& p) -> double& { return p.Ku_n_per_m5; });
+  if (key == "Df") return make([](MountParams& p) -> double& { return p.Df; });
+  if (key == "li_m") return make([](MountParams& p) -> double& { return p.li_m; });
+  if (key == "Kl_n_per_m5") {
+    return FreeParameter{std::string(key),
+                         [](MountParams& p) -> double& { return p.Kl_n_per_m5; },
+                         false,
+                         0.05 * reference.Ku_n_per_m5,
+                         0.0,
+                         reference.Ku_n_per_m5};
+  }
+  throw InvalidInput("fit: " + std::string(key) + " is not a base parameter that can be fitted");
+}
+
+std::pair<double, double> point_uncertainties(const FrfPoint& p, double fallback_relative) {
+  const double fallback = fallback_relative * std::abs(p.stiffness_n_per_m);
+  const auto usable = [&](const std::optional<double>& u) {
+    return u && *u > 0 && std::isfinite(*u) ? *u : fallback;
+  };
+  return {usable(p.k_uncertainty_n_per_m), usable(p.k2_uncertainty_n_per_m)};
+}
+
+MountParams rubber_only(const MountParams& params) {
+  MountParams p = params;
+  p.Ap_m2 = 0;
+  Effects kept;
+  kept.rubber_viscoelasticity = params.effects.rubber_viscoelasticity;
+  kept.drive_point_mass = params.effects.drive_point_mass;
+  kept.force_sensor_lag = params.effects.force_sensor_lag;
+  p.effects = kept;
+  return p;
+}
+
+std::vector<std::complex<double>> predict(const MountParams& params,
+                                          std::span<const FrfPoint> points,
+                                          std::span<const std::complex<double>> correction) {
+  const HarmonicBalanceModel model(params);
+  std::vector<std::complex<double>> out;
+  out.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::complex<double> k = model.stiffness(points[i].frequency_hz, points[i].amplitude_m);
+    if (!correction.empty()) k *= correction[i];
+    out.push_back(k);
+  }
+  return out;
+}
+
+std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
+                                                                 std::span<const FrfPoint> points) {
+  const HarmonicBalanceModel model(params);
+  TimeDomainOptions options;
+  options.harmonics = 1;
+  // Bounded work: a fit may ask for a membrane that rattles on a stiff cage, whose periodic
+  // state takes thousands of periods to settle. Where the time domain does not settle in a few
+  // hundred periods (or throws), that point keeps the harmonic balance as it is (factor 1).
+  options.max_settle_periods = 300;
+  std::vector<std::complex<double>> out;
+  out.reserve(points.size());
+  // The membrane's contact sets the time step; past this many steps a period the point keeps
+  // factor 1 as well (the rig's own decoupler presets need about 3000 at 2 Hz).
+  double contact_hz = 0;
+  if (const auto& d = params.effects.decoupler) {
+    contact_hz =
+        std::sqrt((params.Ku_n_per_m5 * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m + d->kc_n_per_m) /
+                  (params.rho_kg_per_m3 * d->ld_m * d->Ad_m2)) /
+        (2 * units::kPi);
+  }
+  for (const auto& p : points) {
+    std::complex<double> factor = 1.0;
+    if (options.min_steps_per_contact_period * contact_hz / p.frequency_hz > 20000) {
+      out.push_back(factor);
+      continue;
+    }
+    try {
+      const auto td = simulate_dwell(params, p.frequency_hz, p.amplitude_m, options);
+      const auto hb = model.stiffness(p.frequency_hz, p.amplitude_m);
+      if (td.summary.converged && std::isfinite(std::abs(td.stiffness_n_per_m / hb))) {
+        factor = td.stiffness_n_per_m / hb;
+      }
+    } catch (const Error&) {
+      // as above: factor 1
+    }
+    out.push_back(factor);
+  }
+  return out;
+}
+
+ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
+                         std::span<const FreeParameter> free, const ModelFitOptions& options) {
+  // Ceres logs through glog at ERROR level when a start lies where the model is invalid; that
+  // outcome is reported in the result, so the log would only be noise on a server's console.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
+  validate(start);
+  if (!data.correction.empty() && data.correction.size() != data.points.size()) {
+    throw InvalidInput("fit: " + std::to_string(data.correction.size()) + " corrections for " +
+                       std::to_string(data.points.size()) + " points");
+  }
+  const int n = static_cast<int>(free.size());
+  const int m = 2 * static_cast<int>(data.points.size() + data.rubber_points.size());
+  if (n == 0) throw InvalidInput("fit: no free parameter");
+  if (m <= n) {
+    throw InvalidInput("fit: " + std::to_string(m) + " residuals, not more than the " +
+                       std::to_string(n) + " free parameters");
+  }
+  const Coordinates coordinates(start, free);
+  Residuals residuals{&coordinates, &data, {}};
+  for (const auto& p : data.points)
+    residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
+  for (const auto& p : data.rubber_points)
+    residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
+
+  std::vector<double> x = coordinates.start_x();
+  ceres::Problem problem;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<Forwarder, ceres::CENTRAL>(
+      new Forwarder{&residuals});
+  cost->AddParameterBlock(n);
+  cost->SetNumResiduals(m);
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  for (int i = 0; i < n; ++i) {
+    const auto& f = free[static_cast<std::size_t>(i)];
+    MountParams probe = start;
+    const double v0 = f.field(probe);
+    const auto coordinate = [&](double value) {
+      return f.log_scale ? 1.0 + std::log(value / v0) : 1.0 + value / f.typical;
+    };
+    double lo = f.log_scale ? -1e300 : 1.0;
+    double hi = 1e300;
+    if (f.lower && (!f.log_scale || *f.lower > 0)) lo = std::max(lo, coordinate(*f.lower));
+    if (f.upper && (!f.log_scale || *f.upper > 0)) hi = std::max(lo, coordinate(*f.upper));
+    auto& xi = x[static_cast<std::size_t>(i)];
+    xi = std::clamp(xi, lo, hi);  // a start outside the bounds moves to the nearest one
+    if (lo > -1e300) problem.SetParameterLowerBound(x.data(), i, lo);
+    if (hi < 1e300) problem.SetParameterUpperBound(x.data(), i, hi);
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = 1e-10;
+  solver.parameter_tolerance = 1e-9;
+  solver.gradient_tolerance = 1e-12;
+  solver.logging_type = ceres::SILENT;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+
+  ModelFitResult result;
+  result.params = coordinates.params(x.data());
+  result.chi2 = 2.0 * summary.final_cost;
+  result.residuals = m;
+  result.reduced_chi2 = result.chi2 / (m - n);
+  result.usable = summary.IsSolutionUsable();
+  result.iterations = static_cast<int>(summary.iterations.size());
+  result.message = summary.message;
+
+  // Covariance (J^T J)^-1 of the coordinates from the Jacobian at the solution, by SVD: a
+  // direction the data do not determine (singular value below 1e-9 of the largest) leaves the
+  // covariance undefined, reported as infinite uncertainties instead of a made-up number.
+  ceres::CRSMatrix crs;
+  double cost_at_solution = 0;
+  const bool evaluated = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_at_solution,
+                                          nullptr, nullptr, &crs);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m, n);
+  if (evaluated) {
+    for (int row = 0; row < crs.num_rows; ++row) {
+      for (int k = crs.rows[static_cast<std::size_t>(row)];
+           k < crs.rows[static_cast<std::size_t>(row) + 1]; ++k) {
+        jacobian(row, crs.cols[static_cast<std::size_t>(k)]) =
+            crs.values[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeThinV);
+  const auto& singular = svd.singularValues();
+  result.covariance_ok = evaluated && jacobian.allFinite() && singular.size() == n &&
+                         singular[n - 1] > 1e-9 * singular[0];
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  if (result.covariance_ok) {
+    const Eigen::VectorXd inverse_squares = singular.array().square().inverse();
+    cov = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
+  }
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    result.keys.push_back(free[i].key);
+    result.values.push_back(coordinates.value(i, x[i]));
+    result.uncertainties.push_back(result.covariance_ok
+                                       ? std::sqrt(std::max(0.0, cov(k, k))) *
+                                             std::abs(coordinates.derivative(i, x[i]))
+                                       : std::numeric_limits<double>::infinity());
+  }
+  return result;
+}
+
+}  // namespace hem

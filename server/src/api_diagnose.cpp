@@ -1,0 +1,223 @@
+// The diagnosis over REST: POST /api/samples/{id}/diagnose queues a job (202, poll
+// GET /api/jobs/{id}); the finished report is stored as a diagnosis of the sample. Also the
+// stored diagnoses, their residual plots (before and after), and adopting a model
+// (POST /api/samples/{id}/models), e.g. the extended model of a diagnosis.
+
+#include <algorithm>
+
+#include "api_common.hpp"
+#include "hem/diagnosis.hpp"
+#include "hem/effect_candidates.hpp"
+#include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/identify.hpp"
+#include "hem_server/diagnosis_json.hpp"
+#include "hem_server/json_body.hpp"
+#include "hem_server/params_json.hpp"
+#include "hem_server/svg_plot.hpp"
+
+namespace hem::server::http {
+namespace {
+
+using nlohmann::json;
+
+std::vector<std::string> string_list(const json* value, const std::string& key) {
+  std::vector<std::string> out;
+  if (!value) return out;
+  if (!value->is_array()) throw InvalidInput("request body: " + key + " must be a list of ids");
+  for (const auto& item : *value) {
+    if (!item.is_string()) throw InvalidInput("request body: " + key + " must be a list of ids");
+    out.push_back(item.get<std::string>());
+  }
+  return out;
+}
+
+void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
+  const long long id = path_id(req);
+  std::optional<long long> rubber_id;
+  DiagnosisOptions options;
+  if (!req.body.empty()) {
+    const json body_json = json_body(req);
+    JsonObjectReader body(body_json, "request body");
+    rubber_id = body.optional_integer("rubber_sample_id");
+    options.candidates = string_list(body.raw("candidates"), "candidates");
+    options.pairs = body.optional_boolean("pairs").value_or(true);
+    body.finish();
+  }
+  // Read and check everything now, so that a bad request is answered at once, not in the job.
+  DiagnosisInput input;
+  {
+    auto store = context.stores.lease();
+    input.known = store->sample(id).geometry;
+    input.points = average_repeated_points(store->frf_points_of_sample(id));
+    if (rubber_id) {
+      (void)store->sample(*rubber_id);
+      input.rubber_points = average_repeated_points(store->frf_points_of_sample(*rubber_id));
+    }
+  }
+  if (input.points.empty()) {
+    throw InvalidInput("sample " + std::to_string(id) + " has no dwells yet");
+  }
+  if (rubber_id && input.rubber_points.empty()) {
+    throw InvalidInput("rubber sample " + std::to_string(*rubber_id) + " has no dwells");
+  }
+  const auto missing = input.known.missing_keys();
+  for (const auto* key : {"Ai_m2", "di_m", "rho_kg_per_m3", "mu_pa_s"}) {
+    if (std::find(missing.begin(), missing.end(), key) != missing.end()) {
+      throw InvalidInput("sample " + std::to_string(id) + " lacks the geometry key " + key +
+                         " a diagnosis needs (PATCH the sample to add it)");
+    }
+  }
+  for (const auto& candidate : options.candidates)
+    (void)effect_candidate(candidate);  // unknown ids are the caller's mistake: 400 now
+
+  json job = context.jobs.submit(
+      id, [&context, id, input = std::move(input), options](const JobProgress& progress) {
+        DiagnosisOptions o = options;
+        o.progress = progress;
+        const DiagnosisReport report = diagnose(input, o);
+        JobOutcome outcome;
+        outcome.result = diagnosis_json(report);
+        auto store = context.stores.lease();
+        const db::Diagnosis stored =
+            store->add_diagnosis(id, {report.cause, outcome.result.dump(), std::nullopt});
+        outcome.result["diagnosis_id"] = stored.id;
+        outcome.diagnosis_id = stored.id;
+        return outcome;
+      });
+  res.set_header("Location", "/api/jobs/" + job["id"].get<std::string>());
+  send_json(res, {{"job", job}}, 202);
+}
+
+json diagnosis_summary(const db::Diagnosis& d) {
+  const json result = json::parse(d.result_json);
+  return {{"id", d.id},
+          {"sample_id", d.sample_id},
+          {"created", iso_time(d.created_at)},
+          {"cause", d.cause},
+          {"gain", result.value("gain", 1.0)}};
+}
+
+// Residuals over the uncertainty of one property, before (baseline) and after (extended).
+std::string residual_plot(const json& result, const std::string& property) {
+  PlotSpec spec;
+  const std::string name = property == "k" ? "k (in-phase)" : "k' (out-of-phase)";
+  const std::string cause = result.value("cause", "none");
+  spec.title = "Residuals of " + name + ": the paper's model (dashed) and " +
+               (cause == "none" ? std::string("no extension (none named)") : "with " + cause);
+  spec.x_label = "frequency (Hz)";
+  spec.y_label = "(model - measured) / uncertainty";
+  const auto& palette = plot_palette();
+  std::size_t colour = 0;
+  for (const auto& s : result.at("series")) {
+    if (s.at("property") != property) continue;
+    const auto& f = s.at("frequency_hz");
+    const auto& measured = s.at("measured");
+    const auto& sigma = s.at("uncertainty");
+    PlotSeries before, after;
+    const std::string amplitude = format_number(s.at("amplitude_mm").get<double>()) + " mm";
+    before.label = amplitude + " before";
+    after.label = amplitude + " after";
+    before.color = after.color = palette[colour++ % palette.size()];
+    before.dashed = true;
+    before.markers = true;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const double u = sigma[i].get<double>();
+      before.points.emplace_back(
+          f[i].get<double>(), (s.at("baseline")[i].get<double>() - measured[i].get<double>()) / u);
+      after.points.emplace_back(
+          f[i].get<double>(), (s.at("extended")[i].get<double>() - measured[i].get<double>()) / u);
+    }
+    spec.series.push_back(std::move(before));
+    spec.series.push_back(std::move(after));
+  }
+  if (spec.series.empty()) throw NotFound("the diagnosis has no series of " + property);
+  return render_svg(spec);
+}
+
+void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
+  const long long id = path_id(req);
+  const json body_json = json_body(req);
+  JsonObjectReader body(body_json, "request body");
+  const json* params = body.raw("params");
+  if (!params) throw InvalidInput("request body: params (a hem-params object) is required");
+  const std::string source = body.optional_string("source").value_or("adopted");
+  const std::string label = body.optional_string("label").value_or(source);
+  body.finish();
+  const MountParams checked = params_from_json(*params, "params").params.complete();
+  auto store = context.stores.lease();
+  const db::Model model =
+      store->add_model(id, {label, params_to_json(checked).dump(), std::nullopt});
+  send_json(res,
+            {{"model",
+              {{"id", model.id},
+               {"sample_id", model.sample_id},
+               {"label", model.label},
+               {"created", iso_time(model.created_at)},
+               {"params", json::parse(model.params_json)}}}},
+            201);
+}
+
+}  // namespace
+
+void register_diagnose_routes(httplib::Server& server, ApiContext& context) {
+  server.Post(R"(/api/samples/(\d+)/diagnose)",
+              [&context](const httplib::Request& req, httplib::Response& res) {
+                start_diagnosis(context, req, res);
+              });
+  server.Get(R"(/api/jobs/([A-Za-z0-9]+))",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const auto job = context.jobs.find(req.matches[1].str());
+               if (!job) throw NotFound("no job " + req.matches[1].str());
+               send_json(res, *job);
+             });
+  server.Get(R"(/api/samples/(\d+)/diagnoses)",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               auto store = context.stores.lease();
+               (void)store->sample(id);
+               json list = json::array();
+               for (const auto& d : store->diagnoses_of_sample(id))
+                 list.push_back(diagnosis_summary(d));
+               send_json(res, {{"diagnoses", list}});
+             });
+  server.Get(R"(/api/diagnoses/(\d+))",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               auto store = context.stores.lease();
+               const db::Diagnosis d = store->diagnosis(path_id(req));
+               json result = json::parse(d.result_json);
+               result["id"] = d.id;
+               result["sample_id"] = d.sample_id;
+               result["created"] = iso_time(d.created_at);
+               send_json(res, result);
+             });
+  server.Get(R"(/api/diagnoses/(\d+)/plots/(k|k2)\.svg)", [&context](const httplib::Request& req,
+                                                                     httplib::Response& res) {
+    std::string result;
+    {
+      auto store = context.stores.lease();
+      result = store->diagnosis(path_id(req)).result_json;
+    }
+    res.set_content(residual_plot(json::parse(result), req.matches[2].str()), "image/svg+xml");
+  });
+  server.Post(R"(/api/samples/(\d+)/models)",
+              [&context](const httplib::Request& req, httplib::Response& res) {
+                adopt_model(context, req, res);
+              });
+  server.Get(R"(/api/samples/(\d+)/models)",
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               auto store = context.stores.lease();
+               (void)store->sample(id);
+               json list = json::array();
+               for (const auto& m : store->models_of_sample(id)) {
+                 list.push_back({{"id", m.id},
+                                 {"label", m.label},
+                                 {"created", iso_time(m.created_at)},
+                                 {"params", json::parse(m.params_json)}});
+               }
+               send_json(res, {{"models", list}});
+             });
+}
+
+}  // namespace hem::server::http

@@ -1,0 +1,101 @@
+// `hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv] --json`: what the paper's model
+// gets wrong on the data, the cause among the effects of effects.md, the extended model and its
+// gain on held-out data (interfaces.md section 3).
+
+#include <array>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "hem/diagnosis.hpp"
+#include "hem/error.hpp"
+#include "hem/identify.hpp"
+#include "hem_server/cli.hpp"
+#include "hem_server/cli_args.hpp"
+#include "hem_server/cli_common.hpp"
+#include "hem_server/diagnosis_json.hpp"
+#include "hem_server/params_json.hpp"
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<OptionSpec, 7> kOptions{{
+    {"geometry", true,
+     "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
+     "any further key is held fixed"},
+    {"rubber", true, "data of the main-rubber-only mount (kr, br and what only it resolves)"},
+    {"candidates", true, "comma-separated effect ids to try (default: every effect)"},
+    {"extended-params", true, "write the extended model as a hem-params file here"},
+    {"json", false, "print the report as JSON (the default output is the summary)"},
+    {"no-pairs", false, "do not try pairs of effects"},
+    {"help", false, "this text"},
+}};
+
+constexpr std::string_view kUsage =
+    "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv] [--json]\n"
+    "Fits the paper's model to DATA.csv, shows what it gets wrong (per property, amplitude and\n"
+    "band, against the noise), fits every effect of effects.md as an extension, scores each on\n"
+    "held-out amplitudes and bands, and names the cause only when its gain is significant\n"
+    "(otherwise `none`). The extended model is a hem-params file `hem simulate` accepts.\n";
+
+std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
+  const auto points = read_frf_points(path, {}, err, "diagnose");
+  if (points.empty()) throw InvalidInput(path + ": no data points");
+  return average_repeated_points(points);
+}
+
+std::vector<std::string> split_ids(const std::string& list) {
+  std::vector<std::string> ids;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const auto comma = list.find(',', start);
+    const auto id =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!id.empty()) ids.push_back(id);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return ids;
+}
+
+}  // namespace
+
+int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
+  const Arguments args(raw, kOptions);
+  if (args.has("help")) {
+    out << kUsage << options_help(kOptions);
+    return kExitOk;
+  }
+  if (args.positional().size() != 1) {
+    throw InvalidInput("give one DATA.csv (see hem diagnose --help)");
+  }
+  DiagnosisInput input;
+  input.known = load_params_file(args.required("geometry")).params;
+  input.points = read_points(args.positional().front(), err);
+  if (const auto path = args.value("rubber")) input.rubber_points = read_points(*path, err);
+  DiagnosisOptions options;
+  if (const auto list = args.value("candidates")) options.candidates = split_ids(*list);
+  options.pairs = !args.has("no-pairs");
+
+  const DiagnosisReport report = diagnose(input, options);
+  const json j = diagnosis_json(report);
+  if (const auto path = args.value("extended-params")) {
+    std::ofstream file(*path);
+    file << params_to_json(report.extended.params).dump(2) << '\n';
+    if (!file) throw InvalidInput(*path + ": cannot write the extended model");
+  }
+  if (args.has("json")) {
+    out << j.dump(2) << '\n';
+  } else {
+    out << "cause: " << report.cause << " (gain " << report.gain << ")\n" << report.summary << '\n';
+  }
+  err << "hem diagnose: " << input.points.size() << " points, " << report.ranking.size()
+      << " candidates, " << report.fold_names.size() << " folds, " << report.seconds << " s\n";
+  return kExitOk;
+}
+
+}  // namespace hem::server

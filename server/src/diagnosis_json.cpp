@@ -1,0 +1,99 @@
+#include "hem_server/diagnosis_json.hpp"
+
+#include <cmath>
+
+#include "hem/units.hpp"
+#include "hem_server/params_json.hpp"
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+
+// A number that may be undefined (an undetermined uncertainty) as null, not as a made-up value.
+json number_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+json model_json(const ModelScore& m, bool with_params) {
+  json j{{"effect", m.effect},
+         {"heldout_rms", m.heldout_rms},
+         {"heldout_chi2", m.heldout_chi2},
+         {"heldout_residuals", m.heldout_residuals},
+         {"gain", m.gain},
+         {"significant", m.significant},
+         {"identifiable", m.identifiable},
+         {"bic", m.bic},
+         {"reduced_chi2", m.fit.reduced_chi2},
+         {"seconds", m.seconds}};
+  if (with_params) j["params"] = params_to_json(m.params);
+  json fitted = json::object();
+  for (std::size_t i = 0; i < m.fit.keys.size(); ++i) {
+    fitted[m.fit.keys[i]] = {{"value", m.fit.values[i]},
+                             {"uncertainty", number_or_null(m.fit.uncertainties[i])}};
+  }
+  j["fitted"] = fitted;
+  if (m.magnitude) j["magnitude"] = {{"name", m.magnitude_name}, {"value", *m.magnitude}};
+  if (!m.note.empty()) j["note"] = m.note;
+  json folds = json::array();
+  for (const double c : m.fold_chi2)
+    folds.push_back(number_or_null(c));
+  j["fold_chi2"] = folds;
+  return j;
+}
+
+}  // namespace
+
+json diagnosis_json(const DiagnosisReport& r) {
+  json ranking = json::array();
+  for (const auto& m : r.ranking)
+    ranking.push_back(model_json(m, true));
+  json pairs = json::array();
+  for (const auto& m : r.pairs)
+    pairs.push_back(model_json(m, true));
+  json findings = json::array();
+  for (const auto& f : r.findings) {
+    json j{{"property", f.property}, {"amplitude_mm", units::m_to_mm(f.amplitude_m)},
+           {"lo_hz", f.lo_hz},       {"hi_hz", f.hi_hz},
+           {"max_rel", f.max_rel},   {"rms_normalised", f.rms_normalised},
+           {"text", f.text}};
+    if (f.growth_exponent) j["growth_exponent"] = *f.growth_exponent;
+    findings.push_back(j);
+  }
+  json series = json::array();
+  for (const auto& s : r.series) {
+    const auto mm = [](const std::vector<double>& v) {
+      json a = json::array();
+      for (const double x : v)
+        a.push_back(units::n_per_m_to_n_per_mm(x));
+      return a;
+    };
+    series.push_back({{"property", s.property},
+                      {"amplitude_mm", units::m_to_mm(s.amplitude_m)},
+                      {"frequency_hz", s.frequency_hz},
+                      {"measured", mm(s.measured)},
+                      {"baseline", mm(s.baseline)},
+                      {"extended", mm(s.extended)},
+                      {"uncertainty", mm(s.uncertainty)}});
+  }
+  return {{"cause", r.cause},
+          {"causes", r.causes},
+          {"ranking", ranking},
+          {"pairs", pairs},
+          {"baseline", model_json(r.baseline, true)},
+          {"extended", model_json(r.extended, true)},
+          {"gain", r.gain},
+          {"summary", r.summary},
+          {"findings", findings},
+          {"notes", r.notes},
+          {"describing_function",
+           {{"max_rel", r.describing_function.max_rel},
+            {"rms_rel", r.describing_function.rms_rel},
+            {"at_frequency_hz", r.describing_function.at_frequency_hz},
+            {"at_amplitude_mm", units::m_to_mm(r.describing_function.at_amplitude_m)}}},
+          {"folds", r.fold_names},
+          {"series", series},
+          {"seconds", r.seconds}};
+}
+
+}  // namespace hem::server

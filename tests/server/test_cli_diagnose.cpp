@@ -1,0 +1,106 @@
+// `hem diagnose` as a user runs it: rig data with a hidden drive-point mass as hem-frf CSV, a
+// geometry file; the JSON fields of interfaces.md; the extended model back into `hem simulate`.
+
+#include <fstream>
+#include <string>
+
+#include "hem/frf_csv.hpp"
+#include "hem/presets.hpp"
+#include "hem/rig.hpp"
+#include "hem/signal.hpp"
+#include "hem_server/params_json.hpp"
+#include "hem_test.hpp"
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+using test::run_hem;
+
+struct Files {
+  std::string data, geometry;
+};
+
+Files write_case(const std::filesystem::path& dir) {
+  MountParams truth = preset("inertia-track-216").params;
+  truth.effects.drive_point_mass = DrivePointMass{0.04};
+  RigOptions options;
+  options.noise_rel = 0.01;
+  options.seed = 31;
+  const auto run = run_rig(truth, protocol("paper-table3"), options);
+  Files f{(dir / "data.csv").string(), (dir / "geometry.json").string()};
+  std::ofstream out(f.data, std::ios::binary);
+  FrfCsvOptions csv;
+  csv.uncertainty_columns = true;
+  write_frf_csv(out, estimate_frf(run.dwells), csv);
+  const json all = params_to_json(truth);
+  json g{{"format", "hem-params v1"}};
+  for (const char* key : {"Ai_m2", "li_m", "di_m", "rho_kg_per_m3", "mu_pa_s"})
+    g[key] = all[key];
+  test::write_file(f.geometry, g.dump());
+  return f;
+}
+
+const Files& files() {
+  static const Files f = write_case(test::scratch_dir());
+  return f;
+}
+
+TEST(CliDiagnose, NamesTheCauseWithTheStableFields) {
+  const auto& f = files();
+  const auto extended = (test::test_dir() / "extended.json").string();
+  const auto r = run_hem("diagnose " + f.data + " --geometry " + f.geometry +
+                         " --candidates drive_point_mass,force_sensor_lag,rubber_viscoelasticity"
+                         " --no-pairs --json --extended-params " +
+                         extended);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["cause"], "drive_point_mass");
+  for (const char* key : {"cause", "ranking", "baseline", "extended", "gain", "summary"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_EQ(j["ranking"].size(), 3u);
+  for (const auto& m : j["ranking"]) {
+    EXPECT_TRUE(m.contains("effect"));
+    EXPECT_TRUE(m["heldout_rms"].is_number());
+    EXPECT_TRUE(m["params"].is_object());
+  }
+  EXPECT_EQ(j["ranking"][0]["effect"], "drive_point_mass");
+  EXPECT_GT(j["gain"].get<double>(), 10);
+  EXPECT_NEAR(j["extended"]["params"]["effects"]["drive_point_mass"]["mr_kg"].get<double>(), 0.04,
+              0.008);
+  EXPECT_NEAR(j["extended"]["fitted"]["drive_point_mass.mr_kg"]["value"].get<double>(), 0.04,
+              0.008);
+  EXPECT_GT(j["extended"]["fitted"]["drive_point_mass.mr_kg"]["uncertainty"].get<double>(), 0);
+  EXPECT_GT(j["baseline"]["heldout_rms"].get<double>(),
+            10 * j["extended"]["heldout_rms"].get<double>());
+  EXPECT_FALSE(j["summary"].get<std::string>().empty());
+  EXPECT_EQ(j["series"].size(), 12u);
+  // The extended model is a hem-params file that `hem simulate` takes at once.
+  const auto sim =
+      run_hem("simulate --params " + extended + " --amplitude-mm 0.1 --freq-hz 100,200");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_NE(sim.out.find("hem-frf v1"), std::string::npos);
+}
+
+TEST(CliDiagnose, BadInputIsAClearError) {
+  const auto& f = files();
+  auto r = run_hem("diagnose " + f.data);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("geometry"), std::string::npos) << r.err;
+  r = run_hem("diagnose " + f.data + " --geometry " + f.geometry + " --candidates gremlins");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gremlins"), std::string::npos) << r.err;
+  r = run_hem("diagnose /nonexistent.csv --geometry " + f.geometry);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nonexistent"), std::string::npos) << r.err;
+  const auto bad = (test::test_dir() / "bad.json").string();
+  json negative = json::parse(test::read_file(f.geometry));
+  negative["Ai_m2"] = -1;
+  test::write_file(bad, negative.dump());
+  r = run_hem("diagnose " + f.data + " --geometry " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("Ai_m2"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace hem::server

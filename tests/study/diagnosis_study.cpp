@@ -1,0 +1,225 @@
+// The full diagnosis study (issue "Model diagnosis", README "Diagnosis: rates"): every effect
+// hidden alone at three magnitudes x seeds x presets, null data, pairs of effects, and data made
+// by other forms of the same physics; prints the table of rates. The CI test
+// (tests/core/test_diagnosis.cpp) runs a few of these cases; this runs all of them:
+//
+//   build/release/tests/diagnosis_study [--seeds 5] [--null-seeds 20] [--jobs 2]
+//                                       [--presets inertia-track-216,orifice-144]
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hidden_effects.hpp"
+
+namespace {
+
+using namespace hem;
+
+struct Case {
+  std::string group;  // table row
+  std::string preset;
+  std::vector<std::string> hidden;  // empty: null data
+  int level = 1;
+  std::uint64_t seed = 1;
+  std::function<DiagnosisInput()> make;
+};
+
+struct Outcome {
+  std::string cause;
+  std::vector<std::string> top_two;
+  double gain = 1;
+  std::optional<double> fitted_rel_error;  // |fitted / hidden - 1| for single effects
+  double seconds = 0;
+};
+
+int argument(int argc, char** argv, const std::string& name, int fallback) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (argv[i] == name) return std::atoi(argv[i + 1]);
+  return fallback;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int seeds = argument(argc, argv, "--seeds", 5);
+  const int null_seeds = argument(argc, argv, "--null-seeds", 20);
+  const int jobs =
+      argument(argc, argv, "--jobs", static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::string> presets{"inertia-track-216", "orifice-144"};
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::string(argv[i]) == "--presets") {
+      presets.clear();
+      std::string list = argv[i + 1];
+      for (std::size_t start = 0; start <= list.size();) {
+        const auto comma = list.find(',', start);
+        presets.push_back(list.substr(start, comma == std::string::npos ? comma : comma - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    }
+  }
+  std::vector<Case> cases;
+  for (const auto& name : presets) {
+    const MountParams base = preset(name).params;
+    for (const auto& c : effect_candidates()) {
+      const std::string id(c.id);
+      for (int level = 0; level < 3; ++level) {
+        for (int s = 0; s < seeds; ++s) {
+          Case k{id + " level " + std::to_string(level),          name, {id}, level,
+                 static_cast<std::uint64_t>(100 * level + s + 1), {}};
+          const MountParams truth = study::with_hidden_effect(base, id, level);
+          k.make = [truth, id, seed = k.seed] {
+            return study::rig_input(truth, seed, study::needs_rubber(id));
+          };
+          cases.push_back(std::move(k));
+        }
+      }
+    }
+    for (int s = 0; s < null_seeds; ++s) {
+      Case k{"none (null data)", name, {}, 0, static_cast<std::uint64_t>(500 + s), {}};
+      k.make = [base, seed = k.seed] { return study::rig_input(base, seed, false); };
+      cases.push_back(std::move(k));
+    }
+    const std::vector<std::pair<std::string, std::string>> pairs{
+        {"drive_point_mass", "force_sensor_lag"},
+        {"rubber_viscoelasticity", "entrained_air"},
+        {"turbulent_track_flow", "chamber_wall_damping"}};
+    for (const auto& [a, b] : pairs) {
+      for (int s = 0; s < seeds; ++s) {
+        Case k{"pair " + a + " + " + b, name, {a, b}, 1, static_cast<std::uint64_t>(700 + s), {}};
+        const MountParams truth =
+            study::with_hidden_effect(study::with_hidden_effect(base, a, 1), b, 1);
+        k.make = [truth, seed = k.seed] { return study::rig_input(truth, seed, false); };
+        cases.push_back(std::move(k));
+      }
+    }
+    // Other forms of the same physics.
+    for (int s = 0; s < seeds; ++s) {
+      const auto seed = static_cast<std::uint64_t>(900 + s);
+      // A fractional-derivative rubber, as its Prony series: three Maxwell elements, corners a
+      // decade apart, 0.3 kr in all.
+      MountParams fractional = base;
+      const double pi = units::kPi;
+      fractional.effects.rubber_viscoelasticity =
+          RubberViscoelasticity{{{0.08 * base.kr_n_per_m, 1 / (2 * pi * 8)},
+                                 {0.1 * base.kr_n_per_m, 1 / (2 * pi * 60)},
+                                 {0.12 * base.kr_n_per_m, 1 / (2 * pi * 400)}}};
+      cases.push_back({"other form: fractional rubber",
+                       name,
+                       {"rubber_viscoelasticity"},
+                       1,
+                       seed,
+                       [fractional, seed] { return study::rig_input(fractional, seed, false); }});
+      // A smooth contact law: the membrane seats over half its gap.
+      const MountParams decoupler = study::with_hidden_effect(base, "decoupler", 1);
+      cases.push_back(
+          {"other form: smooth contact", name, {"decoupler"}, 1, seed, [decoupler, seed] {
+             return study::rig_input(decoupler, seed, false, 0.5);
+           }});
+      // A first-order low-pass on the force (100 us) instead of a pure delay.
+      cases.push_back(
+          {"other form: low-pass force", name, {"force_sensor_lag"}, 1, seed, [base, seed] {
+             auto input = study::rig_input(base, seed, false);
+             for (auto& p : input.points) {
+               const std::complex<double> h =
+                   1.0 / std::complex<double>(1, 2 * units::kPi * p.frequency_hz * 100e-6);
+               p.stiffness_n_per_m *= h;
+               if (p.k_uncertainty_n_per_m) *p.k_uncertainty_n_per_m *= std::abs(h);
+               if (p.k2_uncertainty_n_per_m) *p.k2_uncertainty_n_per_m *= std::abs(h);
+             }
+             return input;
+           }});
+    }
+  }
+
+  std::vector<Outcome> outcomes(cases.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  std::vector<std::thread> workers;
+  for (int w = 0; w < std::max(1, jobs); ++w) {
+    workers.emplace_back([&] {
+      for (std::size_t i = next++; i < cases.size(); i = next++) {
+        const Case& k = cases[i];
+        Outcome& o = outcomes[i];
+        try {
+          const DiagnosisReport r = diagnose(k.make());
+          o.cause = r.cause;
+          for (std::size_t j = 0; j < std::min<std::size_t>(2, r.ranking.size()); ++j)
+            o.top_two.push_back(r.ranking[j].effect);
+          o.gain = r.gain;
+          o.seconds = r.seconds;
+          if (k.hidden.size() == 1 && r.cause == k.hidden[0] && r.extended.magnitude &&
+              k.group.rfind("other form", 0) != 0) {
+            const MountParams truth =
+                study::with_hidden_effect(preset(k.preset).params, k.hidden[0], k.level);
+            o.fitted_rel_error =
+                std::abs(*r.extended.magnitude / study::hidden_magnitude(truth, k.hidden[0]) - 1);
+          }
+        } catch (const std::exception& e) {
+          o.cause = std::string("error: ") + e.what();
+        }
+        const std::lock_guard lock(print);
+        std::fprintf(stderr, "[%zu/%zu] %s %s seed %llu: %s (gain %.3g, %.1f s)\n", i + 1,
+                     cases.size(), k.preset.c_str(), k.group.c_str(),
+                     static_cast<unsigned long long>(k.seed), o.cause.c_str(), o.gain, o.seconds);
+      }
+    });
+  }
+  for (auto& w : workers)
+    w.join();
+
+  // The table: per group and preset, the rate of a correct answer, the median gain and the
+  // median error of the fitted effect size.
+  struct Row {
+    int n = 0, correct = 0;
+    std::vector<double> gains, errors, seconds;
+  };
+  std::map<std::pair<std::string, std::string>, Row> rows;
+  int all_single = 0, all_single_correct = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& k = cases[i];
+    const Outcome& o = outcomes[i];
+    Row& row = rows[{k.group, k.preset}];
+    bool correct = false;
+    if (k.hidden.empty()) {
+      correct = o.cause == "none";
+    } else if (k.hidden.size() == 1) {
+      correct = o.cause == k.hidden[0];
+    } else {
+      correct = std::find(o.top_two.begin(), o.top_two.end(), k.hidden[0]) != o.top_two.end() &&
+                std::find(o.top_two.begin(), o.top_two.end(), k.hidden[1]) != o.top_two.end();
+    }
+    ++row.n;
+    row.correct += correct;
+    row.gains.push_back(o.gain);
+    row.seconds.push_back(o.seconds);
+    if (o.fitted_rel_error) row.errors.push_back(*o.fitted_rel_error);
+    if (k.hidden.size() == 1 && k.group.rfind("other form", 0) != 0) {
+      ++all_single;
+      all_single_correct += correct;
+    }
+  }
+  std::printf(
+      "| case | preset | runs | correct | median gain | median fitted-size error | median s |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const auto& [key, row] : rows) {
+    const double err = study::median(row.errors);
+    std::printf("| %s | %s | %d | %d (%.0f %%) | %.3g | %s | %.1f |\n", key.first.c_str(),
+                key.second.c_str(), row.n, row.correct, 100.0 * row.correct / row.n,
+                study::median(row.gains),
+                std::isnan(err)
+                    ? "-"
+                    : (std::to_string(static_cast<int>(std::lround(100 * err))) + " %").c_str(),
+                study::median(row.seconds));
+  }
+  std::printf("\nsingle effects named correctly: %d of %d (%.1f %%)\n", all_single_correct,
+              all_single, 100.0 * all_single_correct / std::max(1, all_single));
+  return 0;
+}

@@ -1,0 +1,116 @@
+#pragma once
+// The study of issue "Model diagnosis": every effect of effects.md hidden in virtual-rig data
+// of the paper's presets at three magnitudes across its realistic range (effects.md), 1 %
+// noise, Table 3's protocol. Shared by the CI test (tests/core/test_diagnosis.cpp, a few cases)
+// and the full study (tests/study/diagnosis_study.cpp, every case and seed, a table of rates).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "hem/diagnosis.hpp"
+#include "hem/effect_candidates.hpp"
+#include "hem/harmonic_balance.hpp"
+#include "hem/model_fit.hpp"
+#include "hem/presets.hpp"
+#include "hem/rig.hpp"
+#include "hem/signal.hpp"
+#include "hem/units.hpp"
+
+namespace hem::study {
+
+// Magnitude levels 0, 1, 2: low, middle and high end of effects.md's realistic range.
+inline MountParams with_hidden_effect(MountParams p, const std::string& id, int level) {
+  const auto pick = [level](double a, double b, double c) {
+    return std::array{a, b, c}[static_cast<std::size_t>(level)];
+  };
+  const double pi = units::kPi;
+  if (id == "rubber_viscoelasticity") {
+    // One element, sum k = 0.1-0.4 kr, corner 50 Hz.
+    p.effects.rubber_viscoelasticity =
+        RubberViscoelasticity{{{pick(0.1, 0.25, 0.4) * p.kr_n_per_m, 1 / (2 * pi * 50)}}};
+  } else if (id == "drive_point_mass") {
+    p.effects.drive_point_mass = DrivePointMass{pick(0.01, 0.04, 0.1)};
+  } else if (id == "lower_chamber_compliance") {
+    p.effects.lower_chamber_compliance =
+        LowerChamberCompliance{pick(0.02, 0.05, 0.1) * p.Ku_n_per_m5};
+  } else if (id == "turbulent_track_flow") {
+    p.effects.turbulent_track_flow = TurbulentTrackFlow{pick(0.5, 1.0, 2.0)};
+  } else if (id == "chamber_wall_damping") {
+    // eta_u = w cu / Ku of 0.03-0.2 at 100 Hz.
+    p.effects.chamber_wall_damping =
+        ChamberWallDamping{pick(0.03, 0.1, 0.2) * p.Ku_n_per_m5 / (2 * pi * 100)};
+  } else if (id == "decoupler") {
+    // The type-2 membrane of the presets, gap 0.25-1 mm.
+    Decoupler d = *preset("track-decoupler").params.effects.decoupler;
+    d.gap_m = pick(0.25e-3, 0.5e-3, 1.0e-3);
+    p.effects.decoupler = d;
+  } else if (id == "entrained_air") {
+    // Effective Ku at the largest amplitude (1 mm) 5-25 % below Ku: V0 from the piston's
+    // volume swing and the describing function N(a) ~ 1 - (8 / 3 pi) a.
+    const double softening = pick(0.05, 0.15, 0.25);
+    p.effects.entrained_air = EntrainedAir{p.Ap_m2 * 1e-3 / (softening * 3 * pi / 8)};
+  } else if (id == "force_sensor_lag") {
+    p.effects.force_sensor_lag = ForceSensorLag{pick(20e-6, 100e-6, 300e-6)};
+  }
+  return p;
+}
+
+// The hidden effect's size as its candidate measures it (EffectCandidate::magnitude).
+inline double hidden_magnitude(const MountParams& truth, const std::string& id) {
+  return effect_candidate(id).magnitude(truth);
+}
+
+// The geometry and fluid a test engineer knows: what the diagnosis is given.
+inline PartialMountParams known_geometry(const MountParams& p) {
+  PartialMountParams known;
+  known.Ai_m2 = p.Ai_m2;
+  known.li_m = p.li_m;
+  known.di_m = p.di_m;
+  known.rho_kg_per_m3 = p.rho_kg_per_m3;
+  known.mu_pa_s = p.mu_pa_s;
+  return known;
+}
+
+// Table 3 on the rig at 1 % noise, reduced to FRF points; with the main-rubber-only mount of the
+// same rig (the rig's artefacts and the rubber's own effects included) when asked.
+inline DiagnosisInput rig_input(const MountParams& truth, std::uint64_t seed, bool with_rubber,
+                                double contact_smoothing = 0.1) {
+  RigOptions rig;
+  rig.noise_rel = 0.01;
+  rig.seed = seed;
+  rig.time_domain.decoupler_contact_smoothing = contact_smoothing;
+  const auto plan = protocol("paper-table3");
+  DiagnosisInput input;
+  input.points = estimate_frf(run_rig(truth, plan, rig).dwells);
+  input.known = known_geometry(truth);
+  if (with_rubber) {
+    rig.seed = seed + 1000;
+    input.rubber_points = estimate_frf(run_rig(rubber_only(truth), protocol("case2"), rig).dwells);
+  }
+  return input;
+}
+
+// The lower chamber is invisible without the rubber-only mount (effects.md); the study gives it
+// for that effect, as the paper's method does.
+inline bool needs_rubber(const std::string& id) {
+  return id == "lower_chamber_compliance";
+}
+
+// Rank (0 = first) of an effect in the report's ranking, or the ranking's size if absent.
+inline std::size_t rank_of(const DiagnosisReport& r, const std::string& id) {
+  for (std::size_t i = 0; i < r.ranking.size(); ++i)
+    if (r.ranking[i].effect == id) return i;
+  return r.ranking.size();
+}
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace hem::study
