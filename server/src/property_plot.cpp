@@ -4,8 +4,9 @@
 #include <cmath>
 #include <map>
 
-#include "hem/equivalent_linear.hpp"
+#include "hem/error.hpp"
 #include "hem/frf_csv.hpp"
+#include "hem/harmonic_balance.hpp"
 #include "hem/units.hpp"
 #include "hem_server/core_json.hpp"
 
@@ -58,8 +59,10 @@ double property_display_value(Property property, const FrfPoint& point) {
 }
 
 std::vector<FrfPoint> model_overlay(const MountParams& params, std::span<const FrfPoint> measured) {
-  if (measured.empty() || params.effects.has_nonlinear()) return {};
-  const EquivalentLinearModel model(params);
+  if (measured.empty()) return {};
+  // The harmonic balance: the equivalent-linear model itself without nonlinear effects, and an
+  // extended model's curves (a decoupler, entrained air) with them.
+  const HarmonicBalanceModel model(params);
   // Each amplitude's own band, in the order the amplitudes first appear.
   std::vector<std::pair<double, std::pair<double, double>>> bands;
   for (const auto& p : measured) {
@@ -81,7 +84,11 @@ std::vector<FrfPoint> model_overlay(const MountParams& params, std::span<const F
       FrfPoint point;
       point.amplitude_m = a;
       point.frequency_hz = lo + (hi - lo) * i / kSteps;
-      point.stiffness_n_per_m = model.stiffness(point.frequency_hz, a);
+      try {
+        point.stiffness_n_per_m = model.stiffness(point.frequency_hz, a);
+      } catch (const NumericalFailure&) {
+        continue;  // a point where the amplitudes do not converge is left out of the curve
+      }
       curves.push_back(std::move(point));
     }
   }

@@ -88,6 +88,13 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
     EXPECT_EQ(json_of(adopted)["model"]["label"], "diagnosis");
     const json models = json_of(c.Get(base + "/models"));
     ASSERT_EQ(models["models"].size(), 1u);
+    EXPECT_NE(c.Get(base + "/plots/k.svg")->body.find("model 0.05 mm"), std::string::npos);
+    // A model with a nonlinear effect is drawn too (by the harmonic balance).
+    json air = report["extended"]["params"];
+    air["effects"] = {{"entrained_air", {{"V0_m3", 2e-5}}}};
+    ASSERT_EQ(c.Post(base + "/models", json{{"params", air}}.dump(), "application/json")->status,
+              201);
+    EXPECT_NE(c.Get(base + "/plots/k.svg")->body.find("model 1 mm"), std::string::npos);
     EXPECT_EQ(models["models"][0]["params"]["effects"]["drive_point_mass"],
               report["extended"]["params"]["effects"]["drive_point_mass"]);
   }
