@@ -575,67 +575,84 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
                      return a.heldout_rms < b.heldout_rms;
                    });
 
-  // 3. Pairs of the leading significant candidates.
-  std::vector<const ModelScore*> leaders;
-  for (const auto& m : report.ranking) {
-    if (m.significant && static_cast<int>(leaders.size()) < options.pair_candidates) {
-      leaders.push_back(&m);
-    }
-  }
-  // Only where the best single effect leaves more than the noise: a second effect has nothing
-  // to explain when one already brings the held-out RMS to the noise.
-  const bool residue_left =
-      !leaders.empty() && leaders.front()->heldout_rms > options.pair_trigger_heldout_rms;
-  if (options.pairs && leaders.size() >= 2 && residue_left) {
+  // 3. Pairs: the leading effect with each other one, where the leading effect leaves more than
+  // the noise (a second effect has nothing to explain when one brings the held-out RMS to the
+  // noise). The second effect need not win alone: under a dominant first effect it may not
+  // (a force-sensor lag under a drive-point mass). Every pair is fitted on all data (cheap);
+  // the best `pair_candidates` by BIC are scored on the folds with their own correction.
+  const ModelScore* leader = !report.ranking.empty() && report.ranking.front().significant
+                                 ? &report.ranking.front()
+                                 : nullptr;
+  if (options.pairs && leader && leader->heldout_rms > options.pair_trigger_heldout_rms) {
     progress((1.0 + static_cast<double>(ids.size())) / total_steps, "fitting pairs of effects");
-    for (std::size_t i = 0; i < leaders.size(); ++i) {
-      for (std::size_t j = i + 1; j < leaders.size(); ++j) {
-        const auto t = Clock::now();
-        const auto& a = effect_candidate(leaders[i]->effect);
-        const auto& b = effect_candidate(leaders[j]->effect);
-        MountParams p = leaders[i]->params;
-        // The second effect as fitted alone.
-        const Effects& eb = leaders[j]->params.effects;
-        if (b.id == "rubber_viscoelasticity")
-          p.effects.rubber_viscoelasticity = eb.rubber_viscoelasticity;
-        if (b.id == "drive_point_mass") p.effects.drive_point_mass = eb.drive_point_mass;
-        if (b.id == "lower_chamber_compliance")
-          p.effects.lower_chamber_compliance = eb.lower_chamber_compliance;
-        if (b.id == "turbulent_track_flow")
-          p.effects.turbulent_track_flow = eb.turbulent_track_flow;
-        if (b.id == "chamber_wall_damping")
-          p.effects.chamber_wall_damping = eb.chamber_wall_damping;
-        if (b.id == "decoupler") p.effects.decoupler = eb.decoupler;
-        if (b.id == "entrained_air") p.effects.entrained_air = eb.entrained_air;
-        if (b.id == "force_sensor_lag") p.effects.force_sensor_lag = eb.force_sensor_lag;
-        auto free = base_free;
-        for (auto& f : a.parameters(p))
-          free.push_back(std::move(f));
-        for (auto& f : b.parameters(p))
-          free.push_back(std::move(f));
-        ModelScore pair;
-        pair.effect = std::string(a.id) + "+" + std::string(b.id);
-        try {
-          const auto first = fit_model({input.points, leaders[i]->correction, input.rubber_points},
-                                       p, free, options.fit);
-          pair.correction = options.describing_function_correction
-                                ? describing_function_correction(first.params, input.points)
-                                : std::vector<std::complex<double>>{};
-          score(problem, pair, first.params, free);
-          pair.identifiable = effect_parameters_identified(pair, base_free.size());
-        } catch (const Error& e) {
-          pair.identifiable = false;
-          pair.note = std::string("the fit failed: ") + e.what();
-          continue;
-        }
-        pair.magnitude = a.magnitude(pair.params);  // the leading effect's size
-        pair.magnitude_name = std::string(a.magnitude_name);
-        pair.gain = pair.heldout_rms > 0 ? base.heldout_rms / pair.heldout_rms : 1.0;
-        pair.significant = pair.identifiable && better_than(pair, *leaders[i], options) &&
-                           better_than(pair, *leaders[j], options);
-        pair.seconds = seconds_since(t);
-        report.pairs.push_back(std::move(pair));
+    const auto& a = effect_candidate(leader->effect);
+    struct Trial {
+      ModelScore score;
+      std::vector<FreeParameter> free;
+      ModelFitResult fit;
+      double seconds = 0;
+    };
+    std::vector<Trial> trials;
+    for (const auto& other : report.ranking) {
+      if (&other == leader || !other.identifiable) continue;
+      const auto t = Clock::now();
+      const auto& b = effect_candidate(other.effect);
+      MountParams p = leader->params;
+      // The second effect as fitted alone.
+      const Effects& eb = other.params.effects;
+      if (b.id == "rubber_viscoelasticity")
+        p.effects.rubber_viscoelasticity = eb.rubber_viscoelasticity;
+      if (b.id == "drive_point_mass") p.effects.drive_point_mass = eb.drive_point_mass;
+      if (b.id == "lower_chamber_compliance")
+        p.effects.lower_chamber_compliance = eb.lower_chamber_compliance;
+      if (b.id == "turbulent_track_flow") p.effects.turbulent_track_flow = eb.turbulent_track_flow;
+      if (b.id == "chamber_wall_damping") p.effects.chamber_wall_damping = eb.chamber_wall_damping;
+      if (b.id == "decoupler") p.effects.decoupler = eb.decoupler;
+      if (b.id == "entrained_air") p.effects.entrained_air = eb.entrained_air;
+      if (b.id == "force_sensor_lag") p.effects.force_sensor_lag = eb.force_sensor_lag;
+      Trial trial;
+      trial.free = base_free;
+      for (auto& f : a.parameters(p))
+        trial.free.push_back(std::move(f));
+      for (auto& f : b.parameters(p))
+        trial.free.push_back(std::move(f));
+      trial.score.effect = std::string(a.id) + "+" + std::string(b.id);
+      try {
+        ModelFitOptions pair_options = options.fit;
+        pair_options.max_iterations = std::min(pair_options.max_iterations, 25);
+        trial.fit = fit_model({input.points, leader->correction, input.rubber_points}, p,
+                              trial.free, pair_options);
+      } catch (const Error&) {
+        continue;
       }
+      trial.score.bic =
+          trial.fit.chi2 + static_cast<double>(trial.free.size()) * std::log(trial.fit.residuals);
+      trial.seconds = seconds_since(t);
+      if (leader->bic - trial.score.bic > options.bic_margin) trials.push_back(std::move(trial));
+    }
+    std::sort(trials.begin(), trials.end(),
+              [](const Trial& x, const Trial& y) { return x.score.bic < y.score.bic; });
+    if (static_cast<int>(trials.size()) > options.pair_candidates) {
+      trials.resize(static_cast<std::size_t>(options.pair_candidates));
+    }
+    for (auto& trial : trials) {
+      const auto t = Clock::now();
+      ModelScore pair = std::move(trial.score);
+      try {
+        pair.correction = options.describing_function_correction
+                              ? describing_function_correction(trial.fit.params, input.points)
+                              : std::vector<std::complex<double>>{};
+        score(problem, pair, trial.fit.params, trial.free);
+        pair.identifiable = effect_parameters_identified(pair, base_free.size());
+      } catch (const Error&) {
+        continue;
+      }
+      pair.magnitude = a.magnitude(pair.params);  // the leading effect's size
+      pair.magnitude_name = std::string(a.magnitude_name);
+      pair.gain = pair.heldout_rms > 0 ? base.heldout_rms / pair.heldout_rms : 1.0;
+      pair.significant = pair.identifiable && better_than(pair, *leader, options);
+      pair.seconds = trial.seconds + seconds_since(t);
+      report.pairs.push_back(std::move(pair));
     }
     std::sort(
         report.pairs.begin(), report.pairs.end(),

@@ -4,7 +4,7 @@
 // (tests/core/test_diagnosis.cpp) runs a few of these cases; this runs all of them:
 //
 //   build/release/tests/diagnosis_study [--seeds 5] [--null-seeds 20] [--jobs 2]
-//                                       [--presets inertia-track-216,orifice-144]
+//                                       [--presets inertia-track-216,orifice-144] [--only pair]
 
 #include <atomic>
 #include <cstdio>
@@ -139,6 +139,13 @@ int main(int argc, char** argv) {
     }
   }
 
+  // --only TEXT: the cases whose row name contains TEXT (e.g. "pair", "none").
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::string(argv[i]) == "--only") {
+      const std::string only = argv[i + 1];
+      std::erase_if(cases, [&](const Case& k) { return k.group.find(only) == std::string::npos; });
+    }
+  }
   std::vector<Outcome> outcomes(cases.size());
   std::atomic<std::size_t> next{0};
   std::mutex print;

@@ -11,8 +11,8 @@
 //  3. Each model is scored on held-out data: every amplitude and every frequency band (thirds
 //     of the frequencies) left out in turn, fitted on the rest, predicted on it. A cause is
 //     named only when its held-out chi-square falls significantly (against the noise) and its
-//     BIC falls too; otherwise the cause is "none". Pairs of the leading significant
-//     candidates are tried as well.
+//     BIC falls too; otherwise the cause is "none". Where the leading effect leaves more
+//     than the noise, pairs of it with each other effect are tried as well.
 
 #include <functional>
 #include <optional>
@@ -35,9 +35,10 @@ struct DiagnosisInput {
 struct DiagnosisOptions {
   // Effect ids to try (empty: every effect of effects.md).
   std::vector<std::string> candidates;
-  // Try pairs of the leading significant candidates.
+  // Try pairs: the leading effect with each other one, fitted on all data; the best
+  // pair_candidates of them by BIC are scored on the folds.
   bool pairs = true;
-  int pair_candidates = 3;
+  int pair_candidates = 2;
   // ... when the best single effect leaves a held-out RMS above this (in sigma).
   double pair_trigger_heldout_rms = 1.3;
   // Take the describing function's error out with the time-domain model (as described above).
