@@ -124,6 +124,8 @@ struct Problem {
 bool fold_determines(const ModelFitResult& fold, const ModelFitResult& all) {
   if (!fold.covariance_ok) return false;
   for (std::size_t i = 0; i < all.uncertainties.size(); ++i) {
+    if (!std::isfinite(all.uncertainties[i])) continue;  // held by a bound on all data
+    if (std::isnan(fold.uncertainties[i])) continue;     // held by a bound in the fold
     if (!(fold.uncertainties[i] <= 10 * all.uncertainties[i])) return false;
   }
   return true;
@@ -504,6 +506,9 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
     std::vector<FreeParameter> free = base_free;
     for (int variant = 0; variant < candidate.starts; ++variant) {
       MountParams p = base.params;
+      // A base parameter the paper's model pushed to its floor (br under a lagging force
+      // sensor) restarts from the PIM: in log units its gradient there is nil.
+      if (p.br_ns_per_m < 1e-3 * start.br_ns_per_m) p.br_ns_per_m = start.br_ns_per_m;
       candidate.add(p, context, variant);
       auto all_free = base_free;
       for (auto& f : candidate.parameters(p))

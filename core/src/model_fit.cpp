@@ -112,8 +112,18 @@ struct Forwarder {
 }  // namespace
 
 FreeParameter base_parameter(std::string_view key, const MountParams& reference) {
+  // Log-scaled, bounded to six decades either side of the reference: a parameter the data push
+  // towards zero (br, where a lagging force sensor makes k' small) stops at a tiny positive
+  // value instead of underflowing to 0, which no later fit could start from.
   const auto make = [&](double& (*field)(MountParams&)) {
-    return FreeParameter{std::string(key), field, true, 1, std::nullopt, std::nullopt};
+    MountParams r = reference;
+    const double v = std::abs(field(r));
+    return FreeParameter{std::string(key),
+                         field,
+                         true,
+                         1,
+                         v > 0 ? std::optional(1e-6 * v) : std::nullopt,
+                         v > 0 ? std::optional(1e6 * v) : std::nullopt};
   };
   if (key == "kr_n_per_m") return make([](MountParams& p) -> double& { return p.kr_n_per_m; });
   if (key == "br_ns_per_m") return make([](MountParams& p) -> double& { return p.br_ns_per_m; });
@@ -237,6 +247,7 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   cost->AddParameterBlock(n);
   cost->SetNumResiduals(m);
   problem.AddResidualBlock(cost, nullptr, x.data());
+  std::vector<std::pair<double, double>> bounds;  // of the coordinates
   for (int i = 0; i < n; ++i) {
     const auto& f = free[static_cast<std::size_t>(i)];
     MountParams probe = start;
@@ -252,6 +263,7 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
     xi = std::clamp(xi, lo, hi);  // a start outside the bounds moves to the nearest one
     if (lo > -1e300) problem.SetParameterLowerBound(x.data(), i, lo);
     if (hi < 1e300) problem.SetParameterUpperBound(x.data(), i, hi);
+    bounds.emplace_back(lo, hi);
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
@@ -290,23 +302,43 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
       }
     }
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeThinV);
-  const auto& singular = svd.singularValues();
-  result.covariance_ok = evaluated && jacobian.allFinite() && singular.size() == n &&
-                         singular[n - 1] > 1e-9 * singular[0];
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
-  if (result.covariance_ok) {
-    const Eigen::VectorXd inverse_squares = singular.array().square().inverse();
-    cov = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
+  // A parameter held by its bound (a mass or delay at 0, br pushed to its floor) is not a
+  // direction of the fit: the covariance is that of the others, and its uncertainty undefined
+  // (NaN, null in JSON) rather than a number the data did not give.
+  std::vector<Eigen::Index> inside;
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const double margin = 1e-7 * std::max(1.0, std::abs(x[i]));
+    if (x[i] - bounds[i].first > margin && bounds[i].second - x[i] > margin) {
+      inside.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
+  const auto k_inside = static_cast<Eigen::Index>(inside.size());
+  Eigen::MatrixXd reduced(m, k_inside);
+  for (Eigen::Index j = 0; j < k_inside; ++j)
+    reduced.col(j) = jacobian.col(inside[static_cast<std::size_t>(j)]);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(k_inside, k_inside, 0.0);
+  result.covariance_ok = evaluated && reduced.allFinite();
+  if (k_inside > 0 && result.covariance_ok) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(reduced, Eigen::ComputeThinV);
+    const auto& singular = svd.singularValues();
+    result.covariance_ok =
+        singular.size() == k_inside && singular[k_inside - 1] > 1e-9 * singular[0];
+    if (result.covariance_ok) {
+      const Eigen::VectorXd inverse_squares = singular.array().square().inverse();
+      cov = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
+    }
   }
   for (std::size_t i = 0; i < free.size(); ++i) {
-    const auto k = static_cast<Eigen::Index>(i);
     result.keys.push_back(free[i].key);
     result.values.push_back(coordinates.value(i, x[i]));
-    result.uncertainties.push_back(result.covariance_ok
-                                       ? std::sqrt(std::max(0.0, cov(k, k))) *
-                                             std::abs(coordinates.derivative(i, x[i]))
-                                       : std::numeric_limits<double>::infinity());
+    double u = result.covariance_ok ? std::numeric_limits<double>::quiet_NaN()
+                                    : std::numeric_limits<double>::infinity();
+    const auto at = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(i));
+    if (result.covariance_ok && at != inside.end()) {
+      const auto k = at - inside.begin();
+      u = std::sqrt(std::max(0.0, cov(k, k))) * std::abs(coordinates.derivative(i, x[i]));
+    }
+    result.uncertainties.push_back(u);
   }
   return result;
 }

@@ -53,8 +53,10 @@ struct ModelFitOptions {
 
 struct ModelFitResult {
   MountParams params;
-  std::vector<std::string> keys;              // free parameters, in the order below
-  std::vector<double> values, uncertainties;  // SI, one standard deviation
+  std::vector<std::string> keys;  // free parameters, in the order below
+  // SI, one standard deviation; NaN for a parameter held by its bound, infinite for every
+  // parameter when the Jacobian of the others is rank deficient (covariance_ok false).
+  std::vector<double> values, uncertainties;
   double chi2 = 0;
   int residuals = 0;  // 2 x (points + rubber points)
   double reduced_chi2 = 0;
