@@ -28,7 +28,7 @@ struct Named {
 // extended model is left 5-15 sigma off (README): the rig's membrane seats smoothly, the
 // model's contact is a sharp dead zone, and at 0.4-1 mm the membrane bottoms, where the
 // one-harmonic balance itself is 8.6 % off; the gain is still 50-130.
-void expect_named(const Named& c, double after = 1.5) {
+[[maybe_unused]] void expect_named(const Named& c, double after = 1.5) {
   const MountParams truth = study::with_hidden_effect(sample1(), c.id, c.level);
   const DiagnosisReport r = diagnose(study::rig_input(truth, c.seed, study::needs_rubber(c.id)));
   std::printf("%s level %d seed %llu: cause %s, gain %.1f, held-out RMS %.2f -> %.2f, %.1f s\n",
