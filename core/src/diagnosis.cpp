@@ -118,6 +118,21 @@ struct Problem {
   const DiagnosisOptions* options;
 };
 
+// Every effect present in `from` set in `into` as well (with from's values).
+void add_effects(Effects& into, const Effects& from) {
+  const auto take = [](auto& to, const auto& value) {
+    if (value) to = value;
+  };
+  take(into.rubber_viscoelasticity, from.rubber_viscoelasticity);
+  take(into.drive_point_mass, from.drive_point_mass);
+  take(into.lower_chamber_compliance, from.lower_chamber_compliance);
+  take(into.turbulent_track_flow, from.turbulent_track_flow);
+  take(into.chamber_wall_damping, from.chamber_wall_damping);
+  take(into.decoupler, from.decoupler);
+  take(into.entrained_air, from.entrained_air);
+  take(into.force_sensor_lag, from.force_sensor_lag);
+}
+
 // Whether a fold's fit determines the base parameters: none of its uncertainties more than 10
 // times the all-data one. A fold without the band around fn leaves Df free, say; scoring on it
 // would measure the extrapolation of an undetermined parameter, not the model.
@@ -603,18 +618,8 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       const auto t = Clock::now();
       const auto& b = effect_candidate(other.effect);
       MountParams p = leader->params;
-      // The second effect as fitted alone.
-      const Effects& eb = other.params.effects;
-      if (b.id == "rubber_viscoelasticity")
-        p.effects.rubber_viscoelasticity = eb.rubber_viscoelasticity;
-      if (b.id == "drive_point_mass") p.effects.drive_point_mass = eb.drive_point_mass;
-      if (b.id == "lower_chamber_compliance")
-        p.effects.lower_chamber_compliance = eb.lower_chamber_compliance;
-      if (b.id == "turbulent_track_flow") p.effects.turbulent_track_flow = eb.turbulent_track_flow;
-      if (b.id == "chamber_wall_damping") p.effects.chamber_wall_damping = eb.chamber_wall_damping;
-      if (b.id == "decoupler") p.effects.decoupler = eb.decoupler;
-      if (b.id == "entrained_air") p.effects.entrained_air = eb.entrained_air;
-      if (b.id == "force_sensor_lag") p.effects.force_sensor_lag = eb.force_sensor_lag;
+      // The second effect as fitted alone (a candidate's fit carries only its own effect).
+      add_effects(p.effects, other.params.effects);
       Trial trial;
       trial.free = base_free;
       for (auto& f : a.parameters(p))
