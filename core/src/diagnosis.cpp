@@ -614,7 +614,9 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
     };
     std::vector<Trial> trials;
     for (const auto& other : report.ranking) {
-      if (&other == leader || !other.identifiable) continue;
+      // Not only effects identified alone: under a dominant first effect a second one may sit at
+      // its bound when fitted alone (a lag at 0 under a mass); the pair's own fit decides.
+      if (&other == leader) continue;
       const auto t = Clock::now();
       const auto& b = effect_candidate(other.effect);
       MountParams p = leader->params;
