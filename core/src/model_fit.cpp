@@ -275,13 +275,17 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  // Not usable: the model could not be evaluated at the start (a membrane start outside its
+  // valid range). Its cost is not the data's chi-square and must not compete with real fits.
+  if (!summary.IsSolutionUsable()) {
+    throw NumericalFailure("fit: no usable solution (" + summary.message + ")");
+  }
 
   ModelFitResult result;
   result.params = coordinates.params(x.data());
   result.chi2 = 2.0 * summary.final_cost;
   result.residuals = m;
   result.reduced_chi2 = result.chi2 / (m - n);
-  result.usable = summary.IsSolutionUsable();
   result.iterations = static_cast<int>(summary.iterations.size());
   result.message = summary.message;
 

@@ -60,14 +60,15 @@ struct ModelFitResult {
   double chi2 = 0;
   int residuals = 0;  // 2 x (points + rubber points)
   double reduced_chi2 = 0;
-  bool usable = false;
   bool covariance_ok = false;
   int iterations = 0;
   std::string message;
 };
 
 // Throws InvalidInput when there are fewer residuals than free parameters or the start is
-// invalid. A fit that fails to converge is reported (usable = false), not thrown.
+// invalid, NumericalFailure when the solver finds no usable solution (the model cannot be
+// evaluated at the start). A fit that stops before converging is reported (iterations,
+// message), not thrown.
 ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
                          std::span<const FreeParameter> free, const ModelFitOptions& options = {});
 
