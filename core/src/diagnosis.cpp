@@ -147,14 +147,30 @@ bool fold_determines(const ModelFitResult& fold, const ModelFitResult& all) {
 }
 
 // Fits a model on all data and on every fold; fills the score's fit, held-out and BIC fields.
+// Fits `model` on all data, then scores it on every fold. The folds are the dearest part (a
+// refit each); a model whose all-data BIC is not below `rival`'s by the margin cannot be
+// significant against it, so it is not scored on them and keeps the rival's held-out numbers
+// (gain 1) with a note: an entrained-air fit under a hidden mass took 4.4 s for nothing.
 void score(Problem& problem, ModelScore& model, const MountParams& start,
-           const std::vector<FreeParameter>& free) {
+           const std::vector<FreeParameter>& free, const ModelScore* rival = nullptr) {
   const auto& options = *problem.options;
   const double fallback = options.fit.fallback_relative_uncertainty;
   ModelFitData all{problem.points, model.correction, problem.rubber};
   model.fit = fit_model(all, start, free, options.fit);
   model.params = model.fit.params;
   model.bic = model.fit.chi2 + static_cast<double>(free.size()) * std::log(model.fit.residuals);
+  model.scored = !rival || rival->bic - model.bic > options.bic_margin;
+  if (!model.scored) {
+    model.heldout_chi2 = rival->heldout_chi2;
+    model.heldout_residuals = rival->heldout_residuals;
+    model.heldout_rms = rival->heldout_rms;
+    model.fold_chi2 = rival->fold_chi2;
+    model.note = "not scored on held-out data: on all data it fits no better than the " +
+                 std::string(rival->effect == "baseline" ? "paper's model" : rival->effect) +
+                 " (BIC " + (model.bic >= rival->bic ? "+" : "") +
+                 std::to_string(static_cast<long long>(std::lround(model.bic - rival->bic))) + ")";
+    return;
+  }
   model.heldout_chi2 = 0;
   model.heldout_residuals = 0;
   model.fold_chi2.clear();
@@ -202,7 +218,8 @@ std::vector<FreeParameter> base_free_parameters(const PartialMountParams& known,
 
 bool better_than(const ModelScore& a, const ModelScore& b, const DiagnosisOptions& options) {
   const double threshold = options.heldout_sigmas * std::sqrt(2.0 * b.heldout_residuals);
-  return b.heldout_chi2 - a.heldout_chi2 > threshold && b.bic - a.bic > options.bic_margin;
+  return b.heldout_chi2 - a.heldout_chi2 > threshold && b.bic - a.bic > options.bic_margin &&
+         a.heldout_rms * options.min_heldout_gain < b.heldout_rms;
 }
 
 // Whether the effect's own parameters were determined by the data.
@@ -443,10 +460,13 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
   }
   const auto& sample_id = identified->samples.front();
   MountParams start = sample_id.best;
-  // The fit works in log units: a PIM value at zero (br where a lagging force sensor makes k'
-  // small) starts it from a small positive value instead.
-  if (!(start.br_ns_per_m > 0)) start.br_ns_per_m = 1e-3 * start.kr_n_per_m / (2 * units::kPi * 50);
-  if (!(start.Df > 0)) start.Df = 1;
+  // The fit works in log units, bounded to 1e-6..1e6 times the start: a PIM value at or near
+  // zero (br where a lagging force sensor makes k' small; the PIM floors it at 1e-6) starts it
+  // from a typical value instead - a rubber loss factor of 0.1 at 50 Hz - or the bound would
+  // hold br below its truth (br <= 1 N s/m under a 300 us lag: tau fitted at half its value).
+  const double br_typical = 0.1 * start.kr_n_per_m / (2 * units::kPi * 50);
+  if (!(start.br_ns_per_m > 1e-2 * br_typical)) start.br_ns_per_m = br_typical;
+  if (!(start.Df > 1e-3)) start.Df = 1;
   const bool orifice = sample_id.route == IdentificationRoute::orifice;
   const auto base_free = base_free_parameters(input.known, start, orifice);
 
@@ -559,7 +579,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       // winner's gain is not the one-harmonic error of its effect. The others keep the first
       // score: the time domain is the dearest step (1.4 s for a decoupler on Table 3).
       model.correction = base.correction;
-      score(problem, model, best->params, free);
+      score(problem, model, best->params, free, &base);
       if (options.describing_function_correction && better_than(model, base, options)) {
         model.correction = describing_function_correction(model.params, input.points);
         const auto refit = fit_model({input.points, model.correction, input.rubber_points},
@@ -569,11 +589,14 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       model.identifiable = effect_parameters_identified(model, base_free.size());
       model.magnitude = candidate.magnitude(model.params);
       if (!model.identifiable) {
-        model.note = "its parameters cannot be told apart from the base parameters with these data";
+        std::string why =
+            "its parameters cannot be told apart from the base parameters with these data";
         if (ids[c] == "lower_chamber_compliance" && input.rubber_points.empty()) {
-          model.note += " (Kl trades against kr, Ku and Ap exactly; the main-rubber-only mount " +
-                        std::string("resolves it: give its data as the rubber sample)");
+          why +=
+              " (Kl trades against kr, Ku and Ap exactly; the main-rubber-only mount resolves "
+              "it: give its data as the rubber sample)";
         }
+        model.note = model.note.empty() ? why : why + "; " + model.note;
       }
     } catch (const Error& e) {
       model.identifiable = false;
@@ -595,34 +618,51 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
                      return a.heldout_rms < b.heldout_rms;
                    });
 
-  // 3. Pairs: the leading effect with each other one, where the leading effect leaves more than
+  // 3. Pairs: the leading effect with each other one, and any two of the next `pair_leaders`
+  // - 1 that fit all data better than the paper's model, where the leading effect leaves more than
   // the noise (a second effect has nothing to explain when one brings the held-out RMS to the
-  // noise). The second effect need not win alone: under a dominant first effect it may not
-  // (a force-sensor lag under a drive-point mass). Every pair is fitted on all data (cheap);
-  // the best `pair_candidates` by BIC are scored on the folds with their own correction.
+  // noise). The second effect need not win alone: under a dominant first effect it may not (a
+  // force-sensor lag under a drive-point mass). Nor need the leader be one of the two: a third
+  // effect can imitate the sum of two better than either does alone (a lag in place of rubber and
+  // entrained air in the orifice). Every pair is fitted on all data (cheap); the best
+  // `pair_candidates` by BIC are scored on the folds with their own correction.
   const ModelScore* leader = !report.ranking.empty() && report.ranking.front().significant
                                  ? &report.ranking.front()
                                  : nullptr;
   if (options.pairs && leader && leader->heldout_rms > options.pair_trigger_heldout_rms) {
     progress((1.0 + static_cast<double>(ids.size())) / total_steps, "fitting pairs of effects");
-    const auto& a = effect_candidate(leader->effect);
+    std::vector<std::pair<const ModelScore*, const ModelScore*>> combinations;
+    // Not only effects identified alone: under a dominant first effect a second one may sit at
+    // its bound when fitted alone (a lag at 0 under a mass); the pair's own fit decides.
+    for (std::size_t j = 1; j < report.ranking.size(); ++j)
+      combinations.emplace_back(leader, &report.ranking[j]);
+    const std::size_t leaders = std::min<std::size_t>(
+        static_cast<std::size_t>(std::max(options.pair_leaders, 0)), report.ranking.size());
+    for (std::size_t i = 1; i < leaders; ++i) {
+      for (std::size_t j = i + 1; j < leaders; ++j) {
+        // Each fits all data better than the paper's model (BIC), not necessarily by enough
+        // alone (entrained air under rubber in the orifice: gain 1.03).
+        if (report.ranking[i].scored && report.ranking[j].scored)
+          combinations.emplace_back(&report.ranking[i], &report.ranking[j]);
+      }
+    }
     struct Trial {
       ModelScore score;
       std::vector<FreeParameter> free;
       ModelFitResult fit;
+      const ModelScore* first = nullptr;
       double seconds = 0;
     };
     std::vector<Trial> trials;
-    for (const auto& other : report.ranking) {
-      // Not only effects identified alone: under a dominant first effect a second one may sit at
-      // its bound when fitted alone (a lag at 0 under a mass); the pair's own fit decides.
-      if (&other == leader) continue;
+    for (const auto& [first, second] : combinations) {
       const auto t = Clock::now();
-      const auto& b = effect_candidate(other.effect);
-      MountParams p = leader->params;
+      const auto& a = effect_candidate(first->effect);
+      const auto& b = effect_candidate(second->effect);
+      MountParams p = first->params;
       // The second effect as fitted alone (a candidate's fit carries only its own effect).
-      add_effects(p.effects, other.params.effects);
+      add_effects(p.effects, second->params.effects);
       Trial trial;
+      trial.first = first;
       trial.free = base_free;
       for (auto& f : a.parameters(p))
         trial.free.push_back(std::move(f));
@@ -632,8 +672,8 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       try {
         ModelFitOptions pair_options = options.fit;
         pair_options.max_iterations = std::min(pair_options.max_iterations, 25);
-        trial.fit = fit_model({input.points, leader->correction, input.rubber_points}, p,
-                              trial.free, pair_options);
+        trial.fit = fit_model({input.points, first->correction, input.rubber_points}, p, trial.free,
+                              pair_options);
       } catch (const Error&) {
         continue;
       }
@@ -659,7 +699,8 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       } catch (const Error&) {
         continue;
       }
-      pair.magnitude = a.magnitude(pair.params);  // the leading effect's size
+      const auto& a = effect_candidate(trial.first->effect);
+      pair.magnitude = a.magnitude(pair.params);  // the first effect's size
       pair.magnitude_name = std::string(a.magnitude_name);
       pair.gain = pair.heldout_rms > 0 ? base.heldout_rms / pair.heldout_rms : 1.0;
       pair.significant = pair.identifiable && better_than(pair, *leader, options);

@@ -22,6 +22,7 @@ json model_json(const ModelScore& m, bool with_params) {
          {"heldout_residuals", m.heldout_residuals},
          {"gain", m.gain},
          {"significant", m.significant},
+         {"scored", m.scored},
          {"identifiable", m.identifiable},
          {"bic", m.bic},
          {"reduced_chi2", m.fit.reduced_chi2},

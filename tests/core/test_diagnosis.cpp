@@ -89,6 +89,40 @@ TEST(Diagnosis, NamesTheLowerChamberWithTheRubberOnlyMount) {
 TEST(Diagnosis, NamesADecoupler) {
   expect_named({"decoupler", 1, 16}, 20.0);
 }
+TEST(Diagnosis, FitsALargeLagToItsSize) {
+  // 300 us: the paper's model pushes br to its floor; the lag's fit must not inherit that floor
+  // as a bound (it stopped at 160 us, 9 sigma off, before the start took a typical br).
+  expect_named({"force_sensor_lag", 2, 202});
+}
+TEST(Diagnosis, NamesBothEffectsOfAPairThatAThirdImitates) {
+  // Rubber viscoelasticity and entrained air in the orifice: alone, a force-sensor lag explains
+  // the sum best (39 sigma left), rubber 42, air 66; the pair of the second and third leaders
+  // brings the held-out RMS to the noise.
+  const MountParams orifice = preset("orifice-144").params;
+  const MountParams truth = study::with_hidden_effect(
+      study::with_hidden_effect(orifice, "rubber_viscoelasticity", 1), "entrained_air", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 700, false));
+  std::printf("pair: causes %zu, gain %.1f, held-out RMS %.2f -> %.2f, %.1f s\n", r.causes.size(),
+              r.gain, r.baseline.heldout_rms, r.extended.heldout_rms, r.seconds);
+  ASSERT_EQ(r.causes.size(), 2u) << r.summary;
+  EXPECT_EQ(r.causes[0], "rubber_viscoelasticity");
+  EXPECT_EQ(r.causes[1], "entrained_air");
+  ASSERT_GE(r.ranking.size(), 2u);
+  EXPECT_EQ(r.ranking[0].effect, "rubber_viscoelasticity");
+  EXPECT_EQ(r.ranking[1].effect, "entrained_air");
+  EXPECT_EQ(r.extended.effect, "rubber_viscoelasticity+entrained_air");
+  EXPECT_LT(r.extended.heldout_rms, 1.5);
+  EXPECT_GT(r.gain, 20);
+  // Both hidden sizes come back in the extended model.
+  ASSERT_TRUE(r.extended.params.effects.rubber_viscoelasticity &&
+              r.extended.params.effects.entrained_air);
+  EXPECT_NEAR(study::hidden_magnitude(r.extended.params, "rubber_viscoelasticity") /
+                  study::hidden_magnitude(truth, "rubber_viscoelasticity"),
+              1.0, 0.2);
+  EXPECT_NEAR(study::hidden_magnitude(r.extended.params, "entrained_air") /
+                  study::hidden_magnitude(truth, "entrained_air"),
+              1.0, 0.2);
+}
 #endif
 
 TEST(Diagnosis, FindsWhatTheModelGetsWrongAndWhere) {

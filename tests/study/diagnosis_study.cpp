@@ -5,6 +5,9 @@
 //
 //   build/release/tests/diagnosis_study [--seeds 5] [--null-seeds 20] [--jobs 2]
 //                                       [--presets inertia-track-216,orifice-144] [--only pair]
+//                                       [--verbose]   (each report's ranking and pairs)
+//                                       [--pair-trigger 1.3]  (DiagnosisOptions)
+//                                       [--limits]  (also the detection-limit sweeps)
 
 #include <atomic>
 #include <cstdio>
@@ -38,6 +41,13 @@ struct Outcome {
   std::optional<double> fitted_rel_error;  // |fitted / hidden - 1| for single effects
   double seconds = 0;
 };
+
+// A single effect at one of the three magnitudes of with_hidden_effect (not another form of its
+// physics, not a sweep): the cases the single-effect rate counts.
+bool at_study_magnitude(const Case& k) {
+  return k.hidden.size() == 1 && k.group.rfind("other form", 0) != 0 &&
+         k.group.rfind("limit", 0) != 0;
+}
 
 int argument(int argc, char** argv, const std::string& name, int fallback) {
   for (int i = 1; i + 1 < argc; ++i)
@@ -92,10 +102,14 @@ int main(int argc, char** argv) {
         {"rubber_viscoelasticity", "entrained_air"},
         {"turbulent_track_flow", "chamber_wall_damping"}};
     for (const auto& [a, b] : pairs) {
+      // Middle magnitudes, but never below an effect's detection limit in the pair: turbulent
+      // flow under wall damping in the orifice needs the high end (--limits: the wall's damping
+      // lowers the flow; Blasius scale 1.5: 0/3 named, 2: 3/3).
+      const int level_a = a == "turbulent_track_flow" && name == "orifice-144" ? 2 : 1;
       for (int s = 0; s < seeds; ++s) {
         Case k{"pair " + a + " + " + b, name, {a, b}, 1, static_cast<std::uint64_t>(700 + s), {}};
         const MountParams truth =
-            study::with_hidden_effect(study::with_hidden_effect(base, a, 1), b, 1);
+            study::with_hidden_effect(study::with_hidden_effect(base, a, level_a), b, 1);
         k.make = [truth, seed = k.seed] { return study::rig_input(truth, seed, false); };
         cases.push_back(std::move(k));
       }
@@ -139,6 +153,35 @@ int main(int argc, char** argv) {
     }
   }
 
+  // --limits: the sweeps behind the README's detection limits. Turbulent flow is the one effect
+  // whose low end is below what 1 % noise resolves: its Blasius scale swept alone and under
+  // the middle wall damping (which lowers the track's flow and so its Reynolds number).
+  bool limits = false;
+  for (int i = 1; i < argc; ++i)
+    limits = limits || std::string(argv[i]) == "--limits";
+  for (const auto& name : presets) {
+    if (!limits) break;
+    const MountParams base = preset(name).params;
+    for (const double scale : {0.5, 0.6, 0.7, 0.8, 1.0, 1.5, 2.0, 3.0}) {
+      for (int s = 0; s < 3; ++s) {
+        const auto seed = static_cast<std::uint64_t>(1100 + s);
+        MountParams alone = base;
+        alone.effects.turbulent_track_flow = TurbulentTrackFlow{scale};
+        char label[64];
+        std::snprintf(label, sizeof label, "limit: turbulent scale %.1f", scale);
+        cases.push_back({label, name, {"turbulent_track_flow"}, 1, seed, [alone, seed] {
+                           return study::rig_input(alone, seed, false);
+                         }});
+        const MountParams pair = study::with_hidden_effect(alone, "chamber_wall_damping", 1);
+        std::snprintf(label, sizeof label, "limit: turbulent scale %.1f + wall", scale);
+        cases.push_back(
+            {label, name, {"turbulent_track_flow", "chamber_wall_damping"}, 1, seed, [pair, seed] {
+               return study::rig_input(pair, seed, false);
+             }});
+      }
+    }
+  }
+
   // --only TEXT: the cases whose row name contains TEXT (e.g. "pair", "none").
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--only") {
@@ -146,6 +189,13 @@ int main(int argc, char** argv) {
       std::erase_if(cases, [&](const Case& k) { return k.group.find(only) == std::string::npos; });
     }
   }
+  DiagnosisOptions options;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--pair-trigger")
+      options.pair_trigger_heldout_rms = std::atof(argv[i + 1]);
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i)
+    verbose = verbose || std::string(argv[i]) == "--verbose";
   std::vector<Outcome> outcomes(cases.size());
   std::atomic<std::size_t> next{0};
   std::mutex print;
@@ -156,14 +206,33 @@ int main(int argc, char** argv) {
         const Case& k = cases[i];
         Outcome& o = outcomes[i];
         try {
-          const DiagnosisReport r = diagnose(k.make());
+          const DiagnosisReport r = diagnose(k.make(), options);
           o.cause = r.cause;
           for (std::size_t j = 0; j < std::min<std::size_t>(2, r.ranking.size()); ++j)
             o.top_two.push_back(r.ranking[j].effect);
           o.gain = r.gain;
           o.seconds = r.seconds;
-          if (k.hidden.size() == 1 && r.cause == k.hidden[0] && r.extended.magnitude &&
-              k.group.rfind("other form", 0) != 0) {
+          if (verbose) {
+            std::string lines = "  baseline held-out " + std::to_string(r.baseline.heldout_rms) +
+                                " sigma, BIC " + std::to_string(r.baseline.bic) + "\n";
+            const auto line = [&](const ModelScore& m) {
+              lines += "  " + m.effect + ": held-out " + std::to_string(m.heldout_rms) +
+                       " sigma, BIC " + std::to_string(m.bic) + ", gain " + std::to_string(m.gain) +
+                       (m.magnitude ? ", " + m.magnitude_name + " " + std::to_string(*m.magnitude)
+                                    : std::string()) +
+                       (m.significant ? ", significant" : "") +
+                       (m.identifiable ? "" : ", not identifiable") + ", " +
+                       std::to_string(m.seconds) + " s\n";
+            };
+            for (const auto& m : r.ranking)
+              line(m);
+            for (const auto& m : r.pairs)
+              line(m);
+            const std::lock_guard lock(print);
+            std::fprintf(stderr, "%s %s seed %llu\n%s", k.preset.c_str(), k.group.c_str(),
+                         static_cast<unsigned long long>(k.seed), lines.c_str());
+          }
+          if (at_study_magnitude(k) && r.cause == k.hidden[0] && r.extended.magnitude) {
             const MountParams truth =
                 study::with_hidden_effect(preset(k.preset).params, k.hidden[0], k.level);
             o.fitted_rel_error =
@@ -208,7 +277,7 @@ int main(int argc, char** argv) {
     row.gains.push_back(o.gain);
     row.seconds.push_back(o.seconds);
     if (o.fitted_rel_error) row.errors.push_back(*o.fitted_rel_error);
-    if (k.hidden.size() == 1 && k.group.rfind("other form", 0) != 0) {
+    if (at_study_magnitude(k)) {
       ++all_single;
       all_single_correct += correct;
     }

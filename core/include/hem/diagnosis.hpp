@@ -10,9 +10,10 @@
 //  2. Every effect is fitted as an extension, its parameters together with the base ones.
 //  3. Each model is scored on held-out data: every amplitude and every frequency band (thirds
 //     of the frequencies) left out in turn, fitted on the rest, predicted on it. A cause is
-//     named only when its held-out chi-square falls significantly (against the noise) and its
-//     BIC falls too; otherwise the cause is "none". Where the leading effect leaves more
-//     than the noise, pairs of it with each other effect are tried as well.
+//     named only when its held-out chi-square falls significantly (against the noise), by
+//     enough to matter (5 % of the RMS), and its BIC falls too; otherwise the cause is "none".
+//     Where the leading effect leaves more than the noise, pairs are tried as well: it with
+//     each other effect, and the next leaders with each other.
 
 #include <functional>
 #include <optional>
@@ -35,9 +36,11 @@ struct DiagnosisInput {
 struct DiagnosisOptions {
   // Effect ids to try (empty: every effect of effects.md).
   std::vector<std::string> candidates;
-  // Try pairs: the leading effect with each other one, fitted on all data; the best
-  // pair_candidates of them by BIC are scored on the folds.
+  // Try pairs: the leading effect with each other one, and any two of the next pair_leaders - 1
+  // that fit all data better than the paper's model (ModelScore::scored), fitted on all data; the
+  // best pair_candidates of them by BIC are scored on the folds.
   bool pairs = true;
+  int pair_leaders = 3;
   int pair_candidates = 2;
   // ... when the best single effect leaves a held-out RMS above this (in sigma).
   double pair_trigger_heldout_rms = 1.3;
@@ -48,6 +51,10 @@ struct DiagnosisOptions {
   // its BIC below the baseline's by more than bic_margin.
   double heldout_sigmas = 2;
   double bic_margin = 10;
+  // ... and its held-out RMS below the baseline's by this factor at least: against a baseline
+  // that is grossly wrong a negligible improvement is still significant (a drive-point mass at
+  // a gain of 1.0003 against 138 sigma under a 300 us lag), and must name nothing.
+  double min_heldout_gain = 1.05;
   // Progress for a caller that shows it: fraction done and the stage, for a person.
   std::function<void(double fraction, const std::string& stage)> progress;
   ModelFitOptions fit;
@@ -65,6 +72,7 @@ struct ModelScore {
   double bic = 0;                   // chi2 + free parameters x ln(residuals), all data
   double gain = 1;                  // baseline held-out RMS / this one's
   bool significant = false;         // by the rule of DiagnosisOptions
+  bool scored = true;               // scored on the folds (not when its all-data BIC beats nothing)
   bool identifiable = true;         // its effect parameters were determined by the data
   std::optional<double> magnitude;  // the effect's size (single effects)
   std::string magnitude_name;
