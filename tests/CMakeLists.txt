@@ -15,32 +15,30 @@ target_include_directories(hem_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DI
 find_package(nlohmann_json 3.11 REQUIRED)
 target_link_libraries(hem_test_support INTERFACE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 
-# One test program per test file: tests/<area>/test_<unit>.cpp -> test_<area>_<unit>.
-function(hem_add_tests area library)
+# One test program per area: tests/<area>/test_*.cpp -> test_<area>, each test case still its
+# own ctest test (and process). One program, not one per file, so that the heavy headers are
+# compiled once per area (precompiled) and the sanitizer build links three programs, not forty:
+# the two builds were most of CI's time. Eigen comes first: Debian's httplib.h, through
+# <resolv.h>, defines the macro _res that Eigen uses as a name (docs/architecture.md).
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+function(hem_add_tests area)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/test_*.cpp")
-  foreach(source IN LISTS sources)
-    get_filename_component(name "${source}" NAME_WE)
-    string(REPLACE "test_" "test_${area}_" target "${name}")
-    add_executable(${target} "${source}")
-    target_link_libraries(${target} PRIVATE ${library} hem_test_support hem_warnings)
-    add_dependencies(${target} hem)
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${area}")
-  endforeach()
+  add_executable(test_${area} ${sources})
+  target_link_libraries(test_${area} PRIVATE ${ARGN} hem_test_support hem_warnings)
+  target_precompile_headers(test_${area} PRIVATE <Eigen/Dense> <gtest/gtest.h>
+                            <nlohmann/json.hpp> <algorithm> <cmath> <complex> <filesystem>
+                            <map> <optional> <string> <vector>)
+  add_dependencies(test_${area} hem)
+  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${area}")
 endfunction()
 
-file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
-hem_add_tests(core hem::core)
-hem_add_tests(server hem::server)
-hem_add_tests(db hem::db)
 # The server tests talk to a real server over loopback with httplib's client.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-file(GLOB HEM_HTTP_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/server/test_http_*.cpp")
-foreach(source IN LISTS HEM_HTTP_TESTS)
-  get_filename_component(name "${source}" NAME_WE)
-  string(REPLACE "test_" "test_server_" target "${name}")
-  target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB)
-endforeach()
+hem_add_tests(core hem::core)
+hem_add_tests(server hem::server PkgConfig::HTTPLIB)
+hem_add_tests(db hem::db)
+target_precompile_headers(test_server PRIVATE <httplib.h>)
 
 # The dashboard end to end in Debian's chromium (tests/e2e, playwright-core from npm): release
 # builds only, never the sanitizer build. Two tests, each with its own server: the diagnosis

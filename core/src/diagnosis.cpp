@@ -156,6 +156,7 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
   const auto& options = *problem.options;
   const double fallback = options.fit.fallback_relative_uncertainty;
   ModelFitData all{problem.points, model.correction, problem.rubber};
+  model.note.clear();  // of a previous scoring (before the model's own correction)
   model.fit = fit_model(all, start, free, options.fit);
   model.params = model.fit.params;
   model.bic = model.fit.chi2 + static_cast<double>(free.size()) * std::log(model.fit.residuals);
@@ -190,14 +191,24 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
     // From the all-data optimum a fold's optimum is a short walk away.
     ModelFitOptions fold_options = options.fit;
     fold_options.max_iterations = std::min(fold_options.max_iterations, 12);
-    const auto fit = fit_model(data, model.params, free, fold_options);
-    if (model.effect == "baseline" && !fold_determines(fit, model.fit)) {
-      // Decided once, on the baseline, and then the same folds score every model.
-      fold.used = false;
-      model.fold_chi2.push_back(std::nan(""));
-      continue;
+    double chi2 = 0;
+    try {
+      const auto fit = fit_model(data, model.params, free, fold_options);
+      if (model.effect == "baseline" && !fold_determines(fit, model.fit)) {
+        // Decided once, on the baseline, and then the same folds score every model.
+        fold.used = false;
+        model.fold_chi2.push_back(std::nan(""));
+        continue;
+      }
+      chi2 = chi_square(held, predict(fit.params, held, held_c), fallback);
+    } catch (const NumericalFailure& e) {
+      // The refit without the fold, or its prediction, failed numerically (a membrane that
+      // bottoms where the harmonic balance does not converge): the fold is predicted by the
+      // all-data fit instead, which is kinder to the model, and the note says so.
+      chi2 = chi_square(held, predict(model.params, held, held_c), fallback);
+      model.note += std::string(model.note.empty() ? "" : "; ") + "fold '" + fold.name +
+                    "' scored with the all-data fit (its refit failed: " + e.what() + ")";
     }
-    const double chi2 = chi_square(held, predict(fit.params, held, held_c), fallback);
     model.fold_chi2.push_back(chi2);
     model.heldout_chi2 += chi2;
     model.heldout_residuals += 2 * static_cast<int>(held.size());
@@ -222,13 +233,16 @@ bool better_than(const ModelScore& a, const ModelScore& b, const DiagnosisOption
          a.heldout_rms * options.min_heldout_gain < b.heldout_rms;
 }
 
-// Whether the effect's own parameters were determined by the data.
+// Whether the effect's own parameters were determined by the data: the covariance of the
+// parameters inside their bounds exists, and one of the effect's parameters at least is inside
+// them. One held by its bound is set by the bound, not left undetermined (a membrane's damping
+// at its floor); an effect held entirely by its bounds is no effect (a lag at 0).
 bool effect_parameters_identified(const ModelScore& model, std::size_t base_count) {
   if (!model.fit.covariance_ok) return false;
   for (std::size_t i = base_count; i < model.fit.values.size(); ++i) {
-    if (!std::isfinite(model.fit.uncertainties[i])) return false;
+    if (std::isfinite(model.fit.uncertainties[i])) return true;
   }
-  return true;
+  return false;
 }
 
 std::string property_words(const std::string& property) {

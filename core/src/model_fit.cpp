@@ -275,15 +275,22 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
-  // Not usable: the model could not be evaluated at the start (a membrane start outside its
-  // valid range). Its cost is not the data's chi-square and must not compete with real fits.
-  if (!summary.IsSolutionUsable()) {
-    throw NumericalFailure("fit: no usable solution (" + summary.message + ")");
+  // The chi-square is that of the point the solver ends on, evaluated again: when the model
+  // cannot be evaluated at the start (a membrane start outside its valid range) Ceres' own
+  // final cost is not the data's and once won a candidate's choice of starts (chi2 ~ 0). A
+  // solve that stops later on a failed Jacobian (a difference step outside the valid range)
+  // keeps its last accepted point, which is a fit.
+  double cost_at_solution = 0;
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_at_solution, nullptr, nullptr,
+                        nullptr) ||
+      !std::isfinite(cost_at_solution)) {
+    throw NumericalFailure("fit: the model cannot be evaluated at the solver's point (" +
+                           summary.message + ")");
   }
 
   ModelFitResult result;
   result.params = coordinates.params(x.data());
-  result.chi2 = 2.0 * summary.final_cost;
+  result.chi2 = 2.0 * cost_at_solution;
   result.residuals = m;
   result.reduced_chi2 = result.chi2 / (m - n);
   result.iterations = static_cast<int>(summary.iterations.size());
@@ -293,7 +300,6 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   // direction the data do not determine (singular value below 1e-9 of the largest) leaves the
   // covariance undefined, reported as infinite uncertainties instead of a made-up number.
   ceres::CRSMatrix crs;
-  double cost_at_solution = 0;
   const bool evaluated = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_at_solution,
                                           nullptr, nullptr, &crs);
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m, n);

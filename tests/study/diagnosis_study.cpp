@@ -222,7 +222,8 @@ int main(int argc, char** argv) {
                                     : std::string()) +
                        (m.significant ? ", significant" : "") +
                        (m.identifiable ? "" : ", not identifiable") + ", " +
-                       std::to_string(m.seconds) + " s\n";
+                       std::to_string(m.seconds) + " s" +
+                       (m.note.empty() ? std::string() : " (" + m.note + ")") + "\n";
             };
             for (const auto& m : r.ranking)
               line(m);

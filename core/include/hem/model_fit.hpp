@@ -66,9 +66,8 @@ struct ModelFitResult {
 };
 
 // Throws InvalidInput when there are fewer residuals than free parameters or the start is
-// invalid, NumericalFailure when the solver finds no usable solution (the model cannot be
-// evaluated at the start). A fit that stops before converging is reported (iterations,
-// message), not thrown.
+// invalid, NumericalFailure when the model cannot be evaluated where the solver ends (at the
+// start). A fit that stops before converging is reported (iterations, message), not thrown.
 ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
                          std::span<const FreeParameter> free, const ModelFitOptions& options = {});
 
