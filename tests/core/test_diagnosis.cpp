@@ -143,6 +143,28 @@ TEST(Diagnosis, FindsWhatTheModelGetsWrongAndWhere) {
   EXPECT_NE(worst.text.find("over-predicted"), std::string::npos);
   EXPECT_EQ(r.ranking.size(), 3u);
   EXPECT_TRUE(r.pairs.empty());
+  // A lag fits these data no better than the paper's model (BIC): it is not scored on the
+  // folds, keeps the baseline's held-out numbers and says why.
+  const auto lag = std::find_if(r.ranking.begin(), r.ranking.end(),
+                                [](const ModelScore& m) { return m.effect == "force_sensor_lag"; });
+  ASSERT_NE(lag, r.ranking.end());
+  EXPECT_FALSE(lag->scored);
+  EXPECT_FALSE(lag->significant);
+  EXPECT_GT(lag->bic, r.baseline.bic - 10);
+  EXPECT_DOUBLE_EQ(lag->heldout_rms, r.baseline.heldout_rms);
+  EXPECT_DOUBLE_EQ(lag->gain, 1.0);
+  EXPECT_NE(lag->note.find("not scored on held-out data"), std::string::npos) << lag->note;
+  EXPECT_TRUE(r.ranking.front().scored);
+
+  // The rule's minimum gain: a mass that brings the held-out RMS down by ~60x is no cause when
+  // 100x is asked.
+  options.candidates = {"drive_point_mass"};
+  options.min_heldout_gain = 100;
+  const DiagnosisReport strict = diagnose(study::rig_input(truth, 21, false), options);
+  EXPECT_EQ(strict.cause, "none");
+  ASSERT_EQ(strict.ranking.size(), 1u);
+  EXPECT_GT(strict.ranking.front().gain, 20);
+  EXPECT_FALSE(strict.ranking.front().significant);
 }
 
 TEST(Diagnosis, TheLowerChamberIsABlindSpotWithoutTheRubberOnlyMount) {
