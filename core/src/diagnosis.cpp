@@ -147,6 +147,14 @@ bool fold_determines(const ModelFitResult& fold, const ModelFitResult& all) {
 }
 
 // Fits a model on all data and on every fold; fills the score's fit, held-out and BIC fields.
+// A model that was not scored (or could not be fitted) carries `from`'s held-out numbers, so
+// that its gain is 1 and it ranks with it.
+void take_heldout(ModelScore& model, const ModelScore& from) {
+  model.heldout_rms = from.heldout_rms;
+  model.heldout_chi2 = from.heldout_chi2;
+  model.heldout_residuals = from.heldout_residuals;
+}
+
 // Fits `model` on all data, then scores it on every fold. The folds are the dearest part (a
 // refit each); a model whose all-data BIC is not below `rival`'s by the margin cannot be
 // significant against it, so it is not scored on them and keeps the rival's held-out numbers
@@ -162,9 +170,7 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
   model.bic = model.fit.chi2 + static_cast<double>(free.size()) * std::log(model.fit.residuals);
   model.scored = !rival || rival->bic - model.bic > options.bic_margin;
   if (!model.scored) {
-    model.heldout_chi2 = rival->heldout_chi2;
-    model.heldout_residuals = rival->heldout_residuals;
-    model.heldout_rms = rival->heldout_rms;
+    take_heldout(model, *rival);
     model.fold_chi2 = rival->fold_chi2;
     model.note = "not scored on held-out data: on all data it fits no better than the " +
                  std::string(rival->effect == "baseline" ? "paper's model" : rival->effect) +
@@ -579,9 +585,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       model.note = "no start value could be fitted";
       model.identifiable = false;
       model.params = base.params;
-      model.heldout_rms = base.heldout_rms;
-      model.heldout_chi2 = base.heldout_chi2;
-      model.heldout_residuals = base.heldout_residuals;
+      take_heldout(model, base);
       model.bic = base.bic;
       model.seconds = seconds_since(t);
       report.ranking.push_back(std::move(model));
@@ -616,9 +620,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       model.identifiable = false;
       model.note = std::string("the fit failed: ") + e.what();
       model.params = best->params;
-      model.heldout_rms = base.heldout_rms;
-      model.heldout_chi2 = base.heldout_chi2;
-      model.heldout_residuals = base.heldout_residuals;
+      take_heldout(model, base);
       model.bic = base.bic;
     }
     model.gain = model.heldout_rms > 0 ? base.heldout_rms / model.heldout_rms : 1.0;
