@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "hem/effect_candidates.hpp"
 #include "hem/error.hpp"
 #include "hem/presets.hpp"
 #include "hem_test.hpp"
@@ -34,13 +35,9 @@ std::vector<FrfPoint> points_of(const MountParams& truth) {
   return points;
 }
 
-FreeParameter mass_parameter() {
-  return FreeParameter{"drive_point_mass.mr_kg",
-                       [](MountParams& p) -> double& { return p.effects.drive_point_mass->mr_kg; },
-                       false,
-                       0.05,
-                       0.0,
-                       1.0};
+// The drive-point mass as the diagnosis frees it (linear, 0-1 kg).
+FreeParameter mass_parameter(const MountParams& p) {
+  return effect_candidate("drive_point_mass").parameters(p).front();
 }
 
 TEST(ModelFit, ReturnsTheTruthOfNoiseFreeData) {
@@ -52,7 +49,7 @@ TEST(ModelFit, ReturnsTheTruthOfNoiseFreeData) {
   start.Ku_n_per_m5 *= 0.8;
   start.effects.drive_point_mass = DrivePointMass{0.0};
   const std::vector free{base_parameter("kr_n_per_m", start), base_parameter("Ku_n_per_m5", start),
-                         mass_parameter()};
+                         mass_parameter(start)};
   const auto fit = fit_model({points, {}, {}}, start, free);
   EXPECT_NEAR(fit.params.kr_n_per_m / truth.kr_n_per_m, 1.0, 1e-6);
   EXPECT_NEAR(fit.params.Ku_n_per_m5 / truth.Ku_n_per_m5, 1.0, 1e-6);
@@ -79,7 +76,7 @@ TEST(ModelFit, AParameterHeldByItsBoundLeavesTheCovariance) {
   MountParams start = truth;
   start.kr_n_per_m *= 1.1;
   start.effects.drive_point_mass = DrivePointMass{0.02};
-  const std::vector free{base_parameter("kr_n_per_m", start), mass_parameter()};
+  const std::vector free{base_parameter("kr_n_per_m", start), mass_parameter(start)};
   const auto fit = fit_model({points, {}, {}}, start, free);
   EXPECT_NEAR(fit.params.effects.drive_point_mass->mr_kg, 0.0, 1e-9);
   EXPECT_NEAR(fit.params.kr_n_per_m / truth.kr_n_per_m, 1.0, 1e-6);

@@ -49,6 +49,12 @@ bool at_study_magnitude(const Case& k) {
          k.group.rfind("limit", 0) != 0;
 }
 
+bool flag(int argc, char** argv, const std::string& name) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i] == name) return true;
+  return false;
+}
+
 int argument(int argc, char** argv, const std::string& name, int fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (argv[i] == name) return std::atoi(argv[i + 1]);
@@ -156,9 +162,7 @@ int main(int argc, char** argv) {
   // --limits: the sweeps behind the README's detection limits. Turbulent flow is the one effect
   // whose low end is below what 1 % noise resolves: its Blasius scale swept alone and under
   // the middle wall damping (which lowers the track's flow and so its Reynolds number).
-  bool limits = false;
-  for (int i = 1; i < argc; ++i)
-    limits = limits || std::string(argv[i]) == "--limits";
+  const bool limits = flag(argc, argv, "--limits");
   for (const auto& name : presets) {
     if (!limits) break;
     const MountParams base = preset(name).params;
@@ -193,9 +197,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::string(argv[i]) == "--pair-trigger")
       options.pair_trigger_heldout_rms = std::atof(argv[i + 1]);
-  bool verbose = false;
-  for (int i = 1; i < argc; ++i)
-    verbose = verbose || std::string(argv[i]) == "--verbose";
+  const bool verbose = flag(argc, argv, "--verbose");
   std::vector<Outcome> outcomes(cases.size());
   std::atomic<std::size_t> next{0};
   std::mutex print;
