@@ -26,6 +26,7 @@ add_library(hem_server
   src/http_server.cpp
   src/identify_json.cpp
   src/json_body.cpp
+  src/json_text.cpp
   src/property_plot.cpp
   src/svg_plot.cpp
   src/params_json.cpp

@@ -1,0 +1,27 @@
+#pragma once
+// JSON text in and out of hem, the one way: parsing bounds the nesting depth (a deeply nested
+// document would otherwise recurse in copies and messages until the stack overflows) and
+// serialising never throws on text that is not UTF-8 (it is replaced by U+FFFD), so no answer
+// and no error message can kill the server or the CLI.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+namespace hem::server {
+
+// How deep a document may nest: hem's own documents nest 4 levels at most.
+inline constexpr int kMaxJsonDepth = 64;
+
+// Parses `text`; throws InvalidInput "<what> is not valid JSON: ..." (the parser's message,
+// bounded) or "<what> nests deeper than 64 levels".
+nlohmann::json parse_json(std::string_view text, std::string_view what);
+
+// Compact (indent < 0) or indented text; ill-formed UTF-8 in strings becomes U+FFFD.
+std::string dump_json(const nlohmann::json& value, int indent = -1);
+
+// What a message may quote of a value: short values as JSON, containers by their size
+// ("a list of 1000000 items"), never more than 60 bytes.
+std::string json_excerpt(const nlohmann::json& value);
+
+}  // namespace hem::server
