@@ -23,7 +23,9 @@ add_library(hem_server
   src/api_rig.cpp
   src/api_samples.cpp
   src/core_json.cpp
+  src/connection_server.cpp
   src/http_server.cpp
+  src/request_guard.cpp
   src/identify_json.cpp
   src/json_body.cpp
   src/json_text.cpp

@@ -39,6 +39,8 @@ hem_add_tests(core hem::core)
 hem_add_tests(server hem::server PkgConfig::HTTPLIB)
 hem_add_tests(db hem::db)
 target_precompile_headers(test_server PRIVATE <httplib.h>)
+# The hardening tests check the server's request guard (server/src) directly.
+target_include_directories(test_server PRIVATE "${CMAKE_SOURCE_DIR}/server/src")
 
 # The dashboard end to end in Debian's chromium (tests/e2e, playwright-core from npm): release
 # builds only, never the sanitizer build. Two tests, each with its own server: the diagnosis

@@ -1,5 +1,6 @@
 // Stored data: samples, runs (CSV uploads), their FRF points, fixed points and plots.
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 
@@ -9,6 +10,7 @@
 #include "hem/fixed_points.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/signal.hpp"
+#include "hem/text.hpp"
 #include "hem/timeseries_csv.hpp"
 #include "hem/units.hpp"
 #include "hem_db/sha256.hpp"
@@ -151,6 +153,13 @@ db::NewSample new_sample_from(const nlohmann::json& body) {
 
 db::NewRun parse_upload(const std::string& body, const std::string& file_name,
                         const std::string& protocol) {
+  // What is stored is served as JSON later: nothing but UTF-8 may go in (a latin-1 byte in a
+  // comment was stored, and every GET of the sample failed after).
+  if (const auto bad = first_invalid_utf8(body)) {
+    const auto line =
+        1 + std::count(body.begin(), body.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
+    require_utf8(body.substr(*bad, 1), "line " + std::to_string(line));
+  }
   // The header decides the format: read the comment lines and the header row.
   std::istringstream head(body);
   std::string line, first_comment;
@@ -170,7 +179,7 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
   const auto format = detect_csv_format(columns, first_comment);
   if (!format) {
     throw InvalidInput("the body is neither hem-timeseries v1 nor hem-frf v1 (header: " +
-                       line.substr(0, 200) + ")");
+                       excerpt(line, 200) + ")");
   }
   db::NewRun run;
   run.protocol = protocol;

@@ -16,7 +16,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 8> kOptions{{
+constexpr std::array<OptionSpec, 9> kOptions{{
     {"port", true, "TCP port (default 8080; 0 picks a free one and prints it)"},
     {"host", true, "address to listen on (default 127.0.0.1; others need HEM_API_TOKEN)"},
     {"db", true, "SQLite file (default data/hem.sqlite, created with demo data)"},
@@ -24,11 +24,13 @@ constexpr std::array<OptionSpec, 8> kOptions{{
     {"threads", true, "worker threads: connections served at once (default 64)"},
     {"max-body-mb", true, "largest request body in MiB (default 64)"},
     {"no-demo", false, "do not seed demo data into an empty database"},
+    {"allowed-host", true,
+     "names the Host header may give besides loopback and --host, comma-separated"},
     {"help", false, "this text"},
 }};
 
 constexpr std::string_view kUsage =
-    "usage: hem serve [--port N] [--host ADDR] [--db PATH] [--web DIR]\n"
+    "usage: hem serve [--port N] [--host ADDR] [--db PATH] [--web DIR] [--allowed-host NAMES]\n"
     "Serves the dashboard and the REST API (interfaces.md section 4). Writes need\n"
     "Authorization: Bearer $HEM_API_TOKEN when the token is set, and it must be set to listen\n"
     "on any address other than loopback.\n";
@@ -61,6 +63,15 @@ int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostr
   options.max_body_bytes = static_cast<std::size_t>(whole_number(args, "max-body-mb", 64, 1, 4096))
                            << 20;
   options.seed_demo_data = !args.has("no-demo");
+  if (const auto hosts = args.value("allowed-host")) {
+    std::string_view rest = *hosts;
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      const auto name = rest.substr(0, comma);
+      if (!name.empty()) options.allowed_hosts.emplace_back(name);
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+  }
   if (const char* token = std::getenv("HEM_API_TOKEN")) options.api_token = token;
   options.log = &out;
 

@@ -12,15 +12,20 @@
 #include <ostream>
 
 #include "api_common.hpp"
+#include "connection_server.hpp"
 #include "hem/error.hpp"
+#include "hem/text.hpp"
+#include "hem_db/error.hpp"
+#include "hem_server/json_text.hpp"
 #include "http_common.hpp"
+#include "request_guard.hpp"
 
 namespace hem::server {
 namespace http {
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(dump_json(body), "application/json");
 }
 
 // httplib writes the body straight from the shared string, which stays alive until then even if
@@ -46,12 +51,12 @@ nlohmann::json json_body(const httplib::Request& req) {
   const std::string type = req.get_header_value("Content-Type");
   if (type.rfind("application/json", 0) != 0) {
     throw HttpError(415, "unsupported_media_type",
-                    "the body must be application/json, got '" + type + "'");
+                    "the body must be application/json, got '" + excerpt(type, 60) + "'");
   }
   try {
-    return nlohmann::json::parse(req.body);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw HttpError(400, "invalid_json", std::string("the body is not valid JSON: ") + e.what());
+    return parse_json(req.body, "the body");
+  } catch (const InvalidInput& e) {
+    throw HttpError(400, "invalid_json", e.what());
   }
 }
 
@@ -60,7 +65,7 @@ long long path_id(const httplib::Request& req, std::size_t index) {
   long long id = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
   if (ec != std::errc{} || end != text.data() + text.size() || id <= 0) {
-    throw HttpError(400, "invalid_id", "'" + text + "' is not an id");
+    throw HttpError(400, "invalid_id", "'" + excerpt(text, 40) + "' is not an id");
   }
   return id;
 }
@@ -90,6 +95,32 @@ std::string utc_now() {
   return buffer;
 }
 
+// SQLite's primary result code for a locked database (the extended codes keep it in the low
+// byte); spelled here so that this file needs no <sqlite3.h>.
+constexpr int kSqliteBusy = 5;
+
+// The API's error for a status httplib set itself (404 without a route, 400 on a request it
+// cannot parse, 413, 414).
+void send_status_error(const httplib::Request& req, httplib::Response& res) {
+  const bool is_api = req.path.rfind("/api/", 0) == 0;
+  const std::string path = excerpt(req.path, 120);
+  switch (res.status) {
+    case 404:
+      http::send_error(res, 404, "not_found",
+                       is_api ? "no endpoint " + req.method + " " + path : "no file " + path);
+      break;
+    case 413:
+      http::send_error(res, 413, "payload_too_large", "the body is larger than the server accepts");
+      break;
+    case 414:
+      http::send_error(res, 414, "uri_too_long", "the request's path and query are too long");
+      break;
+    default:
+      http::send_error(res, res.status, "http_" + std::to_string(res.status),
+                       "the request could not be served (HTTP " + std::to_string(res.status) + ")");
+  }
+}
+
 }  // namespace
 
 bool is_loopback_host(const std::string& host) {
@@ -98,10 +129,20 @@ bool is_loopback_host(const std::string& host) {
   return inet_pton(AF_INET, host.c_str(), &address) == 1 && (ntohl(address.s_addr) >> 24) == 127;
 }
 
+http::ConnectionLimits connection_limits(const ServerOptions& o) {
+  http::ConnectionLimits limits;
+  limits.threads = o.threads;
+  limits.head_timeout = std::chrono::seconds(o.head_timeout_s);
+  limits.io_timeout = std::chrono::seconds(o.timeout_s);
+  limits.max_connections_per_client = o.max_connections_per_client;
+  return limits;
+}
+
 struct HttpServer::Impl {
+  explicit Impl(ServerOptions o) : options(std::move(o)), http(connection_limits(options)) {}
   ServerOptions options;
   std::unique_ptr<http::ApiContext> api;
-  httplib::Server http;
+  http::ConnectionServer http;
   int port = 0;
   int listen_socket = -1;
   std::mutex log_mutex;
@@ -112,9 +153,19 @@ struct HttpServer::Impl {
     if (options.log == nullptr) return;
     std::string line = utc_now();
     line.append(" ").append(req.remote_addr).append(" ").append(req.method).append(" ");
-    line.append(req.path).append(" ").append(std::to_string(res.status)).append(" ");
+    line.append(excerpt(req.path, 200)).append(" ").append(std::to_string(res.status)).append(" ");
     const std::string length = res.get_header_value("Content-Length");  // bodies from providers
     line.append(length.empty() ? std::to_string(res.body.size()) : length).append("\n");
+    const std::lock_guard lock(log_mutex);
+    options.log->write(line.data(), static_cast<std::streamsize>(line.size()));
+    options.log->flush();
+  }
+
+  // A failure of the server's own, in full, for whoever runs it.
+  void log_failure(const httplib::Request& req, std::string_view what) {
+    if (options.log == nullptr) return;
+    std::string line = utc_now() + " error " + req.method + " " + excerpt(req.path, 200) + ": " +
+                       to_valid_utf8(what) + "\n";
     const std::lock_guard lock(log_mutex);
     options.log->write(line.data(), static_cast<std::streamsize>(line.size()));
     options.log->flush();
@@ -128,12 +179,15 @@ struct HttpServer::Impl {
       http::send_error(res, 400, "bad_path", "the path may not contain '..'");
       return;
     }
+    // Every file-system call takes an error code: a name too long or otherwise odd is a 404,
+    // never an exception.
     std::error_code ec;
     const auto root = std::filesystem::canonical(options.web_root, ec);
     const auto file = std::filesystem::weakly_canonical(root / relative.substr(1), ec);
     const auto [root_end, file_it] =
         std::mismatch(root.begin(), root.end(), file.begin(), file.end());
-    if (ec || root_end != root.end() || !std::filesystem::is_regular_file(file)) {
+    std::error_code type_ec;
+    if (ec || root_end != root.end() || !std::filesystem::is_regular_file(file, type_ec)) {
       http::send_error(res, 404, "not_found", "no file " + req.path);
       return;
     }
@@ -143,27 +197,20 @@ struct HttpServer::Impl {
   }
 
   void configure() {
-    http.new_task_queue = [threads = options.threads] {
-      return new httplib::ThreadPool(static_cast<std::size_t>(threads));
-    };
     http.set_payload_max_length(options.max_body_bytes);
-    // httplib closes a keep-alive connection after 5 requests by default: under load every
-    // fifth request paid a new handshake and a new task in the queue (GET health under wrk ran
-    // at 19-24k/s, 24-35k/s with 100). The pool is larger than the connections expected
-    // (ServerOptions::threads), so a long-lived connection does not keep others waiting.
-    http.set_keep_alive_max_count(100);
+    http.set_keep_alive_max_count(http.limits().max_requests_per_connection);
     http.set_tcp_nodelay(true);  // small JSON answers must not wait for delayed ACKs (40 ms)
     // Remembers the listening socket (httplib calls this for it alone) to widen its backlog.
+    // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a second `hem serve`
+    // bound the same port and the kernel split the requests between the two.
     http.set_socket_options([this](socket_t sock) {
-      httplib::default_socket_options(sock);
+      int yes = 1;
+      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
       listen_socket = sock;
     });
-    http.set_read_timeout(options.timeout_s, 0);
-    http.set_write_timeout(options.timeout_s, 0);
     http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
       log_request(req, res);
     });
-    // Writes need the token when one is configured.
     http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       // Debian's httplib 0.11 compresses every text, JSON or SVG answer the client accepts
       // compressed, with Brotli at quality 11 when offered (browsers offer it): 66 ms of CPU
@@ -172,17 +219,19 @@ struct HttpServer::Impl {
       // the offer is withdrawn before httplib reads it. (httplib hands its own non-const
       // Request here as const.)
       const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
-      const bool write = req.method != "GET" && req.method != "HEAD" && req.method != "OPTIONS";
-      if (write && options.api_token &&
-          req.get_header_value("Authorization") != "Bearer " + *options.api_token) {
-        http::send_error(res, 401, "unauthorized",
-                         "writes need the header Authorization: Bearer <HEM_API_TOKEN>");
+      if (auto refusal = http::check_request(req, options)) {
+        // The body, if any, is unread: it must not be taken for the next request.
+        res.set_header("Connection", "close");
+        http::ConnectionServer::close_after_this_request();
+        http::send_error(res, refusal->status, refusal->code, refusal->message);
         return httplib::Server::HandlerResponse::Handled;
       }
       return httplib::Server::HandlerResponse::Unhandled;
     });
+    // The server's own failures are logged in full and answered without their details (which
+    // name SQL, files and internals).
     http.set_exception_handler(
-        [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+        [this](const httplib::Request& req, httplib::Response& res, std::exception_ptr error) {
           try {
             std::rethrow_exception(error);
           } catch (const http::HttpError& e) {
@@ -191,31 +240,34 @@ struct HttpServer::Impl {
             http::send_error(res, 400, "invalid_input", e.what());
           } catch (const NotFound& e) {
             http::send_error(res, 404, "not_found", e.what());
+          } catch (const db::DatabaseError& e) {
+            log_failure(req, e.what());
+            if ((e.sqlite_code() & 0xff) == kSqliteBusy) {
+              res.set_header("Retry-After", "1");
+              http::send_error(res, 503, "database_busy", "the database is busy; try again");
+            } else {
+              http::send_error(res, 500, "database",
+                               "the database could not complete the request (see the server log)");
+            }
           } catch (const std::exception& e) {
-            http::send_error(res, 500, "internal", e.what());
+            log_failure(req, e.what());
+            http::send_error(res, 500, "internal", "internal error (see the server log)");
           } catch (...) {
-            http::send_error(res, 500, "internal", "unknown failure");
+            log_failure(req, "unknown exception");
+            http::send_error(res, 500, "internal", "internal error (see the server log)");
           }
         });
     // Statuses httplib sets itself (404 without a route, 413, 400 on bad requests) get the
     // API's error shape too.
-    http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    // Runs outside httplib's exception handling, on a worker: nothing may escape it (an
+    // exception here ended the process: GET /api/x%FF put ill-formed UTF-8 into the message).
+    http.set_error_handler([](const httplib::Request& req, httplib::Response& res) noexcept {
       if (!res.body.empty()) return;
-      const bool is_api = req.path.rfind("/api/", 0) == 0;
-      switch (res.status) {
-        case 404:
-          http::send_error(
-              res, 404, "not_found",
-              is_api ? "no endpoint " + req.method + " " + req.path : "no file " + req.path);
-          break;
-        case 413:
-          http::send_error(res, 413, "payload_too_large",
-                           "the body is larger than the server accepts");
-          break;
-        default:
-          http::send_error(
-              res, res.status, "http_" + std::to_string(res.status),
-              "the request could not be served (HTTP " + std::to_string(res.status) + ")");
+      try {
+        send_status_error(req, res);
+      } catch (...) {
+        res.set_content(R"({"error":{"code":"internal","message":"internal error"}})",
+                        "application/json");
       }
     });
 
@@ -237,8 +289,21 @@ struct HttpServer::Impl {
   }
 };
 
-HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>()) {
-  impl_->options = std::move(options);
+namespace {
+
+// Whether `inner` is `outer` or lies below it, once both are resolved (links, "..").
+bool lies_within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  std::error_code ec;
+  const auto a = std::filesystem::weakly_canonical(std::filesystem::absolute(inner, ec), ec);
+  const auto b = std::filesystem::weakly_canonical(std::filesystem::absolute(outer, ec), ec);
+  if (ec) return false;
+  const auto [b_end, a_it] = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+  return b_end == b.end();
+}
+
+}  // namespace
+
+HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   auto& o = impl_->options;
   if (!is_loopback_host(o.host) && !o.api_token) {
     throw InvalidInput("listening on " + o.host +
@@ -249,6 +314,17 @@ HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>()) 
     throw InvalidInput("web folder " + o.web_root.string() + " does not exist (--web)");
   }
   if (o.threads < 1 || o.threads > 256) throw InvalidInput("threads must be from 1 to 256");
+  if (o.timeout_s < 1 || o.head_timeout_s < 1) throw InvalidInput("timeouts must be >= 1 s");
+  if (o.max_connections_per_client < 1) {
+    throw InvalidInput("max_connections_per_client must be >= 1");
+  }
+  // The static handler serves every file below the web folder: the database (and its -wal
+  // and -shm files) must not be one of them.
+  if (lies_within(o.database, o.web_root)) {
+    throw InvalidInput("the database " + o.database.string() + " lies inside the served folder " +
+                       o.web_root.string() +
+                       ", where anyone could download it: choose another --db");
+  }
   if (o.database.has_parent_path()) std::filesystem::create_directories(o.database.parent_path());
   impl_->api = std::make_unique<http::ApiContext>(o.database);
   if (o.seed_demo_data) http::seed_demo_data(*impl_->api, o.log);

@@ -18,8 +18,9 @@ nlohmann::json parse_json(std::string_view text, std::string_view what) {
       };
   try {
     return nlohmann::json::parse(text.begin(), text.end(), limit_depth);
-  } catch (const nlohmann::json::parse_error& e) {
-    // The parser's message quotes the last token read, which may be long or not UTF-8.
+  } catch (const nlohmann::json::exception& e) {
+    // A syntax error, or a number beyond double's range (1e400: out_of_range.406). The message
+    // quotes the last token read, which may be long or not UTF-8.
     throw InvalidInput(std::string(what) + " is not valid JSON: " + excerpt(e.what(), 160));
   }
 }

@@ -16,11 +16,14 @@ class TestServer {
  public:
   explicit TestServer(server::ServerOptions options) : server_(with_defaults(std::move(options))) {
     thread_ = std::thread([this] { server_.run(); });
-    // Wait until it answers.
-    for (int i = 0; i < 200; ++i) {
+    // Wait until it answers; a server that never does fails the test here, not later.
+    for (int i = 0; i < 500; ++i) {
       if (client().Get("/api/health")) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
+    server_.stop();
+    thread_.join();
+    throw std::runtime_error("the test server did not answer GET /api/health within 5 s");
   }
   ~TestServer() {
     server_.stop();

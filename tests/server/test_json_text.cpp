@@ -40,6 +40,15 @@ TEST(JsonText, ParseErrorsAreBoundedAndValidUtf8) {
   EXPECT_LT(test::invalid_input_message([&] { parse_json(huge, "body"); }).size(), 400u);
 }
 
+TEST(JsonText, NumbersBeyondDoubleAreInvalidInput) {
+  // nlohmann reports these as out_of_range, not parse_error: they were "internal error" (500).
+  EXPECT_TRUE(test::contains(
+      test::invalid_input_message([] { parse_json(R"({"kr_n_per_m": 1e400})", "params"); }),
+      "params is not valid JSON"));
+  EXPECT_TRUE(test::contains(test::invalid_input_message([] { parse_json("-1e99999", "body"); }),
+                             "number overflow"));
+}
+
 TEST(JsonText, DumpReplacesIllFormedUtf8) {
   const nlohmann::json value = {{"file_name",
                                  "a\xFF"

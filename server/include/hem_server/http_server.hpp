@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace hem::server {
 
@@ -25,15 +26,22 @@ struct ServerOptions {
   std::filesystem::path web_root = "web";
   // Bearer token for writes (HEM_API_TOKEN); required off loopback.
   std::optional<std::string> api_token;
+  // Names the Host header may give besides the loopback names and `host` itself (a web page
+  // elsewhere that resolves its own name to 127.0.0.1 must not reach the API: DNS rebinding).
+  // Listening on a wildcard address (0.0.0.0, ::) with none given accepts any name.
+  std::vector<std::string> allowed_hosts;
   // Request bodies above this many bytes are refused with 413.
   std::size_t max_body_bytes = std::size_t{64} << 20;
-  // Worker threads serving requests (a bounded pool). httplib 0.11 serves a connection on one
-  // worker for its whole life, an idle keep-alive one too (up to 5 s after its last request),
-  // so this bounds the connections served at once: with 8, a ninth client waited 5 s behind
-  // eight idle browser connections. An idle worker costs a stack, no CPU.
+  // Worker threads serving requests (a bounded pool). A worker is busy only while a request is
+  // read, served or written; idle and slow connections wait in one poller thread
+  // (connection_server.hpp), so this bounds the requests in progress, not the connections.
   int threads = 64;
-  // Socket read and write timeouts, seconds.
+  // Each read of a body and each write of an answer must progress within this many seconds.
   int timeout_s = 30;
+  // A request's line and headers must arrive within this many seconds of their first byte.
+  int head_timeout_s = 10;
+  // Open connections one client address may hold (503 beyond).
+  int max_connections_per_client = 128;
   // On first start with an empty database, store demo samples made by the virtual rig.
   bool seed_demo_data = true;
   // Where one line per request is logged (nullptr: nowhere).
@@ -44,7 +52,8 @@ class HttpServer {
  public:
   // Opens (and migrates) the database, seeds demo data if asked and empty, registers routes,
   // binds the port. Throws InvalidInput for options that cannot work (no token off loopback,
-  // missing web folder), Error if the port cannot be bound.
+  // missing web folder, a database inside the web folder), Error if the port cannot be bound
+  // (another server on it included).
   explicit HttpServer(ServerOptions options);
   ~HttpServer();
   HttpServer(const HttpServer&) = delete;

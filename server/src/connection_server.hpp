@@ -1,0 +1,98 @@
+#pragma once
+// httplib's Server with its connections handled by hem: a worker thread is busy only while a
+// request is being read, served or written, never while a client is idle or slow.
+//
+// httplib 0.11 gives every accepted connection a worker for the connection's whole life and
+// reads it with a buffer made anew for each request. So 100 clients sending their headers a
+// byte at a time held the 64 workers and nobody else was served; pipelined requests beyond the
+// first were lost with the discarded buffer; a Content-Length the client never sends held a
+// worker for the whole read timeout. Here:
+//  - each connection keeps one read buffer for its life (pipelined requests are all answered);
+//  - a request is handed to httplib only when its line and headers are complete; until then,
+//    and between keep-alive requests, the connection waits in one poller thread (poll(2)), not
+//    in a worker, under a deadline: the request head within head_timeout of its first byte
+//    (else 408), the next request within idle_timeout;
+//  - connections are counted per client address and in all, and refused with 503 past a cap.
+//
+// Eigen stays out of this header (httplib.h defines the macro _res, docs/architecture.md).
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace hem::server::http {
+
+struct ConnectionLimits {
+  // Workers serving requests at once.
+  int threads = 64;
+  // A request's line and headers must arrive within this time from their first byte (slow
+  // headers are the cheapest way to hold a server: this bounds them), and be no larger than
+  // max_head_bytes (431 beyond).
+  std::chrono::milliseconds head_timeout{10'000};
+  std::size_t max_head_bytes = 64 * 1024;
+  // A keep-alive connection with no new request for this long is closed.
+  std::chrono::milliseconds idle_timeout{5'000};
+  // Each read of a body and each write of an answer must make progress within this time.
+  std::chrono::milliseconds io_timeout{30'000};
+  // Requests served on one connection before it is closed.
+  std::size_t max_requests_per_connection = 100;
+  // Open connections per client address and in all (503 beyond): a browser opens 6, a load
+  // test a few dozen.
+  int max_connections_per_client = 128;
+  int max_connections = 1000;
+};
+
+class ConnectionServer : public httplib::Server {
+ public:
+  explicit ConnectionServer(ConnectionLimits limits);
+  ~ConnectionServer() override;
+  ConnectionServer(const ConnectionServer&) = delete;
+  ConnectionServer& operator=(const ConnectionServer&) = delete;
+
+  const ConnectionLimits& limits() const { return limits_; }
+
+  // Called from a handler (pre- or post-routing): the connection is closed after this answer,
+  // whatever httplib would do (a body left unread must not be taken for the next request).
+  static void close_after_this_request();
+
+  // Connections open now (for tests and logs).
+  int open_connections() const;
+
+  struct Connection;
+
+ private:
+  class Tasks;
+
+  bool process_and_close_socket(socket_t sock) override;
+  // Reads and serves requests of `connection` until it must wait for its client (then parks
+  // it) or is done (then closes it). Runs on a worker.
+  void serve(std::unique_ptr<Connection> connection);
+  void park(std::unique_ptr<Connection> connection);
+  void poll_parked();
+  void stop_parking();
+  void release(const std::string& client);
+
+  ConnectionLimits limits_;
+  Tasks* tasks_ = nullptr;  // owned by httplib (new_task_queue) while listening
+
+  mutable std::mutex mutex_;
+  std::condition_variable parking_stopped_;
+  std::map<std::string, int> connections_per_client_;
+  int connections_ = 0;
+  std::vector<std::unique_ptr<Connection>> parked_;
+  bool parking_ = false;
+  int wake_read_ = -1;
+  int wake_write_ = -1;
+  std::thread poller_;
+};
+
+}  // namespace hem::server::http
