@@ -13,6 +13,7 @@
 #include "hem/identify.hpp"
 #include "hem_server/diagnosis_json.hpp"
 #include "hem_server/json_body.hpp"
+#include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_server/svg_plot.hpp"
 
@@ -80,7 +81,7 @@ void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::
         outcome.result = diagnosis_json(report);
         auto store = context.stores.lease();
         const db::Diagnosis stored =
-            store->add_diagnosis(id, {report.cause, outcome.result.dump(), std::nullopt});
+            store->add_diagnosis(id, {report.cause, dump_json(outcome.result), std::nullopt});
         outcome.result["diagnosis_id"] = stored.id;
         outcome.diagnosis_id = stored.id;
         return outcome;
@@ -147,7 +148,7 @@ void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Resp
   const MountParams checked = params_from_json(*params, "params").params.complete();
   auto store = context.stores.lease();
   const db::Model model =
-      store->add_model(id, {label, params_to_json(checked).dump(), std::nullopt});
+      store->add_model(id, {label, dump_json(params_to_json(checked)), std::nullopt});
   send_json(res,
             {{"model",
               {{"id", model.id},

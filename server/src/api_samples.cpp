@@ -17,6 +17,7 @@
 #include "hem_server/core_json.hpp"
 #include "hem_server/effects_json.hpp"
 #include "hem_server/json_body.hpp"
+#include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_server/property_plot.hpp"
 #include "hem_server/svg_plot.hpp"
@@ -85,7 +86,7 @@ SampleFields sample_fields(const nlohmann::json& body, bool allow_null) {
   }
   if (params.contains("effects")) {
     (void)effects_from_json(params["effects"], "request body");
-    fields.effects_json = params["effects"].dump();
+    fields.effects_json = dump_json(params["effects"]);
     params.erase("effects");
   }
   fields.geometry = params_from_json(params, "request body").params;
@@ -108,7 +109,7 @@ std::string plot_body(db::Store& store, long long id, Property property, bool lo
   input.model = model;
   input.fixed_points = &fixed;
   input.log_x = log_x;
-  return svg ? render_svg(property_plot_spec(input)) : property_plot_json(input).dump();
+  return svg ? render_svg(property_plot_spec(input)) : dump_json(property_plot_json(input));
 }
 
 }  // namespace
@@ -325,7 +326,7 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
         const auto body =
             context.responses.get_or_make("frf " + std::to_string(id), store.generation(), [&] {
               const auto points = store->frf_points_of_sample(id);
-              return nlohmann::json{{"points", frf_points_to_json(points)}}.dump();
+              return dump_json(nlohmann::json{{"points", frf_points_to_json(points)}});
             });
         send_shared(res, body, "application/json");
       });
