@@ -100,11 +100,15 @@ struct ConnectionServer::Connection {
 
   // Bytes received and not yet taken by httplib.
   std::string_view unread() const { return std::string_view(buffer).substr(consumed); }
-  // Whether unread() holds a whole request line and header block.
-  bool has_whole_head() const {
+  // Whether unread() holds a whole request line and header block. Each byte is looked at
+  // once: a head sent a byte at a time must not cost its length squared.
+  bool has_whole_head() {
     const auto bytes = unread();
-    return bytes.find("\r\n\r\n") != std::string_view::npos ||
-           bytes.find("\n\n") != std::string_view::npos;  // bare LF: httplib answers it 400
+    const std::size_t from = scanned > 3 ? scanned - 3 : 0;
+    const bool whole = bytes.find("\r\n\r\n", from) != std::string_view::npos ||
+                       bytes.find("\n\n", from) != std::string_view::npos;  // bare LF: a 400
+    scanned = whole ? 0 : bytes.size();
+    return whole;
   }
   void compact() {
     buffer.erase(0, consumed);
@@ -116,6 +120,7 @@ struct ConnectionServer::Connection {
   std::string client;
   std::string buffer;
   std::size_t consumed = 0;
+  std::size_t scanned = 0;  // bytes of unread() known to hold no end of head
   // Until when the connection may wait for what it waits for now (a head's rest, or a request).
   Clock::time_point deadline;
   bool head_started = false;  // bytes of the next request have arrived
@@ -252,12 +257,14 @@ void ConnectionServer::release(const std::string& client) {
 }
 
 void ConnectionServer::serve(std::unique_ptr<Connection> c) {
-  // A client that is not slow sends its next bytes within this time of our answer: waiting for
-  // them here costs a worker less than a round trip through the poller.
+  // A client that is not slow sends its next request within this time of our answer (or of its
+  // connect): waiting for it here costs a worker less than a round trip through the poller. The
+  // rest of a head that has begun is never waited for here, so that a client dribbling bytes
+  // holds no worker between them.
   constexpr int kLingerMs = 2;
   try {
     for (;;) {
-      if (!is_running()) return;
+      if (svr_sock_ == INVALID_SOCKET) return;  // stopping
       if (c->has_whole_head()) {
         ConnectionStream stream(*c, limits_.io_timeout);
         const bool last = c->served + 1 >= limits_.max_requests_per_connection;
@@ -268,6 +275,7 @@ void ConnectionServer::serve(std::unique_ptr<Connection> c) {
         ++c->served;
         if (!ok || last || connection_closed || c->close_after) return;
         c->compact();
+        c->scanned = 0;
         c->head_started = !c->unread().empty();
         c->deadline =
             Clock::now() + (c->head_started ? limits_.head_timeout : limits_.idle_timeout);
@@ -285,8 +293,9 @@ void ConnectionServer::serve(std::unique_ptr<Connection> c) {
         }
         return;
       }
+      const int linger = c->head_started ? 0 : kLingerMs;
       const int ready =
-          wait_for(c->sock, POLLIN, std::min(kLingerMs, milliseconds_until(c->deadline)));
+          wait_for(c->sock, POLLIN, std::min(linger, milliseconds_until(c->deadline)));
       if (ready < 0) return;
       if (ready == 0) {
         if (Clock::now() >= c->deadline) continue;  // answered at the top of the next turn

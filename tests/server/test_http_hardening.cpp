@@ -207,6 +207,41 @@ TEST(HttpHardening, SlowHeadersHoldNoWorkerAndTimeOut) {
   EXPECT_EQ(timed_out, 100);
 }
 
+// A client that sends a byte every millisecond is never idle for long: if a worker waited for
+// its next byte (as it waits 2 ms for a new request), twenty such clients would hold the one
+// worker here all the time (a normal request took 0.4-1.5 s before).
+TEST(HttpHardening, DribbledHeadsHoldNoWorkerBetweenBytes) {
+  constexpr int kDribblers = 20;
+  ServerOptions o = options();
+  o.threads = 1;
+  TestServer server(o);
+  std::vector<std::unique_ptr<RawHttpClient>> dribblers;
+  for (int i = 0; i < kDribblers; ++i) {
+    dribblers.push_back(std::make_unique<RawHttpClient>(server.port(), "127.0.0.2"));
+    dribblers.back()->send("GET /api/health HTTP/1.1\r\nX-Pad: ");
+  }
+  std::atomic<bool> done{false};
+  std::thread dribble([&] {
+    while (!done) {
+      for (auto& d : dribblers)
+        d->send("a");
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  std::this_thread::sleep_for(300ms);
+  const auto start = std::chrono::steady_clock::now();
+  httplib::Client c("127.0.0.1", server.port());
+  c.set_read_timeout(2, 0);
+  const auto r = c.Get("/api/health");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  done = true;
+  dribble.join();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(seconds, 1.0);
+}
+
 TEST(HttpHardening, ConnectionsPerClientAreCapped) {
   ServerOptions o = options();
   o.max_connections_per_client = 4;
