@@ -330,14 +330,18 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
             });
         send_shared(res, body, "application/json");
       });
+  // Fixed points cost 0.1-0.7 s for a sample of 200 runs: cached like the FRF points (the
+  // p99 of such reads under load was 8.7 s when each request computed them anew).
   server.Get(R"(/api/samples/(\d+)/fixed-points)",
              [&context](const httplib::Request& req, httplib::Response& res) {
-               std::vector<FrfPoint> points;
-               {
-                 auto store = context.stores.lease();
-                 points = store->frf_points_of_sample(path_id(req));
-               }
-               send_json(res, fixed_points_to_json(find_fixed_points(points)));
+               const long long id = path_id(req);
+               auto store = context.stores.lease();
+               const auto body = context.responses.get_or_make(
+                   "fixed-points " + std::to_string(id), store.generation(), [&] {
+                     const auto points = store->frf_points_of_sample(id);
+                     return dump_json(fixed_points_to_json(find_fixed_points(points)));
+                   });
+               send_shared(res, body, "application/json");
              });
   server.Get(R"(/api/samples/(\d+)/plots/(K|k|phi|k2|b)\.(svg|json))",
              [&context](const httplib::Request& req, httplib::Response& res) {

@@ -242,3 +242,41 @@ TEST(HttpCache, ConcurrentReadersNeverSeeAnOlderAnswer) {
 
 }  // namespace
 }  // namespace hem::server
+
+namespace hem::server {
+namespace {
+
+// Curves of k that all cross at 15 Hz, so that every pair of amplitudes adds a crossing.
+std::string crossing_csv(const std::vector<double>& amplitudes_mm) {
+  std::string csv = "# hem-frf v1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n";
+  for (const double a : amplitudes_mm) {
+    for (const double f : kFrequenciesHz) {
+      csv += format_number(a) + "," + format_number(f) + "," +
+             format_number(300 + 4 * a * (f - 15)) + "," + format_number(k2_of(a, f)) + "\n";
+    }
+  }
+  return csv;
+}
+
+// The fixed points of a large sample cost up to 0.7 s: cached, and retired by a write like the
+// FRF points (the answer after a write is what a server with an empty cache computes).
+TEST(HttpCache, FixedPointsAreCachedUntilAWrite) {
+  const auto database = test::scratch_dir() / "hem.sqlite";
+  TestServer server(test::options_at(database));
+  auto c = server.client();
+  const auto created = c.Post("/api/samples", R"({"name": "s"})", "application/json");
+  const std::string sample = "/api/samples/" + std::to_string(json_of(created)["id"].get<int>());
+  ASSERT_EQ(c.Post(sample + "/runs", crossing_csv({0.4, 1.0}), "text/csv")->status, 201);
+  const auto first = c.Get(sample + "/fixed-points");
+  ASSERT_EQ(first->status, 200);
+  EXPECT_EQ(c.Get(sample + "/fixed-points")->body, first->body);
+  ASSERT_EQ(c.Post(sample + "/runs", crossing_csv({0.7}), "text/csv")->status, 201);
+  const auto after = c.Get(sample + "/fixed-points");
+  ASSERT_EQ(after->status, 200);
+  EXPECT_NE(after->body, first->body);
+  TestServer fresh(test::options_at(database));
+  EXPECT_EQ(fresh.client().Get(sample + "/fixed-points")->body, after->body);
+}
+
+}  // namespace
+}  // namespace hem::server
