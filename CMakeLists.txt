@@ -11,9 +11,6 @@ option(HEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(HEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 
-# The paper's numbers and the golden reference curves live beside the repository.
-set(HEM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder with docs/ and data/ of the project")
-
 # Every target of ours compiles with these; third-party headers come in as system headers.
 # (-Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O3.)
 add_library(hem_warnings INTERFACE)

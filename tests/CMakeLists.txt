@@ -1,11 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Shared test helpers (tolerance comparisons, paths to shared/data, running the hem binary).
+# Test helpers (tolerance comparisons, the golden data of tests/data, running the hem binary).
 add_library(hem_test_support INTERFACE)
 target_include_directories(hem_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_compile_definitions(hem_test_support INTERFACE
-  HEM_SHARED_DIR="${HEM_SHARED_DIR}"
   HEM_BINARY="$<TARGET_FILE:hem>"
   HEM_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   HEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

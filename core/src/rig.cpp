@@ -53,7 +53,7 @@ std::vector<DwellPlan> protocol_grid(std::span<const double> amplitudes_m,
 }
 
 std::vector<DwellPlan> protocol(std::string_view name) {
-  // Table 3 of the paper (shared/data/fan-lu-2007.json, table3_protocol).
+  // Table 3 of the paper (tests/data/fan-lu-2007.json, table3_protocol).
   const auto case1 = [] {
     std::vector<double> f;
     for (int hz = 2; hz <= 50; hz += 2)

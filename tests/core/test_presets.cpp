@@ -1,5 +1,5 @@
 // The presets carry the paper's printed numbers; this checks them against
-// shared/data/fan-lu-2007.json and checks the fixed point Q of each against the paper.
+// tests/data/fan-lu-2007.json and checks the fixed point Q of each against the paper.
 
 #include "hem/presets.hpp"
 

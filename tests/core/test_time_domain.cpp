@@ -19,40 +19,27 @@ const MountParams& sample1() {
   return preset("sample1").params;
 }
 
-// The reference takes the fundamental over 32 periods x 32 samples but sums 1025 samples (the
-// one at t = 32 T as well) with the normalisation of 1024. That adds (2/1024) f(0) to the
-// cosine part, i.e. to k' only. Its k is unaffected.
-std::complex<double> reference_estimator(const TimeDomainResult& r, double amplitude_m) {
-  const auto& f = r.signals.force_n;
-  const auto n = static_cast<double>(f.size());
-  std::complex<double> sum = 0;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    sum += f[i] * std::polar(1.0, -2.0 * units::kPi * static_cast<double>(i) / 32.0);
-  }
-  sum += f.front();  // the duplicated end point (periodic: f(32 T) = f(0))
-  const std::complex<double> displacement(0, -amplitude_m);  // y1 = Y1 sin, phasor -j Y1
-  return sum * (2.0 / n) / displacement;
-}
-
+// The reference (v2) is an independent RK4 calculation of Eqs. 16-17 whose fundamental is taken
+// over 32 whole periods, as hem takes it. (Its first version summed the sample at t = 32 T as
+// well, which biased k' alone by (2/1024) f(0)/Y1, and the test had to rebuild that estimator.)
 TEST(TimeDomain, MatchesTheIndependentReference) {
-  const auto reference = test::read_reference_csv("reference-timedomain-sample1.csv");
+  const auto reference = test::read_reference_csv("reference-timedomain-sample1-v2.csv");
   ASSERT_EQ(reference.rows.size(), 22u);
-  TimeDomainOptions options;
-  options.keep_signals = true;
+  double worst = 0;
   for (const auto& row : reference.rows) {
     const double f = row.at("frequency_hz");
     const double a = mm_to_m(row.at("amplitude_mm"));
     SCOPED_TRACE(std::to_string(f) + " Hz, " + std::to_string(a) + " m");
     const std::complex<double> expected(row.at("k_n_per_mm") * 1e3, row.at("k2_n_per_mm") * 1e3);
-    const auto result = simulate_dwell(sample1(), f, a, options);
+    const auto result = simulate_dwell(sample1(), f, a);
     ASSERT_TRUE(result.summary.converged) << result.summary.message;
-    // In-phase stiffness: the same physics to a few 1e-7 of |K*| (the reference's fundamental
-    // from 32 samples a period also carries the aliases of harmonics 31 and 33).
-    EXPECT_LT(std::abs(result.stiffness_n_per_m.real() - expected.real()) / std::abs(expected),
-              5e-7);
-    // The full K* through the reference's estimator, from our recorded signals.
-    EXPECT_TRUE(near_rel(reference_estimator(result, a), expected, 1e-6));
+    // The same physics on other grids: both fundamentals from 32 samples a period carry the
+    // aliases of harmonics 31 and 33, and the reference rounds to 10 digits.
+    const double error = std::abs(result.stiffness_n_per_m - expected) / std::abs(expected);
+    EXPECT_LT(error, 1e-6);
+    worst = std::max(worst, error);
   }
+  std::cout << "[ reference ] K* within " << worst << " of |K*| over 22 points\n";
 }
 
 TEST(TimeDomain, HalvingTheStepChangesKStarBelowOnePpm) {

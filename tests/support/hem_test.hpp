@@ -1,6 +1,6 @@
 #pragma once
-// Helpers shared by the test programs: explicit-tolerance comparisons, the shared data folder,
-// a scratch folder, and running the `hem` binary as a user would.
+// Helpers shared by the test programs: explicit-tolerance comparisons, the golden data of
+// tests/data, a scratch folder, and running the `hem` binary as a user would.
 
 #include <gtest/gtest.h>
 
@@ -21,18 +21,20 @@
 
 namespace hem::test {
 
-inline std::filesystem::path shared_dir() {
-  return HEM_SHARED_DIR;
+// The golden data live in the repository (tests/data/README.md says where each comes from), so
+// that a clone tests itself with nothing beside it.
+inline std::filesystem::path data_dir() {
+  return std::filesystem::path(HEM_SOURCE_DIR) / "tests" / "data";
 }
 inline std::filesystem::path data_file(const std::string& name) {
-  return shared_dir() / "data" / name;
+  return data_dir() / name;
 }
 
-// The paper's printed numbers (shared/data/fan-lu-2007.json).
+// The paper's printed numbers (tests/data/fan-lu-2007.json).
 inline const nlohmann::json& paper() {
   static const nlohmann::json json = [] {
     std::ifstream in(data_file("fan-lu-2007.json"));
-    if (!in) throw std::runtime_error("cannot open fan-lu-2007.json in " HEM_SHARED_DIR);
+    if (!in) throw std::runtime_error("cannot open " + data_file("fan-lu-2007.json").string());
     return nlohmann::json::parse(in);
   }();
   return json;
@@ -140,7 +142,7 @@ inline std::vector<std::map<std::string, double>> parse_csv_text(const std::stri
   return rows;
 }
 
-// A small, independent reader for the golden CSV files of shared/data: rows as column -> value,
+// A small, independent reader for the golden CSV files of tests/data: rows as column -> value,
 // plus the `# params: {...}` header line as JSON.
 struct ReferenceTable {
   nlohmann::json params;
