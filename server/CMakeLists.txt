@@ -11,12 +11,16 @@ add_library(hem_server
   src/cli_frf.cpp
   src/cli_identify.cpp
   src/cli_diagnose.cpp
+  src/cli_effects.cpp
+  src/effect_catalogue_json.cpp
   src/diagnosis_json.cpp
   src/cli_rig.cpp
   src/cli_serve.cpp
   src/cli_simulate.cpp
   src/api_identify.cpp
   src/api_diagnose.cpp
+  src/api_docs.cpp
+  src/api_effects.cpp
   src/job_queue.cpp
   src/api_model.cpp
   src/api_openapi.cpp

@@ -33,10 +33,25 @@ json build() {
   paths["/api/health"]["get"] = operation("liveness and version", "{status, version}", false);
   paths["/api/openapi.json"]["get"] = operation("this document", "OpenAPI 3.0", false);
   paths["/api/presets"]["get"] = operation("the paper's samples as hem-params", "{presets: [...]}");
+  paths["/api/effects"]["get"] = operation(
+      "what the paper's model leaves out: per effect id, label, kind, text, law, range and "
+      "parameters (key, units SI and typed, display_scale, typical_si, default_si), as hem "
+      "effects --json",
+      "{effects: [...]}", false);
+  const json effect_id = json::array(
+      {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}});
+  paths["/api/effects/{id}"]["parameters"] = effect_id;
+  paths["/api/effects/{id}"]["get"] = operation("one effect of the catalogue", "the effect");
+  paths["/api/docs"]["get"] =
+      operation("the help pages (docs/ of the project)", "{pages: [{name, title}]}", false);
+  paths["/api/docs/{page}"]["parameters"] = json::array(
+      {{{"name", "page"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}});
+  paths["/api/docs/{page}"]["get"] = operation("one help page as Markdown", "text/markdown");
   paths["/api/samples"]["get"] =
       operation("list samples (kind, run count, last change)", "{samples: [...]}");
   paths["/api/samples"]["post"] = operation(
-      "create a sample: name, kind (effects.md sample kinds), notes, geometry as hem-params fields",
+      "create a sample: name, kind (rubber, inertia_track, orifice, orifice_plate, "
+      "track_decoupler, track_decoupler_plate), notes, geometry as hem-params fields",
       "201: the sample");
   const json sample_id = json::array({id_parameter("id")});
   paths["/api/samples/{id}"]["parameters"] = sample_id;

@@ -25,7 +25,8 @@ constexpr std::string_view kHelp =
     "  frf        dynamic stiffness from time signals (hem-timeseries v1 in, hem-frf v1 out)\n"
     "  fixed-points  fixed points P Q R S T of measured curves (either CSV), --json\n"
     "  identify   fn, Ku, Ap, kr, br, Df by the paper's PIM, corrected, and a global fit\n"
-    "  diagnose   what the model gets wrong, its cause (effects.md), the extended model, the gain\n"
+    "  diagnose   what the model gets wrong, its cause (hem effects), the extended model, gain\n"
+    "  effects    what the paper's model leaves out: ids, physics, parameters, units, ranges\n"
     "  serve      the web dashboard and REST API on SQLite\n"
     "  presets    list the paper's samples; `hem presets NAME` prints one as hem-params JSON\n"
     "\n"
@@ -75,6 +76,7 @@ int dispatch(std::span<const std::string> args, std::ostream& out, std::ostream&
   if (command == "fixed-points") return fixed_points_command(rest, out, err);
   if (command == "identify") return identify_command(rest, out, err);
   if (command == "diagnose") return diagnose_command(rest, out, err);
+  if (command == "effects") return effects_command(rest, out, err);
   if (command == "serve") return serve_command(rest, out, err);
   throw InvalidInput("unknown command '" + command + "' (see hem --help)");
 }

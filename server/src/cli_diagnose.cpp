@@ -1,6 +1,6 @@
 // `hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv] --json`: what the paper's model
-// gets wrong on the data, the cause among the effects of effects.md, the extended model and its
-// gain on held-out data (interfaces.md section 3).
+// gets wrong on the data, the cause among the effects (`hem effects`), the extended model and its
+// gain on held-out data (docs/formats.md).
 
 #include <array>
 #include <fstream>
@@ -38,9 +38,11 @@ constexpr std::array<OptionSpec, 7> kOptions{{
 constexpr std::string_view kUsage =
     "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv] [--json]\n"
     "Fits the paper's model to DATA.csv, shows what it gets wrong (per property, amplitude and\n"
-    "band, against the noise), fits every effect of effects.md as an extension, scores each on\n"
-    "held-out amplitudes and bands, and names the cause only when its gain is significant\n"
-    "(otherwise `none`). The extended model is a hem-params file `hem simulate` accepts.\n";
+    "band, against the noise), fits every effect as an extension (`hem effects` lists them,\n"
+    "docs/effects.md explains them), scores each on held-out amplitudes and bands, and names\n"
+    "the cause only when its gain is significant (otherwise `none`). The extended model is a\n"
+    "hem-params file `hem simulate` accepts. The method, its rates and limits: "
+    "docs/diagnosis.md.\n";
 
 std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
   const auto points = read_frf_points(path, {}, err, "diagnose");

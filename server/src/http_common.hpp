@@ -1,6 +1,6 @@
 #pragma once
 // Internal to the HTTP server: the pieces every handler file shares. Includes httplib, so
-// never include Eigen after this header (the _res macro trap of architecture.md).
+// never include Eigen after this header (the _res macro trap of docs/development.md).
 
 #include <httplib.h>
 
@@ -42,5 +42,9 @@ class HttpError : public std::runtime_error {
 // Routes of each area, registered on the server.
 void register_model_routes(httplib::Server& server);
 void register_openapi_route(httplib::Server& server);
+void register_effects_routes(httplib::Server& server);
+// docs/ beside the web folder (docs_folder), for the Help view.
+std::filesystem::path docs_folder(const std::filesystem::path& web_root);
+void register_docs_routes(httplib::Server& server, const std::filesystem::path& web_root);
 
 }  // namespace hem::server::http

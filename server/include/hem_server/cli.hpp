@@ -1,5 +1,5 @@
 #pragma once
-// The `hem` command line: one executable with subcommands (interfaces.md section 3).
+// The `hem` command line: one executable with subcommands (docs/formats.md).
 // Exit 0 on success, 2 on bad usage or bad input, 1 on internal failure; data to `out`,
 // messages to `err`.
 
@@ -21,6 +21,7 @@ int simulate_command(std::span<const std::string> args, std::ostream& out, std::
 int rig_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int frf_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int identify_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int effects_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int diagnose_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int fixed_points_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int serve_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
