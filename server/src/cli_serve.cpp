@@ -1,10 +1,13 @@
 // `hem serve`: the dashboard and REST API until SIGINT or SIGTERM.
 
 #include <pthread.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -20,7 +23,9 @@ constexpr std::array<OptionSpec, 8> kOptions{{
     {"port", true, "TCP port (default 8080; 0 picks a free one and prints it)"},
     {"host", true, "address to listen on (default 127.0.0.1; others need HEM_API_TOKEN)"},
     {"db", true, "SQLite file (default data/hem.sqlite, created with demo data)"},
-    {"web", true, "folder of the dashboard's static files (default the project's web/)"},
+    {"web", true,
+     "folder of the dashboard's static files (default <hem's folder>/../share/hem/web where "
+     "that exists, as where hem is installed, else the project's web/)"},
     {"threads", true, "worker threads: connections served at once (default 64)"},
     {"max-body-mb", true, "largest request body in MiB (default 64)"},
     {"no-demo", false, "do not seed demo data into an empty database"},
@@ -29,7 +34,8 @@ constexpr std::array<OptionSpec, 8> kOptions{{
 
 constexpr std::string_view kUsage =
     "usage: hem serve [--port N] [--host ADDR] [--db PATH] [--web DIR]\n"
-    "Serves the dashboard and the REST API (interfaces.md section 4). Writes need\n"
+    "Serves the dashboard, its Help (docs/ beside the web folder) and the REST API\n"
+    "(docs/api.md). Writes need\n"
     "Authorization: Bearer $HEM_API_TOKEN when the token is set, and it must be set to listen\n"
     "on any address other than loopback.\n";
 
@@ -44,6 +50,44 @@ int whole_number(const Arguments& args, std::string_view name, int fallback, int
   return static_cast<int>(v);
 }
 
+// An installed hem (the container's) finds its dashboard beside itself; a build tree's hem falls
+// back to the source tree it was built from, which is all that a compile-time path can name.
+std::filesystem::path default_web_root() {
+  std::error_code ec;
+  const auto binary = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = binary.parent_path().parent_path() / "share" / "hem" / "web";
+    if (std::filesystem::is_directory(installed, ec)) return installed;
+  }
+  return HEM_DEFAULT_WEB_DIR;
+}
+
+// SQLite's own "unable to open database file" names no cause. The usual one in a container is a
+// bind-mounted folder owned by root while hem runs as an unprivileged user: say so.
+void require_writable_database(const std::filesystem::path& database) {
+  std::error_code ec;
+  // The first folder that exists up the path is where hem must create the rest.
+  auto folder = std::filesystem::absolute(database, ec).parent_path();
+  while (!std::filesystem::exists(folder, ec) && folder != folder.root_path())
+    folder = folder.parent_path();
+  const bool file_exists = std::filesystem::exists(database, ec);
+  const auto& target = file_exists ? database : folder;
+  // A database in WAL mode also writes its -wal and -shm files beside it: the folder must be
+  // writable even when the file is.
+  if (::access(folder.c_str(), W_OK | X_OK) == 0 &&
+      (!file_exists || ::access(database.c_str(), R_OK | W_OK) == 0)) {
+    return;
+  }
+  struct stat info {};
+  const bool known = ::stat(target.c_str(), &info) == 0;
+  throw InvalidInput(
+      "cannot write the database " + database.string() + ": " + target.string() +
+      (known ? " belongs to uid " + std::to_string(info.st_uid) : std::string(" is not writable")) +
+      " and hem runs as uid " + std::to_string(::getuid()) + ". Give it to that user (chown " +
+      std::to_string(::getuid()) + " " + target.string() +
+      "), use a named volume, or choose another --db");
+}
+
 }  // namespace
 
 int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
@@ -56,12 +100,13 @@ int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostr
   options.port = whole_number(args, "port", 8080, 0, 65535);
   options.host = args.value("host").value_or("127.0.0.1");
   options.database = args.value("db").value_or("data/hem.sqlite");
-  options.web_root = args.value("web").value_or(HEM_DEFAULT_WEB_DIR);
+  options.web_root = args.value("web").value_or(default_web_root().string());
   options.threads = whole_number(args, "threads", ServerOptions{}.threads, 1, 256);
   options.max_body_bytes = static_cast<std::size_t>(whole_number(args, "max-body-mb", 64, 1, 4096))
                            << 20;
   options.seed_demo_data = !args.has("no-demo");
   if (const char* token = std::getenv("HEM_API_TOKEN")) options.api_token = token;
+  require_writable_database(options.database);
   options.log = &out;
 
   // SIGINT and SIGTERM are taken by a thread that stops the server, not by a handler.
