@@ -74,7 +74,7 @@ std::vector<FrfPoint> read_frf_points_unprefixed(const std::string& path,
     format = detect_csv_format(CsvReader(*head, csv).header());
   }
   if (!format) {
-    throw InvalidInput(path + ": neither hem-frf v1 nor hem-timeseries v1 (see interfaces.md)");
+    throw InvalidInput(path + ": neither hem-frf v1 nor hem-timeseries v1 (see docs/formats.md)");
   }
   const auto body = open();
   try {

@@ -28,7 +28,7 @@ namespace hem::server {
 namespace {
 
 constexpr std::array<OptionSpec, 6> kOptions{{
-    {"json", false, "print JSON (interfaces.md) instead of a table"},
+    {"json", false, "print JSON (docs/formats.md) instead of a table"},
     kParamsOption,
     kPresetOption,
     {"max-bytes", true, "refuse inputs larger than this many bytes (default 4 GiB)"},

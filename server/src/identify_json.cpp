@@ -49,7 +49,7 @@ json global_fit_json(const GlobalFitResult& fit) {
           {"residuals", residuals_json(fit.residuals)}};
 }
 
-// The stable fields (interfaces.md): values and one-sigma uncertainties of the best estimate.
+// The stable fields (docs/formats.md): values and one-sigma uncertainties of the best estimate.
 void add_best(json& out, const SampleIdentification& s) {
   const MountParams& b = s.best;
   const bool from_fit = s.best_source == "global_fit";

@@ -1,4 +1,4 @@
-// Speed of the time-domain model with the decoupler (effects.md `decoupler`): the paper's
+// Speed of the time-domain model with the decoupler (docs/effects.md `decoupler`): the paper's
 // Table 3 protocol on the type 2 and type 3 presets, against the same protocol on the inertia
 // track alone (inertia-track-216) in the same run, and against the sharp (unsmoothed) contact
 // law (on these presets it settles too; for a membrane nearer the edge of rattling it took ~9x

@@ -1,4 +1,4 @@
-// The decoupler (effects.md `decoupler`) in the time-domain model: the presets of the paper's
+// The decoupler (docs/effects.md `decoupler`) in the time-domain model: the presets of the paper's
 // types 2 and 3 against its measured small-amplitude dip and peak, the membrane bottoming at
 // large amplitude (the mount then acts like type 1), and the solver on the membrane's contact
 // with its cage: every dwell settles, nothing is NaN, and the step is converged.
@@ -211,7 +211,7 @@ TEST(Decoupler, HalvingTheStepChangesKStarBelow1e4) {
 
 TEST(Decoupler, SharpContactLawIsCloseToTheSmoothedOne) {
   // The contact is switched on over 10 % of the gap by default (a C2 ramp); the sharp
-  // piecewise-linear law of effects.md still settles and gives nearly the same K*.
+  // piecewise-linear law of docs/effects.md still settles and gives nearly the same K*.
   TimeDomainOptions sharp;
   sharp.decoupler_contact_smoothing = 0;
   const auto& p = preset("track-decoupler").params;

@@ -1,4 +1,4 @@
-// Each effect of effects.md changes the dynamic stiffness the way the catalogue says, and where
+// Each effect (docs/effects.md) changes the dynamic stiffness the way the catalogue says, and where
 // a closed form exists by that amount. Noise-free time-domain dwells of the sample-1 preset.
 
 #include "hem/effects.hpp"

@@ -101,7 +101,7 @@ TEST(EquivalentLinear, FixedPointPOfTheUndampedRubberModelIsTheClosedForm) {
   p.br_ns_per_m = 0;
   const EquivalentLinearModel model(p);
   const auto closed = p_point(p);
-  EXPECT_NEAR(closed.frequency_hz, 13.8, 0.1);  // model.md
+  EXPECT_NEAR(closed.frequency_hz, 13.8, 0.1);  // docs/model.md
   const double pairs[][2] = {{0.05, 0.1}, {0.4, 1.0}, {0.1, 0.8}};
   for (const auto& pair : pairs) {
     const double f = crossing(
@@ -114,7 +114,7 @@ TEST(EquivalentLinear, FixedPointPOfTheUndampedRubberModelIsTheClosedForm) {
     EXPECT_TRUE(near_rel(std::abs(model.stiffness(closed.frequency_hz, mm_to_m(pair[0]))),
                          closed.value, 1e-9));
   }
-  EXPECT_DOUBLE_EQ(closed.value, q_point(p).value);  // K at P equals k at Q (model.md)
+  EXPECT_DOUBLE_EQ(closed.value, q_point(p).value);  // K at P equals k at Q (docs/model.md)
 }
 
 TEST(EquivalentLinear, LowAndHighBandLimits) {

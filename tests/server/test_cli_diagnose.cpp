@@ -1,5 +1,5 @@
 // `hem diagnose` as a user runs it: rig data with a hidden drive-point mass as hem-frf CSV, a
-// geometry file; the JSON fields of interfaces.md; the extended model back into `hem simulate`.
+// geometry file; the JSON fields of docs/formats.md; the extended model back into `hem simulate`.
 
 #include <fstream>
 #include <string>

@@ -1,4 +1,4 @@
-// `hem fixed-points`: both CSV formats in, the JSON fields and units of interfaces.md out, the
+// `hem fixed-points`: both CSV formats in, the JSON fields and units of docs/formats.md out, the
 // model's fixed points beside the data's, and exit 2 with a message for bad input.
 
 #include <cmath>

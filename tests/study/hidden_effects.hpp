@@ -1,6 +1,6 @@
 #pragma once
-// The study of issue "Model diagnosis": every effect of effects.md hidden in virtual-rig data
-// of the paper's presets at three magnitudes across its realistic range (effects.md), 1 %
+// The study of issue "Model diagnosis": every effect of docs/effects.md hidden in virtual-rig data
+// of the paper's presets at three magnitudes across its realistic range (docs/effects.md), 1 %
 // noise, Table 3's protocol. Shared by the CI test (tests/core/test_diagnosis.cpp, a few cases)
 // and the full study (tests/study/diagnosis_study.cpp, every case and seed, a table of rates).
 
@@ -21,7 +21,7 @@
 
 namespace hem::study {
 
-// Magnitude levels 0, 1, 2: low, middle and high end of effects.md's realistic range.
+// Magnitude levels 0, 1, 2: low, middle and high end of docs/effects.md's realistic range.
 inline MountParams with_hidden_effect(MountParams p, const std::string& id, int level) {
   const auto pick = [level](double a, double b, double c) {
     return std::array{a, b, c}[static_cast<std::size_t>(level)];
@@ -93,7 +93,7 @@ inline DiagnosisInput rig_input(const MountParams& truth, std::uint64_t seed, bo
   return input;
 }
 
-// The lower chamber is invisible without the rubber-only mount (effects.md); the study gives it
+// The lower chamber is invisible without the rubber-only mount (docs/effects.md); the study adds it
 // for that effect, as the paper's method does.
 inline bool needs_rubber(const std::string& id) {
   return id == "lower_chamber_compliance";

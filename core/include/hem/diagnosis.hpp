@@ -1,6 +1,6 @@
 #pragma once
 // Beyond the paper: what the paper's model gets wrong on a mount's measured dynamic stiffness,
-// which physical effect of effects.md causes it, the model extended with that effect, and the
+// which physical effect of docs/effects.md causes it, the model extended with that effect, and the
 // gain measured on data held out from the fit.
 //
 //  1. The paper's model is fitted to every point (started from the PIM) with the describing
@@ -34,7 +34,7 @@ struct DiagnosisInput {
 };
 
 struct DiagnosisOptions {
-  // Effect ids to try (empty: every effect of effects.md).
+  // Effect ids to try (empty: every effect of docs/effects.md).
   std::vector<std::string> candidates;
   // Try pairs: the leading effect with each other one, and any two of the next pair_leaders - 1
   // that fit all data better than the paper's model (ModelScore::scored), fitted on all data; the

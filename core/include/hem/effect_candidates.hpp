@@ -1,5 +1,5 @@
 #pragma once
-// Every effect of effects.md as a candidate extension of the paper's model for the diagnosis:
+// Every effect of docs/effects.md as a candidate extension of the paper's model for the diagnosis:
 // how it is added to fitted base parameters (start values, several where the fit has more than
 // one basin), which of its parameters are fitted and how they are scaled, and its size as one
 // number for reports and for tests that hide the effect.

@@ -1,5 +1,5 @@
 #pragma once
-// What the paper's model leaves out (../shared/docs/effects.md): each effect by its id, with
+// What the paper's model leaves out (docs/effects.md): each effect by its id, with
 // the parameters of the form the virtual rig uses. SI units; the unit is in every name.
 
 #include <optional>
@@ -80,7 +80,7 @@ struct Effects {
   bool has_nonlinear() const;
 };
 
-// Every effect id of effects.md, in catalogue order.
+// Every effect id of docs/effects.md, in catalogue order.
 const std::vector<std::string_view>& effect_ids();
 
 // Throws InvalidInput naming the effect and field of the first value that is not finite or

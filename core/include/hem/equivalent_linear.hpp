@@ -1,7 +1,7 @@
 #pragma once
 // The frequency-domain model of Fan & Lu (2007), Eqs. (18)-(24): the quadratic local loss of
 // the inertia track replaced by its energy-equivalent linear damping, so that the fluid
-// amplitude Y2 appears on both sides of Eq. (23). Y2 is solved exactly here (model.md): the
+// amplitude Y2 appears on both sides of Eq. (23). Y2 is solved exactly here (docs/model.md): the
 // equivalent equation
 //     Y2^2 [ (1 - l^2)^2 + (C l / wn + D Y2 l^2)^2 ] = (E Y1)^2
 // has a strictly rising, convex left side on Y2 >= 0, so Newton started from an upper bound
@@ -58,7 +58,7 @@ class EquivalentLinearModel {
   LinearisedCoefficients coefficients_;
 };
 
-// ---- Closed forms (model.md, Eqs. 25-44) ----
+// ---- Closed forms (docs/model.md, Eqs. 25-44) ----
 
 // Y2 at lambda = 1 (Eq. 37), written without cancellation.
 double fluid_amplitude_at_resonance(const MountParams& params, double amplitude_m);
@@ -81,7 +81,7 @@ struct FixedPointLocation {
 // Q: the in-phase curves of every amplitude cross at f = fn with k = kr + Ap^2 Ku - mr wn^2.
 FixedPointLocation q_point(const MountParams& params);
 // P: for br = 0 and mr = 0 the modulus curves cross exactly at
-// fp = fn sqrt(1 - kappa A / (2 (kr + A))) with K = kr + A (model.md).
+// fp = fn sqrt(1 - kappa A / (2 (kr + A))) with K = kr + A (docs/model.md).
 FixedPointLocation p_point(const MountParams& params);
 
 // Mean in-phase stiffness of the model over the frequency grid lo:step:hi at one amplitude: what

@@ -1,5 +1,5 @@
 #pragma once
-// Fixed points of the dynamic properties (Fan & Lu 2007, Section 2.3; model.md "Fixed points"):
+// Fixed points of the dynamic properties (Fan & Lu 2007, Section 2.3; docs/model.md, fixed points):
 // curves of one property against frequency, one per excitation amplitude, cross near common
 // points: P (modulus K), Q (in-phase k), R (loss angle phi), S (out-of-phase k'), T (damping b).
 // Q is exact in the paper's model (k = kr + Ap^2 Ku at f = fn for every amplitude), P is exact

@@ -1,5 +1,5 @@
 #pragma once
-// The second identification route, beyond the paper (model.md): a nonlinear least-squares fit
+// The second identification route, beyond the paper (docs/model.md): a nonlinear least-squares fit
 // of the lumped parameters to every measured point of a sample at once, residuals Re and Im of
 // K*_model - K*_measured (Eq. 24 with the exact fluid amplitude) divided by each point's
 // standard uncertainty, started from the PIM values. Parameters are fitted in log units

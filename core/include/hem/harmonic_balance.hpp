@@ -1,5 +1,5 @@
 #pragma once
-// The model with every effect of effects.md in the frequency domain: one-harmonic balance
+// The model with every effect of docs/effects.md in the frequency domain: one-harmonic balance
 // (describing functions) of the time-domain equations of time_domain.hpp, for y1 = Y1 cos wt.
 // Each nonlinear element becomes the linear element that passes the same fundamental:
 //   quadratic loss |v| v          -> (8 / 3 pi) W v          (W: velocity amplitude; the paper's

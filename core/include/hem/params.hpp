@@ -25,7 +25,7 @@ struct MountParams {
   double mu_pa_s = 0;        // fluid dynamic viscosity
   double Df = 1;             // modified coefficient of the local loss, xi'_d = Df xi_d (Eq. 45)
   double xi_d = 1.5;         // local loss factor, entrance 0.5 + outlet 1.0 (Section 2.2)
-  Effects effects;           // what the paper's model leaves out (effects.md); none by default
+  Effects effects;           // what the paper's model leaves out (docs/effects.md); none by default
 };
 
 // Throws InvalidInput naming the first field that is not finite or outside its physical range
@@ -50,7 +50,7 @@ struct PartialMountParams {
 
 PartialMountParams to_partial(const MountParams& params);
 
-// The key names of hem-params v1 (interfaces.md), in the order they are printed.
+// The key names of hem-params v1 (docs/formats.md), in the order they are printed.
 const std::vector<std::string_view>& params_keys();
 
 // Accessors by key name, for the (de)serialisers at the edges; throw InvalidInput on an

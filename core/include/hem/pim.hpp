@@ -1,6 +1,6 @@
 #pragma once
 // The paper's parameter identification method (PIM, Fan & Lu 2007, Sections 2.3-2.5, 4, 5;
-// model.md "Parameter identification method"), one step per function with explicit inputs, and
+// docs/model.md "Parameter identification method"), one step per function with explicit inputs, and
 // two additions beyond the paper: the piston area corrected for the bias of the paper's k_inf
 // (the model's own 50-200 Hz mean of k sits above kr + Ap^2 Ku), and Ap^2 Ku from the fixed
 // points P and Q alone as an independent cross-check. SI units throughout.
@@ -126,7 +126,7 @@ CorrectedPistonArea piston_area_matching_band_mean(const MountParams& params, do
                                                    double amplitude_m,
                                                    std::span<const double> frequencies_hz);
 
-// Ap^2 Ku and kr from the fixed points alone (model.md): fp = fn sqrt(1 - kappa A / (2 (kr + A)))
+// Ap^2 Ku and kr from the fixed points alone (docs/model.md): fp = fn sqrt(1 - kappa A/(2(kr + A)))
 // and k at Q = kr + A, so A = 2 kq (1 - (fp/fq)^2) / kappa and kr = kq - A (exact for br = 0).
 struct FixedPointAreaEstimate {
   double A_n_per_m = 0;  // Ap^2 Ku

@@ -1,6 +1,6 @@
 #pragma once
 // The paper's samples (Fan & Lu 2007, Tables 1, 2 and 4) as ready-made parameter sets.
-// Values are the paper's printed ones; tests check them against shared/data/fan-lu-2007.json.
+// Values are the paper's printed ones; tests check them against tests/data/fan-lu-2007.json.
 
 #include <span>
 #include <string_view>
@@ -9,7 +9,7 @@
 
 namespace hem {
 
-// Sample kinds of the paper's Table 2 (ids as in effects.md).
+// Sample kinds of the paper's Table 2 (ids as in docs/effects.md).
 enum class MountKind {
   rubber,
   inertia_track,

@@ -5,7 +5,7 @@
 //
 // Phasor convention: a channel x(t) = Re(X e^{j w (t - t0)}), t0 the first sample of the dwell,
 // so X = c - j s for x = c cos(w (t - t0)) + s sin(w (t - t0)). Force and displacement are
-// positive in the same direction (interfaces.md), hence a spring has k > 0 and a force leading
+// positive in the same direction (docs/formats.md), hence a spring has k > 0 and a force leading
 // the displacement (a damper) has k' > 0.
 //
 // Two estimators of the fundamental and its harmonics:

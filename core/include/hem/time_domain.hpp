@@ -3,7 +3,7 @@
 // y1 = Y1 sin(w t):
 //     y2'' + (C + xi'_d |y2'| / (2 li)) y2' + wn^2 y2 = wn^2 E y1                  (16)
 //     f1 = mr y1'' + kr y1 + br y1' + Ap^2 Ku y1 - Ap Ai Ku y2                      (17)
-// extended by the effects of effects.md present in the parameters (MountParams::effects):
+// extended by the effects of docs/effects.md present in the parameters (MountParams::effects):
 // the chambers are written with their pressures, p1 (upper, from the volume change
 // V = Ai y2 + Ad xd - Ap y1) and p2 (lower), so that every effect enters where its physics
 // does; with no effect the equations are exactly (16)-(17).

@@ -130,7 +130,7 @@ enum class SignalsWanted { omit, include };
 
 struct NewIdentification {
   std::string method;       // non-empty, e.g. "pim", "pim+global-fit"
-  std::string result_json;  // the identify JSON (interfaces.md section 3), verbatim
+  std::string result_json;  // the identify JSON (docs/formats.md), verbatim
 };
 struct Identification {
   Id id = 0;
@@ -155,7 +155,7 @@ struct Model {
 };
 
 struct NewDiagnosis {
-  std::string cause;           // non-empty: an effect id of effects.md, or "none"
+  std::string cause;           // non-empty: an effect id of docs/effects.md, or "none"
   std::string result_json;     // the diagnose JSON, verbatim
   std::optional<Id> model_id;  // the model diagnosed (same sample)
 };

@@ -1,5 +1,5 @@
 #pragma once
-// JSON of core types, in display units with the unit in every key (interfaces.md): what the
+// JSON of core types, in display units with the unit in every key (docs/formats.md): what the
 // REST API sends and what the page plots.
 
 #include <nlohmann/json.hpp>
@@ -16,7 +16,7 @@ namespace hem::server {
 nlohmann::json frf_point_to_json(const FrfPoint& point);
 nlohmann::json frf_points_to_json(std::span<const FrfPoint> points);
 
-// interfaces.md: {"P": [...], "Q": [...], "R": [...], "S": [...], "T": [...]}, each entry
+// docs/formats.md: {"P": [...], "Q": [...], "R": [...], "S": [...], "T": [...]}, each entry
 // {"frequency_hz", "value", "spread_hz", "crossings", "frequency_uncertainty_hz",
 // "value_uncertainty"}; value in N/mm (K, k, k'), degrees (phi), N s/mm (b); plus
 // "amplitudes_mm" and "message".

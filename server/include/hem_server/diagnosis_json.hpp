@@ -1,5 +1,5 @@
 #pragma once
-// JSON of a diagnosis (interfaces.md section 3, `hem diagnose --json`): the stable keys cause,
+// JSON of a diagnosis (docs/formats.md, `hem diagnose --json`): the stable keys cause,
 // ranking, baseline, extended, gain, summary, and beyond them causes, pairs, findings, notes,
 // describing_function, folds and the series a plot needs (values in N/mm). Shared by the
 // command line and the REST job, so both give the same document.

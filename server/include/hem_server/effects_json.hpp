@@ -1,5 +1,5 @@
 #pragma once
-// The `effects` object of hem-params v1: model extensions by the ids of effects.md, each with
+// The `effects` object of hem-params v1: model extensions by the ids of docs/effects.md, each with
 // its own parameters. Strict: unknown ids, unknown fields and wrong types are errors.
 
 #include <nlohmann/json.hpp>

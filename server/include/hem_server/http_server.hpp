@@ -1,5 +1,5 @@
 #pragma once
-// `hem serve`: the REST API of interfaces.md section 4 and the static dashboard, over
+// `hem serve`: the REST API of docs/api.md and the static dashboard, over
 // cpp-httplib. Handlers are thin: parse, call the same core functions as the command line,
 // serialise. One error shape for the whole API: {"error": {"code", "message"}}.
 //
