@@ -5,6 +5,8 @@ import { getJson } from './js/api.js';
 import { loadCapabilities } from './js/capabilities.js';
 import { compareView } from './js/compare-view.js';
 import { h } from './js/dom.js';
+import { loadEffects } from './js/effects.js';
+import { helpEffectView, helpIndexView, helpPageView } from './js/help-view.js';
 import { newSampleView } from './js/new-sample-view.js';
 import { rigView } from './js/rig-view.js';
 import { currentRoute, go, onRouteChange } from './js/router.js';
@@ -20,7 +22,7 @@ async function loadSamples() {
 }
 
 function markNavigation(route) {
-  for (const link of document.querySelectorAll('nav a')) {
+  for (const link of document.querySelectorAll('header nav a')) {
     const current = link.dataset.view === route.view || (link.dataset.view === 'samples' && route.view === 'sample');
     if (current) link.setAttribute('aria-current', 'page'); else link.removeAttribute('aria-current');
   }
@@ -39,6 +41,9 @@ async function build(route) {
       return compareView(samples, { figure: route.figure });
     case 'rig':
       return rigView({ onCreated: async (sample) => { await loadSamples(); go(`#/samples/${sample.id}`); } });
+    case 'help':
+      if (route.effect) return helpEffectView(route.effect);
+      return route.page ? helpPageView(route.page) : helpIndexView();
     case 'new':
       return newSampleView({ onCreated: async (sample) => { await loadSamples(); go(`#/samples/${sample.id}`); } });
     default:
@@ -73,6 +78,6 @@ for (const type of ['dragover', 'drop']) {
   window.addEventListener(type, (event) => { if (!event.target.closest('.dropzone')) event.preventDefault(); });
 }
 
-await loadCapabilities();
+await Promise.all([loadCapabilities(), loadEffects()]);
 onRouteChange((route) => show(route));
 show(currentRoute());

@@ -1,4 +1,4 @@
-// The REST API of hem serve (interfaces.md §4): JSON in and out, errors as ApiError with the
+// The REST API of hem serve (docs/api.md): JSON in and out, errors as ApiError with the
 // server's {"error": {"code", "message"}}. Writes carry the API token once one is known; a 401
 // asks for it and sends the request again.
 

@@ -7,7 +7,7 @@ import { chartFigure } from './chart-figure.js';
 import { fill, h, table, uid } from './dom.js';
 import { csvButton, svgButton } from './export.js';
 import { short, sig, slug, withUncertainty } from './format.js';
-import { effectLabel } from './effects.js';
+import { effectLink } from './effects.js';
 import { inlineSvg } from './inline-svg.js';
 import { palette } from './svg-chart.js';
 import { tabList } from './tabs.js';
@@ -36,8 +36,8 @@ function headline(report) {
   }
   const others = (report.causes || []).filter((c) => c !== report.cause);
   return h('p', { class: 'cause', 'data-cause': report.cause }, 'Cause: ',
-    h('strong', {}, effectLabel(report.cause)), ' ', h('code', {}, report.cause),
-    others.length ? [' together with ', others.map((c, i) => [i ? ', ' : '', h('strong', {}, effectLabel(c)), ' ', h('code', {}, c)])] : null);
+    effectLink(report.cause, { strong: true }), ' ', h('code', {}, report.cause),
+    others.length ? [' together with ', others.map((c, i) => [i ? ', ' : '', effectLink(c, { strong: true }), ' ', h('code', {}, c)])] : null);
 }
 
 function gainLine(report) {
@@ -49,7 +49,7 @@ function gainLine(report) {
 
 function rankingTable(report) {
   const rows = (report.ranking || []).map((r) => [
-    h('span', { title: r.effect }, effectLabel(r.effect), r.note ? h('span', { class: 'note' }, ` (${r.note})`) : null),
+    h('span', { title: r.effect }, effectLink(r.effect), r.note ? h('span', { class: 'note' }, ` (${r.note})`) : null),
     sig(r.heldout_rms, 3), sig(r.gain, 3),
     r.significant ? 'yes' : 'no', r.identifiable === false ? 'no' : 'yes',
     h('span', { class: 'params' }, fittedText(r)),

@@ -19,7 +19,9 @@ export function diagnosisCard(sample, rubber, { onModelChanged }) {
   const heading = `dx-${sample.id}`;
   const element = h('section', { class: 'card', 'aria-labelledby': heading },
     h('h3', { id: heading }, 'Diagnosis: what the model gets wrong'),
-    h('p', { class: 'muted' }, 'Fits the paper\'s model and each effect of effects.md on part of the data, scores them on the rest, and names the effect that explains what the paper\'s model misses, if any.'),
+    h('p', { class: 'muted' }, 'Fits the paper\'s model and each of ', h('a', { href: '#/help/effects', class: 'effects-help' }, 'the effects it leaves out'),
+      ' on part of the data, scores them on the rest, and names the effect that explains what the paper\'s model misses, if any (',
+      h('a', { href: '#/help/diagnosis' }, 'the method, its rates and limits'), ').'),
     h('div', { class: 'actions' }, rubber.element, button, progress), stage, history, report);
 
   async function start() {

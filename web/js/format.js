@@ -35,7 +35,7 @@ export function dateTime(iso) {
   return iso ? iso.replace('T', ' ').slice(0, 16) : '';
 }
 
-// The sample kinds of the paper's Table 2 (effects.md).
+// The sample kinds of the paper's Table 2 (docs/formats.md).
 export const kindLabels = {
   rubber: 'main rubber only',
   inertia_track: 'inertia track',

@@ -4,7 +4,7 @@
 
 import { getJson, postJson } from './api.js';
 import { h, uid } from './dom.js';
-import { displayValues, effectParams, effects } from './effects.js';
+import { displayValues, effectHelpHref, effectParams, effects } from './effects.js';
 import { kindLabel } from './format.js';
 
 const round = (v) => (typeof v === 'number' ? Number(v.toPrecision(6)) : v);
@@ -24,7 +24,7 @@ function effectFieldset(effect) {
   check.addEventListener('change', () => { for (const f of inputs) f.input.disabled = !check.checked; });
   const element = h('fieldset', { class: 'effect' },
     h('legend', {}, check, h('label', { for: check.id }, ` ${effect.label}`), ' ', h('code', {}, effect.id)),
-    h('p', { class: 'muted' }, effect.what),
+    h('p', { class: 'muted' }, effect.summary, ' · ', h('a', { href: effectHelpHref(effect.id), 'data-effect-help': effect.id }, 'help')),
     h('div', { class: 'field-row' }, inputs.map((f) => f.element)));
   return {
     element,
@@ -62,7 +62,7 @@ export async function rigView({ onCreated }) {
   const noise = numberField('noise', { id: 'rig-noise', value: 1, min: 0, max: 20 }, '% of RMS');
   const scatter = numberField('sample scatter', { id: 'rig-scatter', value: 0, min: 0, max: 20 }, '%');
   const seed = numberField('seed', { id: 'rig-seed', value: 1, min: 0, step: 1 }, '');
-  const effectSets = effects.map(effectFieldset);
+  const effectSets = effects().map(effectFieldset);
   const error = h('div', { class: 'form-error', role: 'alert' });
   const submit = h('button', { type: 'submit', class: 'primary' }, 'Run the rig and store the sample');
   const busy = h('span', { class: 'status', role: 'status' });
@@ -72,7 +72,7 @@ export async function rigView({ onCreated }) {
     description.textContent = `${preset.description}${preset.fn_hz ? ` · fn ${preset.fn_hz.toFixed(2)} Hz` : ''}`;
     name.value = `rig ${preset.name}`;
     const own = (preset.params && preset.params.effects) || {};
-    effects.forEach((e, i) => effectSets[i].set(own[e.id]));
+    effects().forEach((e, i) => effectSets[i].set(own[e.id]));
   }
   presetSelect.addEventListener('change', presetChanged);
   presetChanged();
@@ -86,7 +86,7 @@ export async function rigView({ onCreated }) {
       noise.element, scatter.element, seed.element),
     custom,
     h('h3', {}, 'Effects hidden in the data'),
-    h('p', { class: 'muted' }, 'What the paper\'s model leaves out (effects.md). A preset\'s own effects (the decoupler) come checked.'),
+    h('p', { class: 'muted' }, 'What the paper\'s model leaves out (', h('a', { href: '#/help/effects' }, 'the effects, explained'), '). A preset\'s own effects (the decoupler) come checked.'),
     h('div', { class: 'effects' }, effectSets.map((e) => e.element)),
     error,
     h('div', { class: 'actions' }, submit, busy));
@@ -110,7 +110,7 @@ export async function rigView({ onCreated }) {
       body.amplitudes_mm = amplitudes.value.split(',').map(Number);
       body.freq_hz = frequencies.value.trim();
     }
-    const chosen = Object.fromEntries(effects.map((e, i) => [e.id, effectSets[i].value()]).filter(([, v]) => v));
+    const chosen = Object.fromEntries(effects().map((e, i) => [e.id, effectSets[i].value()]).filter(([, v]) => v));
     if (Object.keys(chosen).length || (presets.find((p) => p.name === body.preset).params.effects)) body.effects = chosen;
     submit.disabled = true;
     busy.textContent = 'The rig is running…';

@@ -1,4 +1,5 @@
-// Hash routes: #/ (samples), #/samples/{id}, #/compare[/{figure}], #/rig, #/new.
+// Hash routes: #/ (samples), #/samples/{id}, #/compare[/{figure}], #/rig, #/new, and help:
+// #/help, #/help/{page} (docs/{page}.md), #/help/effects/{id} (one effect of the catalogue).
 
 const routes = [
   [/^#?\/?$/, () => ({ view: 'samples' })],
@@ -6,6 +7,9 @@ const routes = [
   [/^#\/compare(?:\/(\d))?$/, (m) => ({ view: 'compare', figure: m[1] || '5' })],
   [/^#\/rig$/, () => ({ view: 'rig' })],
   [/^#\/new$/, () => ({ view: 'new' })],
+  [/^#\/help$/, () => ({ view: 'help' })],
+  [/^#\/help\/effects\/([a-z_]+)$/, (m) => ({ view: 'help', effect: m[1] })],
+  [/^#\/help\/([a-z0-9-]+)$/, (m) => ({ view: 'help', page: m[1] })],
 ];
 
 export function currentRoute() {

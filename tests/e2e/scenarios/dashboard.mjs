@@ -1,6 +1,7 @@
 // The dashboard on the demo data: the sample list, a sample's five plots with the model and the
-// identification, the upload of a bad file, the virtual-rig form, the compare view, and (on a
-// second server with HEM_API_TOKEN) the token dialog.
+// identification, the upload of a bad file, the virtual-rig form, the compare view, the Help
+// view (the docs and an effect's page, reached from the Diagnose card), and (on a second server
+// with HEM_API_TOKEN) the token dialog.
 
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
@@ -207,6 +208,60 @@ export const scenarios = [
       }
       const svgFile = await downloaded(page, () => page.locator('.compare-chart [data-export=svg]').click());
       assert.match(svgFile.text, /Fig\. 8: the disturbing plate/);
+    },
+  },
+  {
+    name: 'help: reachable from every page; the docs render; an effect\'s page opens from the Diagnose card',
+    async run(page, { url, shot }) {
+      // The Help link is in the header of every view.
+      for (const hash of ['#/', '#/samples/1', '#/compare', '#/rig', '#/new']) {
+        await page.goto(`${url}${hash}`);
+        await page.locator('main h2').first().waitFor();
+        assert.equal(await page.locator('header nav a[href="#/help"]').count(), 1, hash);
+      }
+      await page.locator('header nav a[href="#/help"]').click();
+      await page.locator('h2#help-title', { hasText: 'Help' }).waitFor();
+      assert.equal(await page.locator('header nav a[data-view=help]').getAttribute('aria-current'), 'page');
+      const pageLinks = page.locator('ul.help-pages a');
+      assert.ok(await pageLinks.count() >= 5, 'method, effects, formats, API, model');
+      assert.equal(await page.locator('ul.help-effects li').count(), 8);
+      await shot(page, 'dashboard-09-help');
+
+      // Each page of docs/ renders from its Markdown: headings, tables, code, no raw markup.
+      for (const [name, heading] of [['diagnosis', /diagnosis/i], ['formats', /File formats/], ['api', /REST API/], ['model', /The model/]]) {
+        await page.goto(`${url}#/help/${name}`);
+        await page.locator(`[data-help-page="${name}"] h2#help-title`, { hasText: heading }).waitFor();
+        const article = page.locator('article.markdown');
+        assert.ok(await article.locator('h3').count() >= 2, name);
+        assert.ok(await article.locator('table, pre').count() >= 1, name);
+        assert.doesNotMatch(await article.textContent(), /\]\(|```|\*\*|undefined/, name);
+      }
+      await shot(page, 'dashboard-10-help-api', null, { fullPage: false });
+      // A link between pages stays inside the dashboard.
+      await page.goto(`${url}#/help/api`);
+      await page.locator('article.markdown a[href="#/help/formats"]').first().click();
+      await page.locator('[data-help-page="formats"]').waitFor();
+
+      // From a sample's Diagnose card: the effects, then one effect's page from the catalogue.
+      await page.goto(`${url}#/samples/1`);
+      const card = page.locator('section.card:has(> h3:text("Diagnosis: what the model gets wrong"))');
+      await card.locator('a.effects-help').click();
+      await page.locator('[data-help-page="effects"]').waitFor();
+      assert.match(await page.locator('article.markdown').textContent(), /entrained_air/);
+      await page.goto(`${url}#/help`);
+      await page.locator('ul.help-effects a', { hasText: 'entrained air' }).click();
+      const effect = page.locator('[data-help-effect="entrained_air"]');
+      await effect.waitFor();
+      assert.match(await effect.locator('h2').textContent(), /entrained air/);
+      const row = effect.locator('table.effect-params tbody tr').first();
+      assert.match(await row.textContent(), /V0_m3.*m³.*cm³/);
+      await shot(page, 'dashboard-11-help-effect', effect);
+
+      // The rig form's effects link to the same pages.
+      await page.goto(`${url}#/rig`);
+      await page.locator('fieldset.effect a[data-effect-help="force_sensor_lag"]').click();
+      await page.locator('[data-help-effect="force_sensor_lag"] table.effect-params').waitFor();
+      assert.match(await page.locator('[data-help-effect="force_sensor_lag"]').textContent(), /µs/);
     },
   },
   {

@@ -1,6 +1,7 @@
 // The diagnosis (POST /api/samples/{id}/diagnose, a job polled at GET /api/jobs/{id}): on a rig
 // sample with a hidden drive-point mass, the report names that effect, shows the gain and the
-// before/after plots, and the extended model can be adopted and is then overlaid on the plots.
+// before/after plots, and the extended model can be adopted and is then overlaid on the plots;
+// the cause links to its help page.
 
 import assert from 'node:assert/strict';
 
@@ -49,6 +50,12 @@ export const scenarios = [
       await page.locator('.plot-card [role=tab][data-tab="k"]').click();
       await page.locator('.plot-card svg.plot:has(text:text-is("in-phase stiffness k (N/mm)"))').waitFor();
       await shot(page, 'diagnosis-02-adopted-model', page.locator('.plot-card'));
+      // The named cause links to its help page, built from the server's catalogue of effects.
+      await card.locator('.report .cause a[data-effect-help="drive_point_mass"]').click();
+      const help = page.locator('[data-help-effect="drive_point_mass"]');
+      await help.waitFor();
+      assert.match(await help.locator('table.effect-params').textContent(), /mr_kg/);
+      assert.match(await help.textContent(), /high-band k falls/);
     },
   },
 ];
