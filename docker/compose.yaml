@@ -1,8 +1,10 @@
 # hem with its SQLite database on a named volume, health-checked on GET /api/health.
 #
-#   HEM_API_TOKEN=$(openssl rand -hex 16) docker compose -f docker/compose.yaml up --build
+#   export HEM_API_TOKEN=$(openssl rand -hex 16); echo "API token: $HEM_API_TOKEN"
+#   docker compose -f docker/compose.yaml up --build      (or podman compose, the same file)
 #
-# The dashboard is then on http://127.0.0.1:8080/ (it asks for the token on the first write).
+# The dashboard is then on http://127.0.0.1:8080/; it asks for the token on the first write, so
+# keep the one printed above (scripts send it as Authorization: Bearer ...).
 services:
   hem:
     build:
