@@ -47,6 +47,24 @@ std::string key_path(const EffectParameterInfo& p) {
                        : "elements[" + std::to_string(p.element) + "]." + std::string(p.key);
 }
 
+// A paragraph broken at spaces into lines of at most `width` bytes, for a terminal.
+std::string wrapped(std::string_view text, std::size_t width = 96) {
+  std::string out, line;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    auto end = text.find(' ', start);
+    if (end == std::string_view::npos) end = text.size();
+    const auto word = text.substr(start, end - start);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + '\n';
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + std::string(word);
+    start = end + 1;
+  }
+  return out + line;
+}
+
 void print_list(std::ostream& out) {
   out << std::left << std::setw(26) << "id" << std::setw(13) << "kind"
       << "where it shows\n";
@@ -58,7 +76,7 @@ void print_list(std::ostream& out) {
 
 void print_one(const EffectInfo& e, std::ostream& out) {
   out << e.id << ": " << e.label << " (" << to_string(e.kind) << ")\n\n"
-      << e.text << "\n\n"
+      << wrapped(e.text) << "\n\n"
       << "law added:       " << e.equation << '\n'
       << "realistic range: " << e.range << '\n'
       << "where it shows:  " << e.shows << "\n\nparameters (hem-params key, SI unit; typed in; "
