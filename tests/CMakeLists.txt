@@ -57,6 +57,22 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HEM_SANITIZE)
   endif()
 endif()
 
+# docs/api.md's curl and Python examples, run against a fresh `hem serve` (tests/docs): the
+# page a user scripts from cannot go stale. Release builds only, as the browser tests.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HEM_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter)
+  find_program(HEM_CURL curl)
+  if(NOT Python3_Interpreter_FOUND OR NOT HEM_CURL)
+    message(WARNING "python3 or curl not found: docs_api_examples is not registered")
+  else()
+    add_test(NAME docs_api_examples
+             COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/docs/run_api_examples.py"
+                     --hem "$<TARGET_FILE:hem>" --web "${CMAKE_SOURCE_DIR}/web"
+                     --page "${CMAKE_SOURCE_DIR}/docs/api.md")
+    set_tests_properties(docs_api_examples PROPERTIES LABELS docs TIMEOUT 900)
+  endif()
+endif()
+
 if(HEM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
