@@ -36,7 +36,7 @@ TEST(TimeDomain, MatchesTheIndependentReference) {
     // The same physics on other grids: both fundamentals from 32 samples a period carry the
     // aliases of harmonics 31 and 33, and the reference rounds to 10 digits.
     const double error = std::abs(result.stiffness_n_per_m - expected) / std::abs(expected);
-    EXPECT_LT(error, 1e-6);
+    EXPECT_LT(error, 5e-7);
     worst = std::max(worst, error);
   }
   std::cout << "[ reference ] K* within " << worst << " of |K*| over 22 points\n";
