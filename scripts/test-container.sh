@@ -118,10 +118,18 @@ start_hem() {  # name, then extra run options
   shift
   $engine run -d --name "$name" "${network[@]}" -e HEM_PORT="${hem_port:-8080}" "$@" "$image" "${serve[@]}" >/dev/null
 }
-wait_ready() {  # name: until GET /api/health answers (the first start seeds ~15 s of demo data)
-  for _ in $(seq 1 240); do
-    curl -fsS "$url/api/health" >/dev/null 2>&1 && return 0
+listening() {  # name: hem says it listens (after seeding the demo data on a first start)
+  for _ in $(seq 1 300); do
+    $engine logs "$1" 2>&1 | grep -q 'listening on' && return 0
     [[ $($engine inspect -f '{{.State.Running}}' "$1") == true ]] || return 1
+    sleep 1
+  done
+  return 1
+}
+wait_ready() {  # name: until GET /api/health answers through the published port
+  listening "$1" || return 1
+  for _ in $(seq 1 20); do
+    curl -fsS "$url/api/health" >/dev/null 2>&1 && return 0
     sleep 1
   done
   return 1
@@ -132,8 +140,8 @@ echo "== checks"
 user=$($engine image inspect -f '{{.Config.User}}' "$image")
 check "the image's USER is numeric and not root ($user)" \
   bash -c "[[ '$user' =~ ^[0-9]+(:[0-9]+)?$ && '${user%%:*}' != 0 ]]"
-health=$($engine image inspect -f '{{json .Config.Healthcheck}}' "$image")
-check "the image keeps its HEALTHCHECK" grep -q healthcheck <<<"$health"
+# (Docker keeps it under Config, podman beside it: the whole document is searched.)
+check "the image keeps its HEALTHCHECK" bash -c "$engine image inspect '$image' | grep -q /opt/hem/bin/healthcheck"
 
 # Both refusals come before hem listens: no network needed.
 $engine run --name "$prefix-notoken" --network none "$image" >"$work/notoken.log" 2>&1 && notoken=0 || notoken=$?
@@ -142,8 +150,8 @@ check "it refuses to start without HEM_API_TOKEN (exit $notoken)" \
 
 $engine volume create "$prefix-data" >/dev/null
 if ! start_hem "$prefix-a" -e HEM_API_TOKEN="$token" -v "$prefix-data:/srv/hem/data" ||
-  ! sleep 2 || [[ $($engine inspect -f '{{.State.Running}}' "$prefix-a") != true ]]; then
-  echo "   (cannot publish a port here: the host's network instead)"
+  ! wait_ready "$prefix-a"; then
+  echo "   (no answer through a published port here: the host's network instead)"
   $engine logs "$prefix-a" 2>&1 | tail -3 || true
   $engine rm -f "$prefix-a" >/dev/null 2>&1 || true
   network=(--network host)
@@ -152,9 +160,10 @@ if ! start_hem "$prefix-a" -e HEM_API_TOKEN="$token" -v "$prefix-data:/srv/hem/d
   start_hem "$prefix-a" -e HEM_API_TOKEN="$token" -v "$prefix-data:/srv/hem/data"
 fi
 check "it starts with a token and answers" wait_ready "$prefix-a"
-samples=$(curl -fsS "$url/api/samples" | python3 -c 'import json, sys; print(len(json.load(sys.stdin)["samples"]))')
+count() { curl -fsS "$url/api/samples" | python3 -c 'import json, sys; print(len(json.load(sys.stdin)["samples"]))' || echo none; }
+samples=$(count)
 check "it seeded the demo data ($samples samples)" test "$samples" = 18
-uid=$($engine exec "$prefix-a" id -u)
+uid=$($engine exec "$prefix-a" id -u || echo none)
 check "hem runs as uid $uid, not root" test "$uid" != 0
 check "the dashboard and its help are served (index, /api/docs/model, /api/effects)" bash -c \
   "curl -fsS '$url/' | grep -q '<title>hem' && curl -fsS '$url/api/docs/model' | grep -q '^# The model' && curl -fsS '$url/api/effects' | grep -q entrained_air"
@@ -172,18 +181,17 @@ check "its health check fails on a closed port" \
   bash -c "! $engine exec -e HEM_PORT=1 '$prefix-a' /opt/hem/bin/healthcheck 2>/dev/null"
 
 start=$(date +%s)
-$engine stop -t 30 "$prefix-a" >/dev/null
+$engine stop -t 30 "$prefix-a" >/dev/null || true
 took=$(($(date +%s) - start))
 code=$($engine inspect -f '{{.State.ExitCode}}' "$prefix-a")
 check "SIGTERM stops it cleanly (exit $code in $took s)" bash -c \
   "[[ $code -eq 0 && $took -lt 20 ]] && $engine logs '$prefix-a' 2>&1 | grep -q 'hem serve: stopped'"
 
-$engine start "$prefix-a" >/dev/null
+$engine start "$prefix-a" >/dev/null || true
 wait_ready "$prefix-a" || true
-count() { curl -fsS "$url/api/samples" | python3 -c 'import json, sys; print(len(json.load(sys.stdin)["samples"]))'; }
 check "after a restart the data are there (19 samples)" test "$(count)" = 19
 $engine rm -f "$prefix-a" >/dev/null
-start_hem "$prefix-b" -e HEM_API_TOKEN="$token" -v "$prefix-data:/srv/hem/data"
+start_hem "$prefix-b" -e HEM_API_TOKEN="$token" -v "$prefix-data:/srv/hem/data" || true
 wait_ready "$prefix-b" || true
 check "a new container on the volume has them, not seeded again (19 samples)" test "$(count)" = 19
 $engine rm -f "$prefix-b" >/dev/null
