@@ -130,7 +130,9 @@ TEST(HttpHelp, EffectsAndDocsAreServed) {
   const auto pages = client.Get("/api/docs");
   ASSERT_TRUE(pages);
   std::set<std::string> names;
-  for (const auto& page : json::parse(pages->body)["pages"])
+  // The parsed document outlives the loop (a range-for keeps only the outer temporary alive).
+  const json listed = json::parse(pages->body);
+  for (const auto& page : listed["pages"])
     names.insert(page["name"]);
   for (const auto* name : {"model", "effects", "diagnosis", "formats", "api"})
     EXPECT_TRUE(names.contains(name)) << name;
