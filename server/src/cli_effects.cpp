@@ -59,7 +59,8 @@ std::string wrapped(std::string_view text, std::size_t width = 96) {
       out += line + '\n';
       line.clear();
     }
-    line += (line.empty() ? "" : " ") + std::string(word);
+    if (!line.empty()) line += ' ';
+    line.append(word);
     start = end + 1;
   }
   return out + line;
