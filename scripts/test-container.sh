@@ -47,12 +47,17 @@ else
       "${missing[@]}"
   fi
   # runc, not crun: crun fails on this machine's hybrid cgroup layout. Podman's default ulimits
-  # (nofile 1048576) exceed the hard limits a sandbox allows, so the defaults are the hard limits.
+  # (1048576) exceed the hard limits a sandbox allows: nofile is set to its hard limit, nproc to
+  # at most 4096 (runc was refused nproc at the hard limit itself, 96352, here). podman build
+  # (buildah) does not read these defaults, so it is given them as --ulimit.
+  nofile=$(ulimit -Hn)
+  nproc=$(ulimit -Hu)
+  [[ $nproc == unlimited || $nproc -gt 4096 ]] && nproc=4096
   # No systemd: cgroupfs, events to a file, and the periodic health checks (systemd timers) are
   # run by this script with `podman healthcheck run`.
   cat >"$work/containers.conf" <<EOF
 [containers]
-default_ulimits = ["nofile=$(ulimit -Hn):$(ulimit -Hn)", "nproc=$(ulimit -Hu):$(ulimit -Hu)"]
+default_ulimits = ["nofile=$nofile:$nofile", "nproc=$nproc:$nproc"]
 [engine]
 runtime = "runc"
 cgroup_manager = "cgroupfs"
@@ -100,7 +105,8 @@ echo "== build $image"
 start=$(date +%s)
 if [[ $engine == podman ]]; then
   # --format docker: an OCI image has no HEALTHCHECK, and buildah would drop it.
-  podman build --format docker --pull=never --network host -f docker/Dockerfile -t "$image" .
+  podman build --format docker --pull=never --network host --ulimit "nofile=$nofile:$nofile" \
+    --ulimit "nproc=$nproc:$nproc" -f docker/Dockerfile -t "$image" .
 else
   docker build -f docker/Dockerfile -t "$image" .
 fi
