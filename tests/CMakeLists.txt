@@ -1,11 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Shared test helpers (tolerance comparisons, paths to shared/data, running the hem binary).
+# Test helpers (tolerance comparisons, the golden data of tests/data, running the hem binary).
 add_library(hem_test_support INTERFACE)
 target_include_directories(hem_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_compile_definitions(hem_test_support INTERFACE
-  HEM_SHARED_DIR="${HEM_SHARED_DIR}"
   HEM_BINARY="$<TARGET_FILE:hem>"
   HEM_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   HEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -57,6 +56,22 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HEM_SANITIZE)
                        --out "${CMAKE_SOURCE_DIR}/build/e2e")
       set_tests_properties(e2e_${group} PROPERTIES LABELS e2e TIMEOUT 900)
     endforeach()
+  endif()
+endif()
+
+# docs/api.md's curl and Python examples, run against a fresh `hem serve` (tests/docs): the
+# page a user scripts from cannot go stale. Release builds only, as the browser tests.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HEM_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter)
+  find_program(HEM_CURL curl)
+  if(NOT Python3_Interpreter_FOUND OR NOT HEM_CURL)
+    message(WARNING "python3 or curl not found: docs_api_examples is not registered")
+  else()
+    add_test(NAME docs_api_examples
+             COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/docs/run_api_examples.py"
+                     --hem "$<TARGET_FILE:hem>" --web "${CMAKE_SOURCE_DIR}/web"
+                     --page "${CMAKE_SOURCE_DIR}/docs/api.md")
+    set_tests_properties(docs_api_examples PROPERTIES LABELS docs TIMEOUT 900)
   endif()
 endif()
 
