@@ -18,6 +18,8 @@
 #include <limits>
 #include <vector>
 
+#include "hem/error.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/units.hpp"
 
 namespace hem::detail {
@@ -51,6 +53,8 @@ struct PeriodicOptions {
   // a hardening resonance has an unstable middle branch that Newton can find but that a rig
   // never shows.
   bool require_stable_orbit = false;
+  // Charged with steps_per_period for every period integrated, when set.
+  StepBudget* budget = nullptr;
 };
 
 struct PeriodicResponse {
@@ -125,6 +129,13 @@ class PeriodicSolver {
     double change = 0;
     while (periods_integrated_ < options_.max_settle_periods) {
       const std::complex<double> current = period_fundamental(x);
+      // A diverged state never settles: stop now, not after max_settle_periods of NaN.
+      if (!std::isfinite(current.real()) || !std::isfinite(current.imag())) {
+        throw NumericalFailure(
+            "time-domain: the integration diverged (the state is no longer "
+            "finite) after " +
+            std::to_string(periods_integrated_) + " periods");
+      }
       const double step = std::abs(current - previous) / std::max(std::abs(current), 1e-300);
       previous = current;
       changes.push_back(step);
@@ -154,6 +165,7 @@ class PeriodicSolver {
     const auto rhs = [this](const State& state, State& dxdt, double t) {
       system_.derivative(state, dxdt, static_cast<int>(std::lround(2.0 * t / step_s_)));
     };
+    if (options_.budget != nullptr) options_.budget->charge(options_.steps_per_period);
     for (int k = 0; k < options_.steps_per_period; ++k) {
       visit(k, x);
       stepper_.do_step(rhs, x, k * step_s_, step_s_);

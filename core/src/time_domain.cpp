@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/units.hpp"
 #include "periodic_response.hpp"
 
@@ -151,13 +154,19 @@ class MountSystem {
   std::vector<double> sin_, cos_;
 };
 
-// The fastest free motions of the fluid, in Hz: the track (and decoupler) against the chamber
-// stiffness, and the decoupler membrane on its cage.
+// The fastest motions of the model: the free oscillation of the fluid (track and decoupler)
+// against the chamber stiffness and of the decoupler membrane on its cage, in Hz, and the
+// fastest decay of a state variable, in 1/s. An explicit RK4 step must resolve the first two and
+// stay inside its stability limit on the third (|h lambda| < 2.79 on the negative real axis): a
+// tiny track diameter makes the laminar friction a decay of millions per second, and a step
+// sized by the oscillations alone then blows up to inf and NaN.
 struct TimeScales {
-  double natural_hz = 0, contact_hz = 0;
+  double natural_hz = 0, contact_hz = 0, decay_per_s = 0;
 };
 
-TimeScales time_scales(const MountParams& p) {
+// `fluid_velocity_m_per_s` is the amplitude of y2' that the equivalent-linear solution expects;
+// the quadratic losses decay at a rate proportional to it.
+TimeScales time_scales(const MountParams& p, double fluid_velocity_m_per_s) {
   const double Kl =
       p.Kl_n_per_m5 +
       (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
@@ -171,20 +180,52 @@ TimeScales time_scales(const MountParams& p) {
     scales.contact_hz = units::rad_per_s_to_hz(std::sqrt(free2 + d->kc_n_per_m / mass));
   }
   scales.natural_hz = units::rad_per_s_to_hz(std::sqrt(track2));
+  // Track friction linearised at the expected velocity: laminar C, the local loss
+  // d(D |v| v)/dv = 2 D |v|, Blasius 1.75 times its own rate; lossy walls cu Ai^2 / (rho li).
+  const double v = std::abs(fluid_velocity_m_per_s);
+  double track_decay = 32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m) +
+                       2.0 * p.Df * p.xi_d / (2.0 * p.li_m) * v;
+  if (const auto& t = p.effects.turbulent_track_flow; t && v > 0) {
+    const double reynolds = p.rho_kg_per_m3 * v * p.di_m / std::max(p.mu_pa_s, 1e-300);
+    track_decay += 1.75 * t->scale * 0.3164 / std::pow(reynolds, 0.25) * v / (2.0 * p.di_m);
+  }
+  if (const auto& w = p.effects.chamber_wall_damping) {
+    track_decay += w->cu_pa_s_per_m3 * p.Ai_m2 * p.Ai_m2 / (p.rho_kg_per_m3 * p.li_m);
+  }
+  scales.decay_per_s = track_decay;
+  if (const auto& r = p.effects.rubber_viscoelasticity) {
+    for (const auto& element : r->elements)
+      scales.decay_per_s = std::max(scales.decay_per_s, 1.0 / element.tau_s);
+  }
   return scales;
+}
+
+// RK4 steps a period: enough for every time scale. A double, not rounded to the recording
+// grid, and possibly far beyond an int: what the cost estimate reads before anything is refused.
+double wanted_steps_per_period(const TimeDomainOptions& options, const TimeScales& scales,
+                               double frequency_hz) {
+  // h * decay at most 2, inside the stability limit with room for the linearisation (the
+  // quadratic loss peaks above its estimate where the velocity does).
+  constexpr double kStepTimesDecay = 2.0;
+  const double by_track = options.min_steps_per_natural_period * scales.natural_hz / frequency_hz;
+  const double by_contact = options.min_steps_per_contact_period * scales.contact_hz / frequency_hz;
+  const double by_decay = scales.decay_per_s / (kStepTimesDecay * frequency_hz);
+  // std::max would pass a NaN of an overflowing scale through as a small number.
+  for (const double n : {by_track, by_contact, by_decay}) {
+    if (std::isnan(n)) return std::numeric_limits<double>::infinity();
+  }
+  return std::ceil(
+      std::max({double(options.min_steps_per_period), by_track, by_contact, by_decay}));
 }
 
 int steps_per_period(const TimeDomainOptions& options, const TimeScales& scales,
                      double frequency_hz) {
-  const double by_track =
-      std::ceil(options.min_steps_per_natural_period * scales.natural_hz / frequency_hz);
-  const double by_contact =
-      std::ceil(options.min_steps_per_contact_period * scales.contact_hz / frequency_hz);
-  const double wanted = std::max({double(options.min_steps_per_period), by_track, by_contact});
-  if (wanted > 5e6) {
-    throw InvalidInput("time-domain: " + std::to_string(wanted) + " steps a period needed at " +
-                       std::to_string(frequency_hz) +
-                       " Hz; the frequency is too low for the model's fastest motion");
+  const double wanted = wanted_steps_per_period(options, scales, frequency_hz);
+  if (!(wanted <= 5e6)) {
+    throw TooCostly("time-domain: " + format_number(wanted) + " steps a period needed at " +
+                    format_number(frequency_hz) +
+                    " Hz; the model's fastest motion is too fast for this frequency (a time "
+                    "scale of the parameters is out of proportion to the period)");
   }
   const int block = options.samples_per_period;
   return (static_cast<int>(wanted) + block - 1) / block * block;
@@ -241,6 +282,21 @@ std::pair<std::complex<double>, std::complex<double>> decoupler_start(const Moun
   return {Y2, Xd};
 }
 
+// The equivalent-linear solution of the paper's model (the effects left out) at one dwell: the
+// start of the integration and the fluid velocity the step count is sized for.
+struct LinearStart {
+  LinearStart(const MountParams& params, double frequency_hz, double amplitude_m) {
+    MountParams base = params;
+    base.effects = {};
+    const EquivalentLinearModel linear(base);
+    const double y2 = linear.solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m;
+    hf = linear.fluid_transfer(frequency_hz, y2);
+    velocity_m_per_s = units::hz_to_rad_per_s(frequency_hz) * std::abs(hf) * amplitude_m;
+  }
+  std::complex<double> hf;
+  double velocity_m_per_s = 0;
+};
+
 void check_options(const TimeDomainOptions& o) {
   if (o.samples_per_period < 4) throw InvalidInput("samples_per_period must be at least 4");
   if (o.min_steps_per_period < o.samples_per_period) {
@@ -274,10 +330,8 @@ std::vector<double> delayed(const std::vector<double>& period_output,
   return out;
 }
 
-}  // namespace
-
-TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, double amplitude_m,
-                                const TimeDomainOptions& options) {
+void check_dwell(const MountParams& params, double frequency_hz, double amplitude_m,
+                 const TimeDomainOptions& options) {
   check_options(options);
   validate(params);
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
@@ -286,16 +340,42 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   if (!(amplitude_m > 0) || !std::isfinite(amplitude_m)) {
     throw InvalidInput("amplitude must be positive and finite");
   }
-  const int steps = steps_per_period(options, time_scales(params), frequency_hz);
+}
 
+// Periods a dwell typically integrates: the first residual, each Newton iteration's residual
+// and finite-difference Jacobian (one period per active state variable), a settling period or
+// two, and the recorded periods. Calibrated on the presets (README, "Reliability").
+double typical_periods(const MountParams& params, const TimeDomainOptions& options) {
+  if (!options.shooting) return 200.0 + options.recorded_periods;  // marching alone: ~1/damping
+  double active = 2;
+  if (params.effects.decoupler) active += 2;
+  if (const auto& r = params.effects.rubber_viscoelasticity) active += double(r->elements.size());
+  const double newton_iterations = params.effects.decoupler ? 8 : 3;
+  return 1 + newton_iterations * (active + 1) + 2 + options.recorded_periods;
+}
+
+}  // namespace
+
+double estimated_dwell_steps(const MountParams& params, double frequency_hz, double amplitude_m,
+                             const TimeDomainOptions& options) {
+  check_dwell(params, frequency_hz, amplitude_m, options);
+  const LinearStart linear_start(params, frequency_hz, amplitude_m);
+  const double per_period = wanted_steps_per_period(
+      options, time_scales(params, linear_start.velocity_m_per_s), frequency_hz);
+  return std::max(per_period, double(options.samples_per_period)) *
+         typical_periods(params, options);
+}
+
+TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, double amplitude_m,
+                                const TimeDomainOptions& options) {
+  check_dwell(params, frequency_hz, amplitude_m, options);
   // Start on the equivalent-linear steady state of the paper's model: y2(t) = Im(Hf Y1 e^{jwt}),
   // z_i(t) = Im(j w tau_i / (1 + j w tau_i) Y1 e^{jwt}); the decoupler at rest.
-  MountParams base = params;
-  base.effects = {};
-  const EquivalentLinearModel linear(base);
+  const LinearStart linear_start(params, frequency_hz, amplitude_m);
+  const std::complex<double> hf = linear_start.hf;
   const double omega = units::hz_to_rad_per_s(frequency_hz);
-  const auto y2_lin = linear.solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m;
-  const std::complex<double> hf = linear.fluid_transfer(frequency_hz, y2_lin);
+  const int steps =
+      steps_per_period(options, time_scales(params, linear_start.velocity_m_per_s), frequency_hz);
   const double fluid_scale =
       std::abs(hf) * amplitude_m > 0 ? std::abs(hf) * amplitude_m : amplitude_m;
   const MountSystem system(params, frequency_hz, amplitude_m, steps, fluid_scale,
@@ -325,6 +405,7 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   periodic.max_settle_periods = options.max_settle_periods;
   periodic.harmonics = options.harmonics;
   periodic.keep_signals = options.keep_signals;
+  periodic.budget = options.budget;
   if (params.effects.decoupler) {
     // The membrane on its cage: a lightly damped, strongly nonlinear period map. Shoot with a
     // line search and more iterations, march a little and retry if that fails, and accept
@@ -358,6 +439,16 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   }
   result.total_harmonic_distortion =
       std::sqrt(distortion) / std::abs(result.force_harmonics.front());
+  // The step count keeps RK4 stable on every time scale it knows; a model beyond them (or past
+  // the double range) is refused here rather than printed as inf or NaN.
+  if (!std::isfinite(result.stiffness_n_per_m.real()) ||
+      !std::isfinite(result.stiffness_n_per_m.imag()) ||
+      !std::isfinite(result.total_harmonic_distortion)) {
+    throw NumericalFailure("time-domain: the dwell at " + format_number(frequency_hz) + " Hz, " +
+                           format_number(units::m_to_mm(amplitude_m)) +
+                           " mm has no finite stiffness: the parameters are outside the range "
+                           "the integration can resolve");
+  }
   result.signals = {std::move(response.time_s), std::move(response.drive),
                     std::move(response.output)};
   auto& summary = result.summary;
@@ -365,6 +456,8 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   summary.settle_periods = response.settle_periods;
   summary.settle_change_rel = response.settle_change_rel;
   summary.steps_per_period = steps;
+  summary.integration_steps =
+      static_cast<double>(response.settle_periods + options.recorded_periods) * steps;
   std::ostringstream message;
   message << (response.converged ? "settled" : "not settled") << " after "
           << response.settle_periods << " periods (shooting "

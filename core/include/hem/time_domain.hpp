@@ -20,6 +20,8 @@
 
 namespace hem {
 
+class StepBudget;
+
 struct TimeDomainOptions {
   // Integration steps per excitation period, at least; rounded up to a multiple of
   // samples_per_period. Halving the step from this default changes K* by < 1e-6 relative.
@@ -53,6 +55,9 @@ struct TimeDomainOptions {
   int harmonics = 5;
   // Keep the recorded time signals (samples_per_period per period) in the result.
   bool keep_signals = false;
+  // Charged with every integrated period when set: the dwell stops with TooCostly once the
+  // request it belongs to has used up its steps (not owned; one request, one thread).
+  StepBudget* budget = nullptr;
 };
 
 struct TimeSignals {
@@ -64,6 +69,7 @@ struct TimeDomainSummary {
   int settle_periods = 0;        // periods integrated before recording
   double settle_change_rel = 0;  // the last extrapolated per-period change of K*
   int steps_per_period = 0;      // the integration grid used
+  double integration_steps = 0;  // RK4 steps taken, settling and recording
   std::string message;           // why it stopped, for a person
 };
 
@@ -76,7 +82,18 @@ struct TimeDomainResult {
 };
 
 // One sine dwell: excitation amplitude Y1 (m) at frequency f (Hz).
+// Throws InvalidInput on invalid parameters, options, frequency or amplitude; TooCostly when the
+// model's fastest time scale needs more than 5e6 steps a period or `options.budget` runs out;
+// NumericalFailure when the result is not finite.
 TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, double amplitude_m,
                                 const TimeDomainOptions& options = {});
+
+// About how many RK4 steps simulate_dwell takes for this dwell, before taking any: the steps a
+// period of its grid (the same count simulate_dwell uses, from the fastest time scale) times the
+// periods of a typical solve (shooting, settling, recording). For cost budgets: an order of
+// magnitude, which a dwell that does not settle by shooting exceeds. Throws like simulate_dwell
+// on invalid input.
+double estimated_dwell_steps(const MountParams& params, double frequency_hz, double amplitude_m,
+                             const TimeDomainOptions& options = {});
 
 }  // namespace hem

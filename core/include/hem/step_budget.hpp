@@ -1,0 +1,50 @@
+#pragma once
+// A bound on the work one request may make the time-domain model do, counted in RK4 steps.
+// Two checks share it: the a-priori estimate of the whole request (points x steps per dwell,
+// estimated from the model's fastest time scale) is refused before any work starts, and the
+// integrator charges every period it integrates, so that a request the estimate misjudged still
+// stops at the limit with a clean error instead of holding a core for minutes.
+
+#include <cstdint>
+#include <string>
+
+#include "hem/error.hpp"
+
+namespace hem {
+
+// The request would need more work than its budget allows. The request has to change (fewer
+// points, another method), so it is the caller's input error: CLI exit 2, HTTP 422.
+class TooCostly : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
+// One request's budget. Not thread-safe: one request is integrated on one thread.
+class StepBudget {
+ public:
+  // 2e8 RK4 steps of the paper's model take about 10 s on one core of the reference machine
+  // (50 ns a step): ~100 Table 3 dwells of sample1, ~40 s at most of a request that the
+  // estimate misjudged by the backstop below.
+  static constexpr double kDefaultLimitSteps = 2e8;
+
+  // `advice` ends the message: what the caller can change ("fewer points, or --method
+  // equivalent-linear").
+  explicit StepBudget(double limit_steps = kDefaultLimitSteps, std::string advice = "");
+
+  double limit_steps() const { return limit_; }
+  double used_steps() const { return used_; }
+
+  // Throws TooCostly "this request needs about 4e+09 integration steps; the limit is 2e+08
+  // (advice)" when the estimate is above the limit.
+  void require_estimate_within(double estimated_steps) const;
+
+  // Counts `steps` as done; throws TooCostly once the total passes the limit.
+  void charge(double steps);
+
+ private:
+  double limit_;
+  double used_ = 0;
+  std::string advice_;
+};
+
+}  // namespace hem
