@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -66,6 +67,20 @@ LinearisedCoefficients linearised_coefficients(const MountParams& params) {
   c.E = p.Ap_m2 * p.Ku_n_per_m5 / (p.Ai_m2 * bulk);
   c.kappa = p.Ku_n_per_m5 / bulk;
   c.A_n_per_m = p.Ap_m2 * p.Ap_m2 * p.Ku_n_per_m5;
+  // Every value may be in range and these still over- or underflow (rho = 1e-300, Ku = 1e308):
+  // refused here, by the coefficient and its formula, instead of surfacing as NaN in K*.
+  const auto require = [](bool ok, double value, const char* what) {
+    if (!ok) {
+      throw InvalidInput("the parameters are outside the range the model can compute: " +
+                         std::string(what) + " is " + format_number(value));
+    }
+  };
+  const double wn = c.omega_n_rad_per_s;
+  require(std::isfinite(wn) && wn > 0, wn, "wn = sqrt(Ai (Ku + Kl) / (rho li))");
+  require(std::isfinite(c.C_per_s), c.C_per_s, "C = 32 mu / (rho di^2)");
+  require(std::isfinite(c.D_per_m), c.D_per_m, "D = 4 Df xi_d / (3 pi li)");
+  require(std::isfinite(c.E), c.E, "E = Ap Ku / (Ai (Ku + Kl))");
+  require(std::isfinite(c.A_n_per_m), c.A_n_per_m, "Ap^2 Ku");
   return c;
 }
 
@@ -141,7 +156,9 @@ std::complex<double> EquivalentLinearModel::stiffness_at_fluid_amplitude(
     double frequency_hz, double fluid_amplitude_m) const {
   const auto& p = params_;
   const double omega = units::hz_to_rad_per_s(frequency_hz);
-  std::complex<double> rubber(p.kr_n_per_m - p.mr_kg * omega * omega, omega * p.br_ns_per_m);
+  // Without a mass there is no mass term, also where w^2 overflows (0 * inf would be NaN).
+  const double inertia = p.mr_kg > 0 ? p.mr_kg * omega * omega : 0.0;
+  std::complex<double> rubber(p.kr_n_per_m - inertia, omega * p.br_ns_per_m);
   if (const auto& v = p.effects.rubber_viscoelasticity) {
     for (const auto& element : v->elements) {
       const std::complex<double> jwt(0, omega * element.tau_s);
@@ -158,8 +175,15 @@ std::complex<double> EquivalentLinearModel::stiffness_at_fluid_amplitude(
 
 std::complex<double> EquivalentLinearModel::stiffness(double frequency_hz,
                                                       double amplitude_m) const {
-  return stiffness_at_fluid_amplitude(
+  const std::complex<double> k = stiffness_at_fluid_amplitude(
       frequency_hz, solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m);
+  if (!std::isfinite(k.real()) || !std::isfinite(k.imag())) {
+    throw InvalidInput("the model's K* at " + format_number(frequency_hz) + " Hz, " +
+                       format_number(units::m_to_mm(amplitude_m)) +
+                       " mm is not a finite number: the parameters or the point are outside the "
+                       "range the model can compute");
+  }
+  return k;
 }
 
 double fluid_amplitude_at_resonance(const MountParams& params, double amplitude_m) {

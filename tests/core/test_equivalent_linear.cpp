@@ -176,5 +176,26 @@ TEST(EquivalentLinear, RejectsBadPoints) {
   EXPECT_THROW(EquivalentLinearModel{bad}, InvalidInput);
 }
 
+TEST(EquivalentLinear, ParametersWhoseCoefficientsOverflowAreRefused) {
+  // Every value is finite and in range, yet a coefficient of Eqs. (18)-(23) is not: unchecked,
+  // K* came out as NaN.
+  const auto message = [](const char* key, double value) {
+    MountParams p = sample1();
+    if (std::string_view(key) == "rho") p.rho_kg_per_m3 = value;
+    if (std::string_view(key) == "di") p.di_m = value;
+    if (std::string_view(key) == "Ap") p.Ap_m2 = value;
+    return test::invalid_input_message([&] { (void)EquivalentLinearModel(p); });
+  };
+  EXPECT_EQ(message("rho", 1e-310),
+            "the parameters are outside the range the model can compute: wn = sqrt(Ai (Ku + Kl) / "
+            "(rho li)) is inf");
+  EXPECT_EQ(message("di", 1e-160),
+            "the parameters are outside the range the model can compute: C = 32 mu / (rho di^2) is "
+            "inf");
+  EXPECT_EQ(message("Ap", 1e300),
+            "the parameters are outside the range the model can compute: E = Ap Ku / (Ai (Ku + "
+            "Kl)) is inf");
+}
+
 }  // namespace
 }  // namespace hem
