@@ -10,6 +10,7 @@
 
 #include "hem/dynamic_properties.hpp"
 #include "hem/error.hpp"
+#include "hem/frf_csv.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -84,6 +85,13 @@ std::size_t longest_extreme_run(std::span<const double> x) {
     longest = std::max({longest, at_max, at_min});
   }
   return longest;
+}
+
+double largest_magnitude(std::span<const double> x) {
+  double largest = 0;
+  for (const double v : x)
+    largest = std::max(largest, std::abs(v));
+  return largest;
 }
 
 // Residual statistics shared by both paths.
@@ -331,7 +339,17 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
 
   const std::complex<double> f1 = force.harmonics.front();
   const std::complex<double> y1 = displacement.harmonics.front();
-  if (!(std::abs(y1) > 0)) reject(dwell, "the displacement has no component at the frequency");
+  // Relative to the channel's own size: a constant displacement leaves a round-off residue of
+  // 1e-16 of its level in the bin, which is no motion at the frequency either (K* would be the
+  // force over that residue).
+  if (!(std::abs(y1) > 1e-9 * largest_magnitude(dwell.displacement_m))) {
+    reject(dwell, "the displacement has no component at the frequency");
+  }
+  // A force without a fundamental (a load cell that reads zero) has no THD to report and makes
+  // K* = 0, which no mount has: the dwell is not a measurement.
+  if (!(std::abs(f1) > 1e-9 * largest_magnitude(dwell.force_n))) {
+    reject(dwell, "the force has no component at the frequency");
+  }
   const std::complex<double> stiffness = f1 / y1;
   if (!std::isfinite(stiffness.real()) || !std::isfinite(stiffness.imag()))
     reject(dwell, "the displacement amplitude is too small for a finite stiffness");
@@ -350,7 +368,21 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
   double distortion_power = 0;
   for (std::size_t h = 1; h < force.harmonics.size(); ++h)
     distortion_power += std::norm(force.harmonics[h]);
-  if (std::abs(f1) > 0) point.thd = std::sqrt(distortion_power) / std::abs(f1);
+  point.thd = std::sqrt(distortion_power) / std::abs(f1);
+  // Finite samples can still overflow or underflow on the way (squares of 1e200, a stiffness of
+  // 1e303 times its variance): the dwell is refused rather than written as inf or NaN.
+  const auto require_finite = [&](double value, const char* what) {
+    if (!std::isfinite(value)) {
+      reject(dwell, std::string(what) + " is not a finite number (" + format_number(value) +
+                        "): the force or displacement samples are outside the range the "
+                        "estimate can compute (|F1| = " +
+                        format_number(std::abs(f1)) + " N, |Y1| = " + format_number(std::abs(y1)) +
+                        " m)");
+    }
+  };
+  require_finite(*point.k_uncertainty_n_per_m, "the uncertainty of k");
+  require_finite(*point.k2_uncertainty_n_per_m, "the uncertainty of k'");
+  if (point.thd) require_finite(*point.thd, "the force's THD");
 
   const auto flag = [&](std::string_view name) { point.flags.emplace_back(name); };
   if (!whole_periods) flag(dwell_flags::kNotWholePeriods);

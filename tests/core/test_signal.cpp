@@ -424,6 +424,23 @@ TEST(DwellInput, RejectedWithTheDwellNamed) {
   d = good;
   std::fill(d.displacement_m.begin(), d.displacement_m.end(), 0.0);
   expect_error(d, "no component at the frequency");
+  // A displacement that sits still off zero leaves a round-off residue in the bin, no motion.
+  d = good;
+  std::fill(d.displacement_m.begin(), d.displacement_m.end(), 4e-4);
+  expect_error(d, "the displacement has no component at the frequency");
+  // A load cell that reads zero: K* = 0 and no THD (it was written as a row without one).
+  d = good;
+  std::fill(d.force_n.begin(), d.force_n.end(), 0.0);
+  expect_error(d, "the force has no component at the frequency");
+  // Finite samples whose estimate overflows: the uncertainties were nan and inf.
+  d = good;
+  for (double& y : d.displacement_m)
+    y *= 1e-297;
+  expect_error(d, "the uncertainty of k is not a finite number (nan)");
+  d = good;
+  for (double& f : d.force_n)
+    f *= 1e198;
+  expect_error(d, "the uncertainty of k is not a finite number (inf)");
 
   d = good;
   d.frequency_hz = 0;
