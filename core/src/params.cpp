@@ -6,6 +6,7 @@
 
 #include "hem/error.hpp"
 #include "hem/frf_csv.hpp"
+#include "hem/text.hpp"
 
 namespace hem {
 namespace {
@@ -49,11 +50,10 @@ void check_value(const FieldInfo& field, double value) {
                        format_number(value));
   }
   if (field.range == Range::positive && !(value > 0)) {
-    throw InvalidInput(std::string(field.key) + " must be positive, got " + format_number(value));
+    throw InvalidInput(std::string(field.key) + " must be > 0, got " + format_number(value));
   }
   if (field.range == Range::non_negative && value < 0) {
-    throw InvalidInput(std::string(field.key) + " must not be negative, got " +
-                       format_number(value));
+    throw InvalidInput(std::string(field.key) + " must be >= 0, got " + format_number(value));
   }
 }
 
@@ -61,10 +61,14 @@ const FieldInfo& field_info(std::string_view key) {
   for (const auto& field : kFields) {
     if (field.key == key) return field;
   }
-  throw InvalidInput("unknown parameter key '" + std::string(key) + "'");
+  throw InvalidInput("unknown parameter key '" + excerpt(key, 60) + "'");
 }
 
 }  // namespace
+
+void validate_field(std::string_view key, double value) {
+  check_value(field_info(key), value);
+}
 
 void validate(const MountParams& params) {
   for (const auto& field : kFields)

@@ -1,18 +1,21 @@
 #include "hem_server/params_json.hpp"
 
-#include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "hem/error.hpp"
+#include "hem/text.hpp"
 #include "hem_server/effects_json.hpp"
+#include "hem_server/json_text.hpp"
 
 namespace hem::server {
 namespace {
 
 constexpr std::string_view kFormat = "hem-params v1";
 
+// A key from the document, bounded and valid UTF-8 for the message.
 std::string single_quoted(std::string_view text) {
-  return "'" + std::string(text) + "'";
+  return "'" + excerpt(text, 60) + "'";
 }
 
 }  // namespace
@@ -25,7 +28,7 @@ ParamsDocument params_from_json(const nlohmann::json& json, std::string_view sou
     if (key == "format") {
       if (!value.is_string() || value.get<std::string>() != kFormat) {
         throw InvalidInput(where + ": format must be \"" + std::string(kFormat) + "\", got " +
-                           value.dump());
+                           json_excerpt(value));
       }
       continue;
     }
@@ -41,11 +44,16 @@ ParamsDocument params_from_json(const nlohmann::json& json, std::string_view sou
                          " (hem-params v1 keys end in their unit, e.g. Ku_n_per_m5)");
     }
     if (!value.is_number()) {
-      throw InvalidInput(where + ": " + key + " must be a number, got " + value.dump());
+      throw InvalidInput(where + ": " + key + " must be a number, got " + json_excerpt(value));
     }
+    // Each value is checked here, not only when the set is completed: a partial set (a stored
+    // sample's geometry, the known fields of hem identify) is kept or used as it is. A literal
+    // beyond the double range (1e400) arrives as inf and is refused here by its key too.
     const double number = value.get<double>();
-    if (!std::isfinite(number)) {
-      throw InvalidInput(where + ": " + key + " must be a finite number");
+    try {
+      validate_field(key, number);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where + ": " + e.what());
     }
     *field = number;
   }
@@ -55,13 +63,10 @@ ParamsDocument params_from_json(const nlohmann::json& json, std::string_view sou
 ParamsDocument load_params_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput("cannot open params file " + path.string());
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InvalidInput(path.string() + ": invalid JSON: " + e.what());
-  }
-  return params_from_json(json, path.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  // Depth-limited: a deeply nested file would otherwise overflow the stack in the parser.
+  return params_from_json(parse_json(text.str(), path.string()), path.string());
 }
 
 nlohmann::json params_to_json(const MountParams& params) {

@@ -30,19 +30,19 @@ TEST(Params, PresetValidates) {
 TEST(Params, NegativeAreaIsNamed) {
   auto p = sample1();
   p.Ai_m2 = -5.69e-5;
-  EXPECT_EQ(validation_message(p), "Ai_m2 must be positive, got -5.69e-05");
+  EXPECT_EQ(validation_message(p), "Ai_m2 must be > 0, got -5.69e-05");
 }
 
 TEST(Params, ZeroLengthIsNamed) {
   auto p = sample1();
   p.li_m = 0;
-  EXPECT_EQ(validation_message(p), "li_m must be positive, got 0");
+  EXPECT_EQ(validation_message(p), "li_m must be > 0, got 0");
 }
 
 TEST(Params, NegativeDampingIsNamed) {
   auto p = sample1();
   p.br_ns_per_m = -1;
-  EXPECT_EQ(validation_message(p), "br_ns_per_m must not be negative, got -1");
+  EXPECT_EQ(validation_message(p), "br_ns_per_m must be >= 0, got -1");
 }
 
 TEST(Params, NonFiniteValuesAreNamed) {
@@ -60,6 +60,26 @@ TEST(Params, ZeroDampingAndRubberOnlyAreAllowed) {
   p.mu_pa_s = 0;
   p.Ap_m2 = 0;
   EXPECT_NO_THROW(validate(p));
+}
+
+TEST(Params, OneFieldIsCheckedByItsKey) {
+  EXPECT_EQ(test::invalid_input_message([] { validate_field("Ai_m2", -1); }),
+            "Ai_m2 must be > 0, got -1");
+  EXPECT_EQ(test::invalid_input_message([] { validate_field("rho_kg_per_m3", 0); }),
+            "rho_kg_per_m3 must be > 0, got 0");
+  EXPECT_EQ(test::invalid_input_message([] { validate_field("Df", -0.5); }),
+            "Df must be >= 0, got -0.5");
+  EXPECT_EQ(test::invalid_input_message(
+                [] { validate_field("kr_n_per_m", std::numeric_limits<double>::infinity()); }),
+            "kr_n_per_m must be a finite number, got inf");
+  EXPECT_NO_THROW(validate_field("Df", 0));
+  EXPECT_NO_THROW(validate_field("Ap_m2", 0));  // a rubber-only mount
+  EXPECT_NO_THROW(validate_field("Ku_n_per_m5", 4.01e10));
+  // An unknown key, however long, is quoted in a bounded excerpt.
+  const std::string message =
+      test::invalid_input_message([] { validate_field(std::string(100000, 'k'), 1); });
+  EXPECT_EQ(message.rfind("unknown parameter key 'kkk", 0), 0u) << message.substr(0, 100);
+  EXPECT_LT(message.size(), 120u);
 }
 
 TEST(Params, CompleteNamesEveryMissingKey) {

@@ -100,11 +100,11 @@ TEST(CliSimulate, NegativeAreaIsNamed) {
   auto j = sample1_json();
   j["Ap_m2"] = -2.9e-3;
   expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
-                     "Ap_m2 must not be negative");
+                     "Ap_m2 must be >= 0, got -0.0029");
   j = sample1_json();
   j["Ai_m2"] = 0;
   expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",
-                     "Ai_m2 must be positive");
+                     "Ai_m2 must be > 0, got 0");
 }
 
 TEST(CliSimulate, NaNAndBrokenJson) {
@@ -112,7 +112,7 @@ TEST(CliSimulate, NaNAndBrokenJson) {
   const auto path = test::test_dir() / "nan.json";
   test::write_file(path, R"({"kr_n_per_m": NaN})");
   expect_usage_error("simulate --params " + path.string() + " --amplitude-mm 1 --freq-hz 10",
-                     "invalid JSON");
+                     "nan.json is not valid JSON");
   auto j = sample1_json();
   j["kr_n_per_m"] = "217840";
   expect_usage_error("simulate --params " + params_file(j) + " --amplitude-mm 1 --freq-hz 10",

@@ -1,5 +1,7 @@
 #include "hem_server/params_json.hpp"
 
+#include <limits>
+
 #include "hem/error.hpp"
 #include "hem/presets.hpp"
 #include "hem_test.hpp"
@@ -78,10 +80,53 @@ TEST(ParamsJson, FileErrorsNameTheFile) {
     (void)load_params_file(dir / "nan.json");
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("nan.json: invalid JSON"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nan.json is not valid JSON"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("line 1, column"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)load_params_file(dir / "absent.json"), InvalidInput);
+}
+
+TEST(ParamsJson, EveryValueIsCheckedAgainstItsRange) {
+  // A partial set too: a stored sample's geometry is never completed before it is stored.
+  EXPECT_EQ(error_of(json{{"Ai_m2", -1}}), "P.json: Ai_m2 must be > 0, got -1");
+  EXPECT_EQ(error_of(json{{"rho_kg_per_m3", 0}}), "P.json: rho_kg_per_m3 must be > 0, got 0");
+  EXPECT_EQ(error_of(json{{"li_m", 0.2}, {"di_m", -8e-3}}), "P.json: di_m must be > 0, got -0.008");
+  EXPECT_EQ(error_of(json{{"br_ns_per_m", -80}}), "P.json: br_ns_per_m must be >= 0, got -80");
+  EXPECT_EQ(error_of(json{{"Ku_n_per_m5", 0}}), "P.json: Ku_n_per_m5 must be > 0, got 0");
+  EXPECT_EQ(error_of(json{{"Df", 0}, {"Ap_m2", 0}, {"mu_pa_s", 0}, {"Kl_n_per_m5", 0}}), "");
+}
+
+TEST(ParamsJson, AnOverflowingLiteralIsNamedByItsKey) {
+  // 1e400 is beyond the double range: the parser threw json::out_of_range, which left hem
+  // simulate with "internal error" and exit 1.
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "big.json", R"({"li_m": 0.2, "Ku_n_per_m5": 1e400})");
+  EXPECT_EQ(test::invalid_input_message([&] { (void)load_params_file(dir / "big.json"); }),
+            (dir / "big.json").string() +
+                ": Ku_n_per_m5 must be a finite number (number overflow parsing '1e400')");
+  // An infinity that reaches the reader another way is refused by its key too.
+  EXPECT_EQ(error_of(json{{"Ku_n_per_m5", std::numeric_limits<double>::infinity()}}),
+            "P.json: Ku_n_per_m5 must be a finite number, got inf");
+}
+
+TEST(ParamsJson, QuotesOfLargeValuesAreBounded) {
+  const json big_list(std::vector<double>(1000000, 1.0));
+  EXPECT_EQ(error_of(json{{"kr_n_per_m", big_list}}),
+            "P.json: kr_n_per_m must be a number, got a list of 1000000 items");
+  EXPECT_EQ(error_of(json{{"format", big_list}}),
+            "P.json: format must be \"hem-params v1\", got a list of 1000000 items");
+  EXPECT_LT(error_of(json{{"format", std::string(1000000, 'v')}}).size(), 200u);
+  EXPECT_LT(error_of(json{{std::string(1000000, 'k'), 1}}).size(), 200u);
+  EXPECT_LT(error_of(json{{"effects", {{"entrained_air", {{"V0_m3", big_list}}}}}}).size(), 200u);
+  EXPECT_LT(error_of(json{{"effects", {{std::string(1000000, 'e'), 1}}}}).size(), 200u);
+}
+
+TEST(ParamsJson, ADeeplyNestedFileIsRefusedWithoutRecursing) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "deep.json", std::string(100000, '[') + std::string(100000, ']'));
+  EXPECT_EQ(test::invalid_input_message([&] { (void)load_params_file(dir / "deep.json"); }),
+            (dir / "deep.json").string() + " nests deeper than 64 levels");
 }
 
 TEST(ParamsJson, EffectsRoundTripAndAreStrict) {

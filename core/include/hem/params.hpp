@@ -29,9 +29,15 @@ struct MountParams {
 };
 
 // Throws InvalidInput naming the first field that is not finite or outside its physical range
-// (positive lengths, areas, stiffnesses and density; non-negative damping, mass, viscosity),
+// ("Ai_m2 must be > 0, got -1": positive kr, Ku, track area, length, diameter and density;
+// non-negative br, mass, Kl, viscosity, Df, xi_d, and Ap, which is 0 for a rubber-only mount),
 // effects included.
 void validate(const MountParams& params);
+
+// The same check for one value by its hem-params key, for readers of partial parameter sets (a
+// geometry file, a stored sample's known fields) that must refuse a bad value before anything
+// completes or stores the set. Throws InvalidInput on an unknown key too.
+void validate_field(std::string_view key, double value);
 
 // The same parameters with every field optional: what a hem-params file or a geometry file
 // gives. `complete()` turns it into MountParams and names every missing key.
