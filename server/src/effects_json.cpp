@@ -5,6 +5,8 @@
 #include <string>
 
 #include "hem/error.hpp"
+#include "hem/text.hpp"
+#include "hem_server/json_text.hpp"
 
 namespace hem::server {
 namespace {
@@ -23,7 +25,7 @@ class FieldReader {
     const auto it = object_.find(key);
     if (it == object_.end()) throw InvalidInput(where_ + ": missing " + key);
     if (!it->is_number())
-      throw InvalidInput(where_ + ": " + key + " must be a number, got " + it->dump());
+      throw InvalidInput(where_ + ": " + key + " must be a number, got " + json_excerpt(*it));
     return it->get<double>();
   }
 
@@ -41,7 +43,8 @@ class FieldReader {
 
   void finish() const {
     for (const auto& [key, value] : object_.items()) {
-      if (!seen_.contains(key)) throw InvalidInput(where_ + ": unknown field '" + key + "'");
+      if (!seen_.contains(key))
+        throw InvalidInput(where_ + ": unknown field '" + excerpt(key, 60) + "'");
     }
   }
 
@@ -58,7 +61,7 @@ Effects effects_from_json(const json& object, std::string_view where_view) {
   if (!object.is_object()) throw InvalidInput(where + ": effects must be a JSON object");
   Effects effects;
   for (const auto& [id, value] : object.items()) {
-    const std::string here = where + ": effect " + id;
+    const std::string here = where + ": effect " + excerpt(id, 60);
     FieldReader r(value, here);
     if (id == "rubber_viscoelasticity") {
       RubberViscoelasticity v;
@@ -89,7 +92,8 @@ Effects effects_from_json(const json& object, std::string_view where_view) {
       std::string known;
       for (const auto k : effect_ids())
         known += (known.empty() ? "" : ", ") + std::string(k);
-      throw InvalidInput(where + ": unknown effect '" + id + "' (known: " + known + ")");
+      throw InvalidInput(where + ": unknown effect '" + excerpt(id, 60) + "' (known: " + known +
+                         ")");
     }
     r.finish();
   }

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "hem/error.hpp"
+#include "hem/text.hpp"
+#include "hem_server/json_text.hpp"
 
 namespace hem::server {
 
@@ -25,7 +27,7 @@ std::optional<std::string> JsonObjectReader::optional_string(const std::string& 
   const auto* value = raw(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_string()) {
-    throw InvalidInput(where_ + ": " + key + " must be a string, got " + value->dump());
+    throw InvalidInput(where_ + ": " + key + " must be a string, got " + json_excerpt(*value));
   }
   return value->get<std::string>();
 }
@@ -39,7 +41,7 @@ std::optional<double> JsonObjectReader::optional_number(const std::string& key) 
   const auto* value = raw(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_number()) {
-    throw InvalidInput(where_ + ": " + key + " must be a number, got " + value->dump());
+    throw InvalidInput(where_ + ": " + key + " must be a number, got " + json_excerpt(*value));
   }
   const double number = value->get<double>();
   if (!std::isfinite(number)) throw InvalidInput(where_ + ": " + key + " must be finite");
@@ -55,7 +57,8 @@ std::optional<long long> JsonObjectReader::optional_integer(const std::string& k
   const auto* value = raw(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_number_integer()) {
-    throw InvalidInput(where_ + ": " + key + " must be a whole number, got " + value->dump());
+    throw InvalidInput(where_ + ": " + key + " must be a whole number, got " +
+                       json_excerpt(*value));
   }
   return value->get<long long>();
 }
@@ -64,7 +67,7 @@ std::optional<bool> JsonObjectReader::optional_boolean(const std::string& key) {
   const auto* value = raw(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_boolean()) {
-    throw InvalidInput(where_ + ": " + key + " must be true or false, got " + value->dump());
+    throw InvalidInput(where_ + ": " + key + " must be true or false, got " + json_excerpt(*value));
   }
   return value->get<bool>();
 }
@@ -73,13 +76,14 @@ std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const 
   const auto* value = raw(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_array()) {
-    throw InvalidInput(where_ + ": " + key + " must be a list of numbers, got " + value->dump());
+    throw InvalidInput(where_ + ": " + key + " must be a list of numbers, got " +
+                       json_excerpt(*value));
   }
   std::vector<double> numbers;
   for (const auto& item : *value) {
     if (!item.is_number() || !std::isfinite(item.get<double>())) {
       throw InvalidInput(where_ + ": " + key + " must be a list of finite numbers, got " +
-                         item.dump());
+                         json_excerpt(item));
     }
     numbers.push_back(item.get<double>());
   }
@@ -93,7 +97,8 @@ std::vector<double> JsonObjectReader::number_list(const std::string& key) {
 
 void JsonObjectReader::finish() const {
   for (const auto& [key, value] : object_.items()) {
-    if (!known_.contains(key)) throw InvalidInput(where_ + ": unknown key '" + key + "'");
+    if (!known_.contains(key))
+      throw InvalidInput(where_ + ": unknown key '" + excerpt(key, 60) + "'");
   }
 }
 
