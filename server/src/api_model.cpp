@@ -2,9 +2,12 @@
 
 #include <cmath>
 
+#include "api_errors.hpp"
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
+#include "hem/finite_output.hpp"
 #include "hem/presets.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 #include "hem_server/cli_args.hpp"
@@ -69,21 +72,38 @@ void simulate(const httplib::Request& req, httplib::Response& res) {
   points.reserve(count);
   std::optional<EquivalentLinearModel> linear;
   if (method == "equivalent-linear") linear.emplace(params);
-  for (const double a_mm : amplitudes_mm) {
-    for (const double f : frequencies) {
-      FrfPoint point;
-      point.amplitude_m = units::mm_to_m(a_mm);
-      point.frequency_hz = f;
-      if (linear) {
-        point.stiffness_n_per_m = linear->stiffness(f, point.amplitude_m);
-      } else {
-        const auto dwell = simulate_dwell(params, f, point.amplitude_m);
-        point.stiffness_n_per_m = dwell.stiffness_n_per_m;
-        point.thd = dwell.total_harmonic_distortion;
-      }
-      points.push_back(std::move(point));
+  // The point count bounds the equivalent-linear work; a time-domain dwell costs from a
+  // millisecond to minutes with the model's stiffness, so its work is estimated and budgeted.
+  StepBudget budget(StepBudget::kDefaultLimitSteps, "fewer points, or method equivalent-linear");
+  TimeDomainOptions td_options;
+  td_options.budget = &budget;
+  double estimate = 0;
+  if (!linear) {
+    for (const double a_mm : amplitudes_mm) {
+      for (const double f : frequencies)
+        estimate += estimated_dwell_steps(params, f, units::mm_to_m(a_mm), td_options);
     }
   }
+  const auto compute = [&] {
+    budget.require_estimate_within(estimate);
+    for (const double a_mm : amplitudes_mm) {
+      for (const double f : frequencies) {
+        FrfPoint point;
+        point.amplitude_m = units::mm_to_m(a_mm);
+        point.frequency_hz = f;
+        if (linear) {
+          point.stiffness_n_per_m = linear->stiffness(f, point.amplitude_m);
+        } else {
+          const auto dwell = simulate_dwell(params, f, point.amplitude_m, td_options);
+          point.stiffness_n_per_m = dwell.stiffness_n_per_m;
+          point.thd = dwell.total_harmonic_distortion;
+        }
+        points.push_back(std::move(point));
+      }
+    }
+    require_finite(points);
+  };
+  answer_model_errors_as_422(compute);
   send_json(res, {{"method", method}, {"points", frf_points_to_json(points)}});
 }
 

@@ -7,11 +7,14 @@
 #include <thread>
 
 #include "api_common.hpp"
+#include "api_errors.hpp"
 #include "hem/error.hpp"
+#include "hem/finite_output.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
 #include "hem/rig.hpp"
 #include "hem/signal.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/units.hpp"
 #include "hem_db/sha256.hpp"
 #include "hem_server/cli_args.hpp"
@@ -126,9 +129,22 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
   if (seed < 0) throw InvalidInput("request body: seed must not be negative");
   request.options.seed = static_cast<std::uint64_t>(seed);
   body.finish();
-  send_json(res,
-            store_rig_run(context, request, run_rig(request.params, request.plan, request.options)),
-            201);
+  // The same budget as POST /api/simulate: the protocol estimated first, every dwell charged.
+  StepBudget budget(StepBudget::kDefaultLimitSteps, "fewer dwells (protocol custom)");
+  const RigRun run = answer_model_errors_as_422([&] {
+    double estimate = 0;
+    for (const auto& dwell : request.plan) {
+      estimate += estimated_dwell_steps(request.params, dwell.frequency_hz, dwell.amplitude_m,
+                                        request.options.time_domain);
+    }
+    budget.require_estimate_within(estimate);
+    RigOptions options = request.options;
+    options.time_domain.budget = &budget;
+    RigRun done = run_rig(request.params, request.plan, options);
+    require_finite(done.dwells);
+    return done;
+  });
+  send_json(res, store_rig_run(context, request, run), 201);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
 #include "hem/signal.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/timeseries_csv.hpp"
 #include "hem/units.hpp"
 #include "hem_server/params_json.hpp"
@@ -49,6 +50,14 @@ std::vector<double> frequencies_hz_option(const Arguments& args) {
     }
   }
   return frequencies;
+}
+
+double max_steps_option(const Arguments& args) {
+  const auto text = args.value("max-steps");
+  if (!text) return StepBudget::kDefaultLimitSteps;
+  const double steps = parse_number(*text, "--max-steps");
+  if (!(steps >= 1)) throw InvalidInput("--max-steps must be at least 1, got " + *text);
+  return steps;
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include "hem/csv_reader.hpp"
 #include "hem/error.hpp"
+#include "hem/finite_output.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/signal.hpp"
 #include "hem/timeseries_csv.hpp"
@@ -94,6 +95,7 @@ int frf_command(std::span<const std::string> raw, std::ostream& out, std::ostrea
   csv.uncertainty_columns = true;
   csv.thd_column = true;
   csv.n_periods_column = true;
+  require_finite(points);
   write_frf_csv(out, points, csv);
   err << "hem frf: " << points.size() << " dwells, " << flagged << " flagged\n";
   return kExitOk;

@@ -5,8 +5,10 @@
 #include <ostream>
 
 #include "hem/error.hpp"
+#include "hem/finite_output.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/rig.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/timeseries_csv.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_common.hpp"
@@ -15,7 +17,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 10> kOptions{{
+constexpr std::array<OptionSpec, 11> kOptions{{
     kParamsOption,
     kPresetOption,
     {"protocol", true, "paper-table3 (default), case1, case2, or custom (with the grid below)"},
@@ -25,6 +27,7 @@ constexpr std::array<OptionSpec, 10> kOptions{{
     {"scatter", true, "sample-to-sample scatter of kr, br, Ap, Ku, Df (default 0)"},
     {"seed", true, "seed of noise and scatter, a whole number (default 1)"},
     {"sample", true, "sample name written to the metadata (default the preset or file)"},
+    {"max-steps", true, "refuse a run needing more RK4 steps (default 2e8)"},
     {"help", false, "this text"},
 }};
 
@@ -68,7 +71,18 @@ int rig_command(std::span<const std::string> raw, std::ostream& out, std::ostrea
   options.noise_rel = parse_number(args.value("noise").value_or("0.01"), "--noise");
   options.scatter_rel = parse_number(args.value("scatter").value_or("0"), "--scatter");
   options.seed = parse_seed(args.value("seed").value_or("1"));
+  // The cost budget: the whole protocol estimated before the first dwell, and every dwell
+  // charged.
+  StepBudget budget(max_steps_option(args), "fewer dwells, or a larger --max-steps");
+  double estimate = 0;
+  for (const auto& dwell : plan) {
+    estimate += estimated_dwell_steps(source.params, dwell.frequency_hz, dwell.amplitude_m,
+                                      options.time_domain);
+  }
+  budget.require_estimate_within(estimate);
+  options.time_domain.budget = &budget;
   const RigRun run = run_rig(source.params, plan, options);
+  require_finite(run.dwells);
 
   TimeseriesCsvOptions csv;
   csv.metadata = {{"sample", args.value("sample").value_or(source.name)},

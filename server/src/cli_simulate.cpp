@@ -8,8 +8,10 @@
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
+#include "hem/finite_output.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 #include "hem_server/cli.hpp"
@@ -20,7 +22,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 8> kOptions{{
+constexpr std::array<OptionSpec, 9> kOptions{{
     kParamsOption,
     kPresetOption,
     {"amplitude-mm", true, "excitation amplitude(s) in mm: A or A,B,C"},
@@ -28,6 +30,7 @@ constexpr std::array<OptionSpec, 8> kOptions{{
     {"method", true, "equivalent-linear (default) or time-domain"},
     {"steps-per-period", true, "time-domain: minimum RK4 steps per period (default 256)"},
     {"settle-tolerance", true, "time-domain: per-period relative change of K* (default 1e-10)"},
+    {"max-steps", true, "time-domain: refuse a run needing more RK4 steps (default 2e8)"},
     {"help", false, "this text"},
 }};
 
@@ -67,6 +70,18 @@ int simulate_command(std::span<const std::string> raw, std::ostream& out, std::o
     if (!(td_options.settle_tolerance_rel > 0)) {
       throw InvalidInput("--settle-tolerance must be positive");
     }
+  }
+
+  // The cost budget: the whole run estimated before the first dwell, and every dwell charged.
+  StepBudget budget(max_steps_option(args), "fewer points, or --method equivalent-linear");
+  if (method == "time-domain") {
+    double estimate = 0;
+    for (const double a : amplitudes) {
+      for (const double f : frequencies)
+        estimate += estimated_dwell_steps(source.params, f, a, td_options);
+    }
+    budget.require_estimate_within(estimate);
+    td_options.budget = &budget;
   }
 
   // The equivalent-linear model, where it covers the effects present: the method itself, or the
@@ -111,6 +126,7 @@ int simulate_command(std::span<const std::string> raw, std::ostream& out, std::o
     csv.extra_columns = {"thd", "n_periods", "settle_periods"};
     if (linear) csv.extra_columns.push_back("describing_function_error_rel");
   }
+  require_finite(points);
   write_frf_csv(out, points, csv);
   if (method == "time-domain" && linear) {
     err << "hem simulate: largest describing-function error |K*td - K*el|/|K*el| = "

@@ -22,9 +22,10 @@ class TooCostly : public InvalidInput {
 // One request's budget. Not thread-safe: one request is integrated on one thread.
 class StepBudget {
  public:
-  // 2e8 RK4 steps of the paper's model take about 10 s on one core of the reference machine
-  // (50 ns a step): ~100 Table 3 dwells of sample1, ~40 s at most of a request that the
-  // estimate misjudged by the backstop below.
+  // 2e8 RK4 steps: 30 s of one core of the 2-core build machine while it was loaded (160 ns a
+  // step, sample1 with a 10 um track). The Table 3 protocol of sample1 is estimated at 2.2e6,
+  // of the decoupler preset at 2.3e7; 2000 time-domain points of sample1 (the REST point
+  // limit) at 2.4e7.
   static constexpr double kDefaultLimitSteps = 2e8;
 
   // `advice` ends the message: what the caller can change ("fewer points, or --method

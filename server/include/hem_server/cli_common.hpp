@@ -32,6 +32,9 @@ ParamsSource load_params_source(const Arguments& args);
 std::vector<double> amplitudes_m_option(const Arguments& args);
 std::vector<double> frequencies_hz_option(const Arguments& args);
 
+// --max-steps N: the RK4 steps a time-domain run may take (StepBudget's default without it).
+double max_steps_option(const Arguments& args);
+
 // The dynamic-stiffness points of a file in either CSV format ("-": stdin): hem-frf as it is,
 // hem-timeseries reduced dwell by dwell (a count of flagged dwells goes to `err`, prefixed by
 // "hem <command>:"). Errors name the file, line and column.
