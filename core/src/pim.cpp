@@ -231,6 +231,18 @@ LocalLossFit local_loss_coefficient(const MountParams& params, double fn_hz,
   }
   fit.Df = sxy / sxx;
   fit.Df_uncertainty = std::sqrt(sxxuu) / sxx;
+  // The loss factor at fn falls as Df rises; k' above the laminar-only value (Df = 0) asks for a
+  // negative Df, which no track has: the data's problem, said in the data's terms.
+  if (!(fit.Df >= 0) || !std::isfinite(fit.Df)) {
+    double largest = 0;
+    for (const auto& loss : losses)
+      largest = std::max(largest, loss.k2_n_per_m);
+    throw NumericalFailure("Df: k' at fn (up to " +
+                           std::to_string(units::n_per_m_to_n_per_mm(largest)) +
+                           " N/mm) is above what the track's laminar friction alone gives, so "
+                           "Eq. (47) has no local loss to fit (it gives Df = " +
+                           std::to_string(fit.Df) + ")");
+  }
   return fit;
 }
 

@@ -29,7 +29,8 @@ constexpr std::string_view kHelp =
     "  serve      the web dashboard and REST API on SQLite\n"
     "  presets    list the paper's samples; `hem presets NAME` prints one as hem-params JSON\n"
     "\n"
-    "exit status: 0 success, 2 bad usage or bad input, 1 internal failure\n";
+    "exit status: 0 success, 2 bad usage or bad input (also input the numerical methods\n"
+    "             cannot take, or a request over the cost limit), 1 internal failure\n";
 
 int presets_command(std::span<const std::string> args, std::ostream& out) {
   if (args.size() > 1) throw InvalidInput("usage: hem presets [NAME]");
@@ -89,6 +90,12 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     err << name << ": error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const NotFound& e) {
+    err << name << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const NumericalFailure& e) {
+    // hem throws these on purpose when a method cannot deliver for the input it was given (data
+    // with no hydraulic loss, k_inf below kr, parameters that overflow): the input must change,
+    // so it is the input's error, exit 2. Exit 1 is kept for hem's own bugs.
     err << name << ": error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const std::exception& e) {

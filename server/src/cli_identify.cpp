@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -59,9 +60,19 @@ std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
 
 void print_summary(std::ostream& out, const json& j) {
   const auto& u = j["uncertainty"];
+  // A value the methods could not give is null in the JSON (NaN has no JSON form): "n/a".
+  const auto value = [](const json& v, double scale, int digits) {
+    std::ostringstream text;
+    if (v.is_number()) {
+      text << std::setprecision(digits) << v.get<double>() * scale;
+    } else {
+      text << "n/a";
+    }
+    return text.str();
+  };
   const auto line = [&](const char* name, const char* key, double scale, const char* unit) {
-    out << "  " << name << " = " << std::setprecision(6) << j[key].get<double>() * scale << " +- "
-        << std::setprecision(2) << u[key].get<double>() * scale << ' ' << unit << '\n';
+    out << "  " << name << " = " << value(j[key], scale, 6) << " +- " << value(u[key], scale, 2)
+        << ' ' << unit << '\n';
   };
   out << j["sample"].get<std::string>() << " (" << j["route"].get<std::string>()
       << ", best estimate: " << j["source"].get<std::string>() << ")\n";
@@ -73,14 +84,12 @@ void print_summary(std::ostream& out, const json& j) {
   line("k_inf", "k_inf_n_per_m", 1e-3, "N/mm");
   line("Df", "Df", 1, "");
   line("li (equivalent)", "li_equivalent_m", 1e3, "mm");
-  out << std::setprecision(6) << "  paper's PIM: Ap = " << j["pim"]["Ap_m2"].get<double>() * 1e6
-      << " mm^2, Df = " << j["pim"]["Df"].get<double>()
-      << "; k_inf bias of the band mean = " << j["k_inf_bias_n_per_m"].get<double>() * 1e-3
-      << " N/mm\n";
+  out << "  paper's PIM: Ap = " << value(j["pim"]["Ap_m2"], 1e6, 6)
+      << " mm^2, Df = " << value(j["pim"]["Df"], 1, 6)
+      << "; k_inf bias of the band mean = " << value(j["k_inf_bias_n_per_m"], 1e-3, 6) << " N/mm\n";
   if (!j["global_fit"].is_null()) {
     out << "  global fit: " << j["global_fit"]["termination"].get<std::string>()
-        << ", reduced chi2 " << std::setprecision(4)
-        << j["global_fit"]["reduced_chi2"].get<double>() << '\n';
+        << ", reduced chi2 " << value(j["global_fit"]["reduced_chi2"], 1, 4) << '\n';
   }
 }
 
@@ -108,7 +117,14 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   IdentifyOptions options;
   options.global_fit = !args.has("no-fit");
   if (args.has("no-time-domain")) options.time_domain_passes = 0;
-  const IdentificationReport report = identify(std::span(&sample, 1), rubber, options);
+  // What the data cannot give (no hydraulic loss at fn, k_inf below kr) is said of the data.
+  const IdentificationReport report = [&] {
+    try {
+      return identify(std::span(&sample, 1), rubber, options);
+    } catch (const NumericalFailure& e) {
+      throw NumericalFailure(data_path + ": cannot identify: " + e.what());
+    }
+  }();
   const json j = identification_json(report.samples.front(), report);
   if (args.has("json")) {
     out << j.dump(2) << '\n';
