@@ -177,8 +177,9 @@ TEST(EquivalentLinear, RejectsBadPoints) {
 }
 
 TEST(EquivalentLinear, ParametersWhoseCoefficientsOverflowAreRefused) {
-  // Every value is finite and in range, yet a coefficient of Eqs. (18)-(23) is not: unchecked,
-  // K* came out as NaN.
+  // Every value is finite and in range, yet a coefficient of Eqs. (18)-(23) is not. Unchecked,
+  // rho = 1e-310 and Ap = 1e300 threw a misleading NumericalFailure "no damping and excitation
+  // at resonance"; di = 1e-160 gave a K* computed through inf.
   const auto message = [](const char* key, double value) {
     MountParams p = sample1();
     if (std::string_view(key) == "rho") p.rho_kg_per_m3 = value;

@@ -61,9 +61,10 @@ std::string timeseries(double y_scale, double f_scale, double y_offset = 0) {
 }
 
 TEST(CliHardening, ADeeplyNestedParamsFileIsRefused) {
-  // It crashed hem with SIGSEGV: the parser recursed once per level.
+  // It crashed hem with SIGSEGV: the value was quoted in the message by a recursive dump.
   const auto path = test::scratch_dir() / "deep.json";
-  test::write_file(path, std::string(100000, '[') + std::string(100000, ']'));
+  test::write_file(
+      path, R"({"kr_n_per_m": )" + std::string(100000, '[') + std::string(100000, ']') + "}");
   expect_refused("simulate --params " + path.string() + " --amplitude-mm 1 --freq-hz 10",
                  path.string() + " nests deeper than 64 levels");
 }
@@ -82,7 +83,9 @@ TEST(CliHardening, GeometryOutsideItsRangeIsRefusedByKey) {
 TEST(CliHardening, ParametersPastTheDoubleRangeAreRefused) {
   test::scratch_dir();
   const std::string grid = " --amplitude-mm 1 --freq-hz 10";
-  // Each value is in range, yet wn, C or E overflow: unchecked, K* came out as NaN.
+  // Each value is in range, yet wn, C or E overflow. Unchecked, rho = 1e-310 and Ap = 1e300
+  // ended in "internal error: no damping and excitation at resonance" (exit 1); di = 1e-160 gave
+  // a K* computed through inf.
   expect_refused("simulate --params " + params_file(sample1_with("rho_kg_per_m3", 1e-310)) + grid,
                  "outside the range the model can compute: wn = sqrt(Ai (Ku + Kl) / (rho li)) is "
                  "inf");

@@ -124,7 +124,8 @@ TEST(ParamsJson, QuotesOfLargeValuesAreBounded) {
 
 TEST(ParamsJson, ADeeplyNestedFileIsRefusedWithoutRecursing) {
   const auto dir = test::scratch_dir();
-  test::write_file(dir / "deep.json", std::string(100000, '[') + std::string(100000, ']'));
+  test::write_file(dir / "deep.json", R"({"kr_n_per_m": )" + std::string(100000, '[') +
+                                          std::string(100000, ']') + "}");
   EXPECT_EQ(test::invalid_input_message([&] { (void)load_params_file(dir / "deep.json"); }),
             (dir / "deep.json").string() + " nests deeper than 64 levels");
 }
