@@ -14,6 +14,7 @@
 #include "api_common.hpp"
 #include "connection_server.hpp"
 #include "hem/error.hpp"
+#include "hem/step_budget.hpp"
 #include "hem/text.hpp"
 #include "hem_db/error.hpp"
 #include "hem_server/json_text.hpp"
@@ -236,8 +237,14 @@ struct HttpServer::Impl {
             std::rethrow_exception(error);
           } catch (const http::HttpError& e) {
             http::send_error(res, e.status(), e.code(), e.what());
+          } catch (const TooCostly& e) {
+            http::send_error(res, 422, "too_costly", e.what());
           } catch (const InvalidInput& e) {
             http::send_error(res, 400, "invalid_input", e.what());
+          } catch (const NumericalFailure& e) {
+            // A method that cannot deliver for this input (no Q crossing, k' <= 0): the
+            // request must change, the server did not fail.
+            http::send_error(res, 422, "not_computable", e.what());
           } catch (const NotFound& e) {
             http::send_error(res, 404, "not_found", e.what());
           } catch (const db::DatabaseError& e) {

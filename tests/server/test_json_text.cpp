@@ -44,7 +44,7 @@ TEST(JsonText, NumbersBeyondDoubleAreInvalidInput) {
   // nlohmann reports these as out_of_range, not parse_error: they were "internal error" (500).
   EXPECT_TRUE(test::contains(
       test::invalid_input_message([] { parse_json(R"({"kr_n_per_m": 1e400})", "params"); }),
-      "params is not valid JSON"));
+      "params: kr_n_per_m must be a finite number (number overflow"));
   EXPECT_TRUE(test::contains(test::invalid_input_message([] { parse_json("-1e99999", "body"); }),
                              "number overflow"));
 }
