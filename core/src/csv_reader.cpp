@@ -6,8 +6,10 @@
 #include <cstring>
 #include <limits>
 #include <system_error>
+#include <unordered_map>
 
 #include "hem/error.hpp"
+#include "hem/text.hpp"
 
 namespace hem {
 namespace {
@@ -21,6 +23,14 @@ std::string_view trim(std::string_view text) {
   return text.substr(first, last - first + 1);
 }
 
+// No byte above 0x7F: the test for the common case, cheaper than validating UTF-8.
+bool is_ascii(std::string_view text) {
+  unsigned char any_high = 0;
+  for (const char c : text)
+    any_high |= static_cast<unsigned char>(c);
+  return any_high < 0x80;
+}
+
 bool is_blank(std::string_view line) {
   return line.empty() || line.find_first_not_of(kBlanks) == std::string_view::npos;
 }
@@ -29,19 +39,18 @@ bool is_blank(std::string_view line) {
 std::string location(std::size_t line, std::size_t column_index, std::string_view column_name) {
   std::string text =
       "line " + std::to_string(line) + ", column " + std::to_string(column_index + 1) + " (";
-  text += column_name;
+  text += excerpt(column_name, 40);  // a header of hostile names must not fill the message
   text += "): ";
   return text;
 }
 
-// A field quoted in a message: long text is cut so that the message stays readable.
+// A field quoted in a message: long text is cut (on a character boundary) so that the message
+// stays readable. Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
 std::string quoted(std::string_view text) {
   constexpr std::size_t kMaxShown = 40;
-  std::string shown = "'";
-  shown += text.substr(0, kMaxShown);
-  if (text.size() > kMaxShown) shown += "...";
-  shown += "'";
-  return shown;
+  std::string result(1, '\'');
+  result.append(excerpt(text, kMaxShown)).push_back('\'');
+  return result;
 }
 
 enum class ParseResult { ok, not_a_number, not_finite, out_of_range };
@@ -75,9 +84,12 @@ ParseResult parse_scaled(std::string_view text, int decimal_exponent, double& va
     if (!exponent_text.empty() && exponent_text.front() == '+') exponent_text.remove_prefix(1);
     const char* const end = exponent_text.data() + exponent_text.size();
     const auto [ptr, ec] = std::from_chars(exponent_text.data(), end, exponent);
-    if (exponent_text.empty() || ec != std::errc{} || ptr != end) {
+    if (exponent_text.empty() || ptr != end ||
+        (ec != std::errc{} && ec != std::errc::result_out_of_range)) {
       return ParseResult::not_a_number;
     }
+    // An exponent beyond long long: the number is far beyond any double, as 1e400 is.
+    if (ec == std::errc::result_out_of_range) return ParseResult::out_of_range;
     // Beyond this every double overflows or underflows anyway; keeps the sum below in range.
     exponent = std::clamp(exponent, -100000LL, 100000LL);
   }
@@ -131,25 +143,37 @@ CsvReader::CsvReader(std::istream& in, CsvReaderOptions options)
     }
     split_fields(*line);
     header_.line = line_;
-    header_.columns.reserve(fields_.size());
-    for (std::size_t i = 0; i < fields_.size(); ++i) {
-      if (fields_[i].empty()) {
-        throw InvalidInput(location(line_, i, "") + "empty column name in the header row");
-      }
-      for (std::size_t j = 0; j < i; ++j) {
-        if (fields_[j] == fields_[i]) {
-          throw InvalidInput(location(line_, i, fields_[i]) +
-                             "duplicate column name (also column " + std::to_string(j + 1) + ")");
-        }
-      }
-      header_.columns.emplace_back(fields_[i]);
-    }
+    read_column_names();
     fields_.clear();
     return;
   }
   const std::string what = line_ == 0 ? "the input is empty; expected a header row"
                                       : "no header row (only comments or blank lines)";
   throw InvalidInput(location(line_ + 1, 0, "") + what);
+}
+
+void CsvReader::read_column_names() {
+  if (fields_.size() > options_.max_columns) {
+    throw InvalidInput("line " + std::to_string(line_) +
+                       " (header row): " + std::to_string(fields_.size()) + " columns; at most " +
+                       std::to_string(options_.max_columns) + " are allowed");
+  }
+  // One hash lookup per name: comparing each name with all before it took 50 s of CPU for a
+  // header of 160k columns.
+  std::unordered_map<std::string_view, std::size_t> seen;
+  seen.reserve(fields_.size());
+  header_.columns.reserve(fields_.size());
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    if (fields_[i].empty()) {
+      throw InvalidInput(location(line_, i, "") + "empty column name in the header row");
+    }
+    const auto [earlier, inserted] = seen.emplace(fields_[i], i);
+    if (!inserted) {
+      throw InvalidInput(location(line_, i, fields_[i]) + "duplicate column name (also column " +
+                         std::to_string(earlier->second + 1) + ")");
+    }
+    header_.columns.emplace_back(fields_[i]);
+  }
 }
 
 std::optional<std::size_t> CsvReader::find_column(std::string_view name) const {
@@ -164,7 +188,7 @@ std::size_t CsvReader::require_column(std::string_view name) const {
   for (const auto& column : header_.columns)
     present += (present.empty() ? "" : ", ") + column;
   throw InvalidInput("line " + std::to_string(header_.line) + " (header row): missing column '" +
-                     std::string(name) + "' (the header has: " + present + ")");
+                     std::string(name) + "' (the header has: " + excerpt(present, 300) + ")");
 }
 
 bool CsvReader::next_row() {
@@ -192,13 +216,15 @@ bool CsvReader::next_row() {
 
 double CsvReader::number(std::size_t column, int decimal_exponent) const {
   const std::string_view text = fields_[column];
+  // Before any parsing: a blank field trimmed to nothing may have no data pointer at all, and
+  // the parser copies the text it is given.
+  if (text.empty()) fail(column, "empty field, expected a number");
   double value = 0;
   switch (parse_scaled(text, decimal_exponent, value)) {
     case ParseResult::ok:
       return value;
     case ParseResult::not_a_number:
-      fail(column,
-           text.empty() ? "empty field, expected a number" : quoted(text) + " is not a number");
+      fail(column, quoted(text) + " is not a number");
     case ParseResult::not_finite:
       fail(column, quoted(text) + " is not a finite number");
     case ParseResult::out_of_range:
@@ -248,6 +274,9 @@ std::optional<std::string_view> CsvReader::next_line() {
     }
     ++line_;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    // Every line, comments and ignored columns too: metadata and fields end up in JSON answers
+    // and in the database, which must hold UTF-8 only (a latin-1 operator name is not).
+    if (!is_ascii(line)) require_utf8(line, "line " + std::to_string(line_));
     return line;
   }
 }

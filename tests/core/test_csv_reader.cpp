@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hem/error.hpp"
+#include "hem/text.hpp"
 #include "hem_test.hpp"
 
 namespace {
@@ -27,6 +28,14 @@ void read_all_numbers(const std::string& text, CsvReaderOptions options = {}) {
       (void)reader.number(column);
     }
   }
+}
+
+// A header row "c0,c1,...": `count` distinct column names.
+std::string numbered_columns(int count) {
+  std::string header;
+  for (int i = 0; i < count; ++i)
+    header.append(i == 0 ? "c" : ",c").append(std::to_string(i));
+  return header;
 }
 
 TEST(CsvReader, ReadsCommentsMetadataHeaderAndRows) {
@@ -140,6 +149,86 @@ TEST(CsvReader, OutOfRangeAndEmptyFields) {
                        "line 2, column 2 (b): '2e' is not a number"));
   EXPECT_TRUE(contains(invalid_input_message([] { read_all_numbers("a,b\n1,++2\n"); }),
                        "line 2, column 2 (b): '++2' is not a number"));
+}
+
+TEST(CsvReader, BlankFieldOfAScaledNumberIsAnEmptyField) {
+  // A field of blanks trims to a view without data; the scaled parser copied from it (UBSan:
+  // "null pointer passed as argument 2" to memcpy, seen in the asan preset).
+  std::istringstream in("a,b\n  ,\t\n");
+  CsvReader reader(in);
+  ASSERT_TRUE(reader.next_row());
+  EXPECT_TRUE(contains(invalid_input_message([&] { (void)reader.number(0, -3); }),
+                       "line 2, column 1 (a): empty field, expected a number"));
+  EXPECT_TRUE(contains(invalid_input_message([&] { (void)reader.positive_number(1, 3); }),
+                       "line 2, column 2 (b): empty field, expected a number"));
+}
+
+TEST(CsvReader, ExponentBeyondAnyIntegerIsOutOfRange) {
+  std::istringstream in("a\n1e99999999999999999999\n");
+  CsvReader reader(in);
+  ASSERT_TRUE(reader.next_row());
+  EXPECT_TRUE(contains(invalid_input_message([&] { (void)reader.number(0, -3); }),
+                       "line 2, column 1 (a): '1e99999999999999999999' is out of the range"));
+  EXPECT_TRUE(contains(invalid_input_message([&] { (void)reader.number(0); }),
+                       "line 2, column 1 (a): '1e99999999999999999999' is out of the range"));
+}
+
+TEST(CsvReader, LatinOneCommentIsNotUtf8) {
+  // "J\xE4ger" is "Jäger" saved as latin-1: metadata goes into JSON answers and the database.
+  const auto message = invalid_input_message(
+      [] { read_all_numbers("# hem-frf v1\n# sample: S1\n# operator: J\xE4ger\na\n1\n"); });
+  EXPECT_EQ(message, "line 3 is not valid UTF-8 (byte 0xE4 at offset 13; save it as UTF-8)");
+}
+
+TEST(CsvReader, InvalidUtf8InAHeaderOrAnIgnoredFieldIsRefused) {
+  EXPECT_TRUE(contains(invalid_input_message([] { read_all_numbers("a,\xFF\n1,2\n"); }),
+                       "line 1 is not valid UTF-8 (byte 0xFF at offset 2"));
+  // The reader never parses the note, but a program reading the file may keep it.
+  std::istringstream in("a,note\n1,ok\n2,caf\xE9\n");
+  CsvReader reader(in);
+  ASSERT_TRUE(reader.next_row());
+  EXPECT_TRUE(contains(invalid_input_message([&] { (void)reader.next_row(); }),
+                       "line 3 is not valid UTF-8 (byte 0xE9 at offset 5"));
+  // Overlong forms are not UTF-8 either ("/" as C0 AF).
+  EXPECT_TRUE(contains(invalid_input_message([] { read_all_numbers("# x: \xC0\xAF\na\n"); }),
+                       "line 1 is not valid UTF-8 (byte 0xC0 at offset 5"));
+}
+
+TEST(CsvReader, Utf8MetadataIsKept) {
+  std::istringstream in("# operator: J\xC3\xA4ger\na\n1\n");
+  CsvReader reader(in);
+  EXPECT_EQ(hem::find_metadata(reader.header().metadata, "operator"), "J\xC3\xA4ger");
+}
+
+TEST(CsvReader, LongFieldIsQuotedCutOnACharacterBoundary) {
+  std::string field = "x";
+  for (int i = 0; i < 30; ++i)
+    field += "\xC3\xA4";  // 'ä': byte 40 of the field is inside a character
+  const auto message = invalid_input_message([&] { read_all_numbers("a\n" + field + "\n"); });
+  EXPECT_TRUE(hem::is_valid_utf8(message)) << message;
+  EXPECT_TRUE(contains(message, "line 2, column 1 (a): '" + field.substr(0, 39) + "...' is not a"));
+}
+
+TEST(CsvReader, HeaderOfManyColumnsIsRefusedNamingTheLine) {
+  // 160k columns (1.1 MB of header): the duplicate check compared each name with all before it,
+  // 50 s of CPU; now the header is refused at once.
+  const std::string header = numbered_columns(160000);
+  const auto message = invalid_input_message([&] { read_all_numbers("# x\n" + header + "\n"); });
+  EXPECT_EQ(message, "line 2 (header row): 160000 columns; at most 1000 are allowed");
+}
+
+TEST(CsvReader, ColumnLimitIsInclusiveAndAnOption) {
+  const std::string header = numbered_columns(1000);
+  std::istringstream in(header + "\n");
+  EXPECT_EQ(CsvReader(in).header().columns.size(), 1000u);
+  EXPECT_EQ(invalid_input_message([] { read_all_numbers("a,b,c,d\n", {.max_columns = 3}); }),
+            "line 1 (header row): 4 columns; at most 3 are allowed");
+}
+
+TEST(CsvReader, DuplicateAmongManyColumnsNamesTheFirstRepeat) {
+  const std::string header = numbered_columns(998);
+  const auto message = invalid_input_message([&] { read_all_numbers(header + ",c7,c0\n"); });
+  EXPECT_TRUE(contains(message, "line 1, column 999 (c7): duplicate column name (also column 8)"));
 }
 
 TEST(CsvReader, TruncatedRowNamesTheFirstMissingColumn) {

@@ -25,6 +25,9 @@ struct CsvReaderOptions {
   std::size_t max_bytes = std::size_t{4} << 30;
   // Bytes read from the stream at a time; rows longer than this still work (the buffer grows).
   std::size_t chunk_bytes = std::size_t{1} << 18;
+  // Header rows with more columns than this are refused: hem's formats have about ten, and a
+  // limit keeps a hostile header (a megabyte of commas) from costing time and memory per row.
+  std::size_t max_columns = 1000;
 };
 
 // What precedes the data rows.
@@ -41,7 +44,8 @@ std::optional<std::string> find_metadata(const CsvMetadata& metadata, std::strin
 class CsvReader {
  public:
   // Reads the comments and the header row; throws InvalidInput on an empty input, a missing
-  // header, an empty or a duplicate column name. `in` must outlive the reader.
+  // header, an empty or a duplicate column name, more than max_columns columns. `in` must
+  // outlive the reader.
   explicit CsvReader(std::istream& in, CsvReaderOptions options = {});
 
   [[nodiscard]] const CsvHeader& header() const { return header_; }
@@ -82,6 +86,8 @@ class CsvReader {
   // Reads another chunk, or notes the end of the stream or the size limit.
   void refill();
   void split_fields(std::string_view line);
+  // The header row's fields (split already) as column names, checked.
+  void read_column_names();
   [[noreturn]] void fail_size_limit(std::string_view partial_line) const;
 
   std::istream& in_;
