@@ -7,6 +7,7 @@
 
 #include "hem/dynamic_properties.hpp"
 #include "hem/error.hpp"
+#include "hem/text.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -28,10 +29,12 @@ double required(const std::optional<double>& value, const FrfPoint& point, const
   return *value;
 }
 
-// 'text', built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
+// 'text', cut to a readable length, built by appending: GCC 12 warns falsely (-Wrestrict) on
+// "'" + std::string.
 std::string quoted(std::string_view text) {
+  constexpr std::size_t kMaxShown = 40;
   std::string result(1, '\'');
-  result.append(text).push_back('\'');
+  result.append(excerpt(text, kMaxShown)).push_back('\'');
   return result;
 }
 

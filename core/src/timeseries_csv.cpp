@@ -7,6 +7,7 @@
 
 #include "hem/error.hpp"
 #include "hem/frf_csv.hpp"
+#include "hem/text.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -92,7 +93,7 @@ CsvHeader stream_timeseries_csv(std::istream& in, const DwellCallback& on_dwell,
     }
     const double time_s = reader.number(time);
     if (!dwell.time_s.empty() && !(time_s > dwell.time_s.back())) {
-      reader.fail(time, "time " + std::string(reader.field(time)) +
+      reader.fail(time, "time " + excerpt(reader.field(time), 40) +
                             " s is not after the previous row's " +
                             format_number(dwell.time_s.back()) +
                             " s (time must increase strictly within a dwell)");

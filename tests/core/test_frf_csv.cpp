@@ -168,6 +168,34 @@ TEST(FrfCsv, TruncatedLine) {
   EXPECT_TRUE(contains(message, "line 4, column 3 (k_n_per_mm): missing value"));
 }
 
+TEST(FrfCsv, BlankAndHugeNumbersNameLineAndColumn) {
+  const std::string header = "# hem-frf v1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n";
+  EXPECT_TRUE(contains(invalid_input_message([&] { read_text(header + "\t,10,200,30\n"); }),
+                       "line 3, column 1 (amplitude_mm): empty field, expected a number"));
+  EXPECT_TRUE(contains(invalid_input_message([&] { read_text(header + "1,10,1e400,30\n"); }),
+                       "line 3, column 3 (k_n_per_mm): '1e400' is out of the range of a double"));
+  // 1e306 N/mm is finite, 1e309 N/m is not: the range is that of the SI value.
+  EXPECT_TRUE(contains(invalid_input_message([&] { read_text(header + "1,10,200,1e306\n"); }),
+                       "line 3, column 4 (k2_n_per_mm): '1e306' is out of the range of a double"));
+}
+
+TEST(FrfCsv, FileCutWithinTheLastRowNamesItsLine) {
+  const std::string text =
+      "amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n1,10,200,30\n1,20,210,35\n";
+  for (const std::size_t cut : {text.size() - 11, text.size() - 9, text.size() - 4}) {
+    EXPECT_TRUE(
+        contains(invalid_input_message([&] { read_text(text.substr(0, cut)); }), "line 3, column "))
+        << text.substr(0, cut);
+  }
+}
+
+TEST(FrfCsv, InvalidUtf8InAnIgnoredColumnIsRefused) {
+  const auto message = invalid_input_message([] {
+    read_text("amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,note\n1,10,200,30,\xE9t\xE9\n");
+  });
+  EXPECT_TRUE(contains(message, "line 2 is not valid UTF-8 (byte 0xE9 at offset 12"));
+}
+
 TEST(FrfCsv, ExtraField) {
   const auto message = invalid_input_message([] { read_text(with_bad_row("1,20,1,2,3")); });
   EXPECT_TRUE(contains(message, "line 4, column 5 (no column): extra field '3'"));

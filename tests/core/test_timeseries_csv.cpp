@@ -179,6 +179,47 @@ TEST(TimeseriesCsv, TruncatedLine) {
   EXPECT_TRUE(contains(message, "line 5, column 4 (displacement_mm): missing value"));
 }
 
+TEST(TimeseriesCsv, FileCutWithinTheLastRowNamesItsLine) {
+  // Two dwells on lines 2-65 and 66-145; the cut falls into line 145.
+  const std::string text = std::string(kHeader) + dwell_rows("1", 10, 64) + dwell_rows("2", 10, 80);
+  const std::size_t row_start = text.rfind('\n', text.size() - 2) + 1;
+  const std::size_t last_comma = text.rfind(',');
+  for (std::size_t cut = row_start + 1; cut <= last_comma + 1; ++cut) {
+    const std::string message = invalid_input_message([&] { read_text(text.substr(0, cut)); });
+    EXPECT_TRUE(contains(message, "line 145, column ")) << "cut at byte " << cut;
+  }
+  // Cut at the line end: a last dwell of 79 samples, still over the two periods it needs.
+  const auto at_line_end = read_text(text.substr(0, row_start));
+  ASSERT_EQ(at_line_end.dwells.size(), 2u);
+  EXPECT_EQ(at_line_end.dwells[1].time_s.size(), 79u);
+}
+
+TEST(TimeseriesCsv, TrailingBlankLinesAreNotRows) {
+  const std::string text = std::string(kHeader) + dwell_rows("1", 10, 64);
+  const auto file = read_text(text + "\n \r\n\t\n");
+  ASSERT_EQ(file.dwells.size(), 1u);
+  EXPECT_EQ(file.dwells[0].time_s.size(), 64u);
+}
+
+TEST(TimeseriesCsv, BlankAmplitudeIsAnEmptyField) {
+  const auto message = invalid_input_message([] { read_text(with_bad_row(" ,10,0.003,0,0")); });
+  EXPECT_TRUE(contains(message, "line 5, column 1 (amplitude_mm): empty field, expected a number"));
+}
+
+TEST(TimeseriesCsv, NumbersBeyondADoubleAreOutOfRange) {
+  EXPECT_TRUE(contains(invalid_input_message([] { read_text(with_bad_row("1,10,0.003,0,1e400")); }),
+                       "line 5, column 5 (force_n): '1e400' is out of the range of a double"));
+  EXPECT_TRUE(contains(invalid_input_message([] { read_text(with_bad_row("1e400,10,0.003,0,0")); }),
+                       "line 5, column 1 (amplitude_mm): '1e400' is out of the range of a double"));
+}
+
+TEST(TimeseriesCsv, LatinOneOperatorIsNotUtf8) {
+  const std::string text = std::string("# hem-timeseries v1\n# operator: M\xFCller\n") + kHeader +
+                           dwell_rows("1", 10, 64);
+  EXPECT_EQ(invalid_input_message([&] { read_text(text); }),
+            "line 2 is not valid UTF-8 (byte 0xFC at offset 13; save it as UTF-8)");
+}
+
 TEST(TimeseriesCsv, ExtraField) {
   const auto message = invalid_input_message([] { read_text(with_bad_row("1,10,0.003,0,0,7")); });
   EXPECT_TRUE(contains(message, "line 5, column 6 (no column): extra field '7'"));
