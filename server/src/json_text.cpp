@@ -21,6 +21,9 @@ nlohmann::json parse_json(std::string_view text, std::string_view what) {
   } catch (const nlohmann::json::parse_error& e) {
     // The parser's message quotes the last token read, which may be long or not UTF-8.
     throw InvalidInput(std::string(what) + " is not valid JSON: " + excerpt(e.what(), 160));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double (1e400): the parser throws out_of_range 406, not parse_error.
+    throw InvalidInput(std::string(what) + " has a number out of range: " + excerpt(e.what(), 160));
   }
 }
 

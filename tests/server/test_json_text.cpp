@@ -40,6 +40,14 @@ TEST(JsonText, ParseErrorsAreBoundedAndValidUtf8) {
   EXPECT_LT(test::invalid_input_message([&] { parse_json(huge, "body"); }).size(), 400u);
 }
 
+TEST(JsonText, NumberBeyondADoubleIsInvalidInput) {
+  // nlohmann throws out_of_range (406), which reached the user as an internal error.
+  const std::string message =
+      test::invalid_input_message([] { parse_json(R"({"kr_n_per_m": 1e400})", "request body"); });
+  EXPECT_TRUE(test::contains(message, "request body has a number out of range:"));
+  EXPECT_TRUE(test::contains(message, "number overflow parsing '1e400'"));
+}
+
 TEST(JsonText, DumpReplacesIllFormedUtf8) {
   const nlohmann::json value = {{"file_name",
                                  "a\xFF"
