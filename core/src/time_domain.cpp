@@ -18,7 +18,9 @@ namespace {
 class MountSystem {
  public:
   using State = std::array<double, 7>;
-  static constexpr std::size_t kTrack = 0, kDecoupler = 2, kMaxwell = 4;
+  // Where each part starts (clang -Wunused-const-variable: the track's y2, y2' are x[0], x[1]).
+  [[maybe_unused]] static constexpr std::size_t kTrack = 0;
+  static constexpr std::size_t kDecoupler = 2, kMaxwell = 4;
 
   MountSystem(const MountParams& p, double frequency_hz, double amplitude_m, int steps_per_period,
               double fluid_scale_m, double contact_smoothing)
