@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+option(HEM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; preset fuzz)" OFF)
 
 # The paper's numbers and the golden reference curves live beside the repository.
 set(HEM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder with docs/ and data/ of the project")
@@ -33,4 +34,8 @@ add_subdirectory(server)
 if(HEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(HEM_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
