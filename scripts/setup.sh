@@ -20,6 +20,7 @@ packages=(
 )
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(clang-format)           # the suite checks formatting
+  packages+=(clang libclang-rt-14-dev)  # clang's libFuzzer and sanitizers (preset fuzz)
   packages+=(libxml2-utils)          # xmllint: the plot tests parse every SVG as XML
   packages+=(wrk)                    # HTTP load generator of the REST benchmark
   packages+=(chromium)               # the browser of the end-to-end tests (tests/e2e)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds the release and the AddressSanitizer + UBSan presets, checks formatting, runs
-# the benchmarks briefly (each printed with its baseline) and then every test in both builds.
+# the benchmarks briefly (each printed with its baseline), every test in both builds, and then
+# each libFuzzer target for 10 s (scripts/fuzz.sh; a finding fails the script).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,3 +28,6 @@ for preset in release asan; do
   total=$((total + ${count:-0}))
 done
 echo "hem: $total passed, 0 failed"
+
+# Last, so that a finding does not hide the tests' results; builds the preset fuzz first.
+scripts/fuzz.sh 10
