@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <optional>
 
 #include "fuzz_check.hpp"
 
@@ -35,6 +36,30 @@ int status_of(std::string_view line) {
   int status = 0;
   const auto [end, ec] = std::from_chars(line.data() + 9, line.data() + 12, status);
   return ec == std::errc{} && end == line.data() + 12 ? status : 0;
+}
+
+// The final answer in `received` (interim 1xx answers skipped), once its body has all the bytes
+// its Content-Length announces or, when `closed`, whatever came.
+std::optional<RawAnswer> complete_answer(std::string_view received, bool closed = false) {
+  std::string_view rest = received;
+  for (;;) {
+    const auto head_end = rest.find("\r\n\r\n");
+    if (head_end == std::string_view::npos) return std::nullopt;
+    const std::string_view head = rest.substr(0, head_end + 2);
+    const int status = status_of(head.substr(0, head.find("\r\n")));
+    if (status == 0) return std::nullopt;
+    rest.remove_prefix(head_end + 4);
+    if (status < 200) continue;
+    constexpr std::string_view kLength = "\r\nContent-Length: ";
+    const auto at = head.find(kLength);
+    std::size_t length = 0;
+    if (at != std::string_view::npos) {
+      const char* const first = head.data() + at + kLength.size();
+      std::from_chars(first, head.data() + head.size(), length);
+    }
+    if (!closed && (at == std::string_view::npos || rest.size() < length)) return std::nullopt;
+    return RawAnswer{.answered = true, .status = status, .body = std::string(rest)};
+  }
 }
 
 }  // namespace
@@ -70,28 +95,17 @@ RawAnswer exchange(int port, std::string_view request, int timeout_s) {
   std::string received;
   char buffer[16384];
   for (;;) {
+    // Complete once its Content-Length is in: httplib keeps a connection open after a 400 to
+    // a request it could not parse (it never saw "Connection: close"), until its keep-alive
+    // timeout of 5 s.
+    if (auto answer = complete_answer(received)) return *answer;
     const ssize_t n = ::recv(socket.fd(), buffer, sizeof buffer, 0);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;  // closed, reset or timed out
     received.append(buffer, static_cast<std::size_t>(n));
   }
-
-  RawAnswer answer;
-  answer.body = received;  // what came, if it is no answer
-  std::string_view rest = received;
-  for (;;) {
-    const auto head_end = rest.find("\r\n\r\n");
-    if (head_end == std::string_view::npos) return answer;
-    const int status = status_of(rest.substr(0, rest.find("\r\n")));
-    if (status == 0) return answer;
-    rest.remove_prefix(head_end + 4);
-    if (status >= 200) {
-      answer.answered = true;
-      answer.status = status;
-      answer.body = rest;
-      return answer;
-    }
-  }
+  // Closed: an answer without a length ends here (a HEAD answer announces one it does not send).
+  return complete_answer(received, true).value_or(RawAnswer{.body = received});
 }
 
 std::string http_request(std::string_view method, std::string_view target,

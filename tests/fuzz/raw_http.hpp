@@ -1,6 +1,6 @@
 #pragma once
 // One HTTP exchange over a plain loopback socket: the request's bytes go out exactly as given
-// (no client library tidies them), the answer is read until the server closes.
+// (no client library tidies them), the answer is read until it is complete.
 
 #include <string>
 #include <string_view>
@@ -13,8 +13,8 @@ struct RawAnswer {
   std::string body;       // everything after the final answer's head
 };
 
-// Sends `request` and reads the answer until the server closes the connection (the request
-// must ask it to) or `timeout_s` passes without a byte.
+// Sends `request` and reads the answer until it is complete (its Content-Length), the server
+// closes the connection or `timeout_s` passes without a byte.
 RawAnswer exchange(int port, std::string_view request, int timeout_s = 30);
 
 // "METHOD target" with headers and body: the request text of a client that closes afterwards.
