@@ -31,6 +31,9 @@ declare -A dictionary=(
   [fuzz_timeseries_csv]=csv [fuzz_frf_csv]=csv [fuzz_either_csv]=csv [fuzz_csv_upload]=csv
   [fuzz_params_json]=json [fuzz_http_request]=http
 )
+# The REST targets' server folders (SQLite file, web root): a crashed target leaves its own.
+export TMPDIR=$PWD/build/fuzz/tmp
+mkdir -p "$TMPDIR"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
