@@ -108,5 +108,10 @@ request json_latin1 "POST /api/samples" application/json "$(printf '{"name": "J\
 request json_nested "POST /api/samples" application/json \
   "$(python3 -c 'print("[" * 5000 + "]" * 5000, end="")')"
 request json_1e400 "POST /api/simulate" application/json '{"preset": "sample1", "amplitudes_mm": [1e400]}'
+# Found by fuzz_http_request: valid UTF-8 where JSON wants a value (the parser quotes the
+# first byte of 'ä' alone), and a file name that is not UTF-8 (the run is stored, then 500).
+request json_bare_umlaut "POST /api/samples" application/json "$(printf '{"name": \xc3\xa4}')"
+request upload_file_name_ff "POST /api/samples/1/runs?file_name=a%FF.csv" text/csv \
+  "$(cat "$frf/hem_frf_case1.csv")"
 rm -f /tmp/hem-seed-*
 du -sh "$out"
