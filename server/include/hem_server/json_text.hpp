@@ -14,8 +14,8 @@ namespace hem::server {
 inline constexpr int kMaxJsonDepth = 64;
 
 // Parses `text`; throws InvalidInput "<what> is not valid JSON: ..." (the parser's message,
-// bounded), "<what> has a number out of range: ..." (1e400) or "<what> nests deeper than 64
-// levels".
+// bounded), "<what>: KEY must be a finite number (number overflow ...)" (1e400) or "<what>
+// nests deeper than 64 levels".
 nlohmann::json parse_json(std::string_view text, std::string_view what);
 
 // Compact (indent < 0) or indented text; ill-formed UTF-8 in strings becomes U+FFFD.
