@@ -27,7 +27,7 @@ for preset in release asan; do
   rm -f "$log"
   total=$((total + ${count:-0}))
 done
-echo "hem: $total passed, 0 failed"
 
-# Last, so that a finding does not hide the tests' results; builds the preset fuzz first.
+# After the tests, so that a finding does not hide their results; builds the preset fuzz first.
 scripts/fuzz.sh 10
+echo "hem: $total passed, 0 failed"
