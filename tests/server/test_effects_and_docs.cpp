@@ -3,9 +3,9 @@
 // and the dashboard send nobody to files outside the repository.
 
 #include <fstream>
-#include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "hem/effect_catalogue.hpp"
 #include "hem_server/effect_catalogue_json.hpp"
@@ -54,12 +54,43 @@ TEST(EffectsCommand, ListsEveryEffectAndShowsOneWithUnitsAndRanges) {
   EXPECT_TRUE(contains(unknown.err, "entrained_air"));
 }
 
+// Whether `text` names effects.md other than as a path (docs/effects.md). Plain string search:
+// std::regex trips GCC 12's -Wmaybe-uninitialized in the sanitizer build.
+bool names_bare_effects_page(const std::string& text) {
+  for (auto at = text.find("effects.md"); at != std::string::npos;
+       at = text.find("effects.md", at + 1)) {
+    if (at == 0 || text[at - 1] != '/') return true;
+  }
+  return false;
+}
+
+// The targets of the Markdown links [..](page.md) and [..](page.md#part) in `text`.
+std::vector<std::string> page_links(const std::string& text) {
+  std::vector<std::string> pages;
+  for (auto at = text.find("]("); at != std::string::npos; at = text.find("](", at + 2)) {
+    const auto end = text.find(')', at + 2);
+    if (end == std::string::npos) break;
+    std::string target = text.substr(at + 2, end - at - 2);
+    target = target.substr(0, target.find('#'));
+    const bool is_page = target.size() > 3 && target.ends_with(".md") &&
+                         target.find_first_of(" \t\n") == std::string::npos;
+    if (is_page) pages.push_back(target);
+  }
+  return pages;
+}
+
+bool points_outside(const std::string& text) {
+  for (const char* place : {"../shared", "shared/data", "shared/docs", "HEM_SHARED_DIR"}) {
+    if (text.find(place) != std::string::npos) return true;
+  }
+  return false;
+}
+
 TEST(EffectsCommand, HelpTextsPointToHemEffectsNotToAMissingFile) {
-  const std::regex bare_page(R"((^|[^/])effects\.md)");
   for (const std::string command : {"--help", "diagnose --help", "effects --help"}) {
     const auto help = run_hem(command);
     ASSERT_EQ(help.exit_code, 0) << command;
-    EXPECT_FALSE(std::regex_search(help.out, bare_page)) << command << ":\n" << help.out;
+    EXPECT_FALSE(names_bare_effects_page(help.out)) << command << ":\n" << help.out;
     EXPECT_TRUE(contains(help.out, "hem effects")) << command;
   }
 }
@@ -81,14 +112,12 @@ TEST(Docs, EffectsPageIsTheCatalogue) {
 
 // Each link from one page of docs/ to another names a page that exists.
 TEST(Docs, LinksBetweenPagesResolve) {
-  const std::regex link(R"(\]\(([^)#\s]+\.md)(#[^)]*)?\))");
   int links = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "docs")) {
-    const std::string text = test::read_file(entry.path());
-    for (std::sregex_iterator it(text.begin(), text.end(), link), none; it != none; ++it) {
+    for (const auto& page : page_links(test::read_file(entry.path()))) {
       ++links;
-      EXPECT_TRUE(fs::exists(entry.path().parent_path() / (*it)[1].str()))
-          << entry.path().filename() << " links to " << (*it)[1];
+      EXPECT_TRUE(fs::exists(entry.path().parent_path() / page))
+          << entry.path().filename() << " links to " << page;
     }
   }
   EXPECT_GT(links, 10);
@@ -96,19 +125,18 @@ TEST(Docs, LinksBetweenPagesResolve) {
 
 // A clone has no ../shared beside it: nothing a user or a build reads may send there.
 TEST(Docs, NothingSendsReadersOutsideTheRepository) {
-  const std::regex outside(R"(\.\./shared|shared/data|shared/docs|HEM_SHARED_DIR)");
   int files = 0;
   for (const auto* folder : {"docs", "web", "core", "server", "db", "docker", "tests/support"}) {
     for (const auto& entry : fs::recursive_directory_iterator(kSource / folder)) {
       if (!entry.is_regular_file()) continue;
       ++files;
       const std::string text = test::read_file(entry.path());
-      EXPECT_FALSE(std::regex_search(text, outside)) << entry.path();
+      EXPECT_FALSE(points_outside(text)) << entry.path();
     }
   }
   EXPECT_GT(files, 100);
   for (const auto* file : {"CMakeLists.txt", "tests/CMakeLists.txt", "README.md"}) {
-    EXPECT_FALSE(std::regex_search(test::read_file(kSource / file), outside)) << file;
+    EXPECT_FALSE(points_outside(test::read_file(kSource / file))) << file;
   }
 }
 
