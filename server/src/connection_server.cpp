@@ -34,19 +34,6 @@ int wait_for(int sock, short events, int timeout_ms) {
   }
 }
 
-std::string peer_address(int sock) {
-  sockaddr_storage address{};
-  socklen_t length = sizeof address;
-  if (::getpeername(sock, reinterpret_cast<sockaddr*>(&address), &length) != 0) return "?";
-  char text[INET6_ADDRSTRLEN] = "?";
-  if (address.ss_family == AF_INET) {
-    ::inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(&address)->sin_addr, text, sizeof text);
-  } else if (address.ss_family == AF_INET6) {
-    ::inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(&address)->sin6_addr, text, sizeof text);
-  }
-  return text;
-}
-
 void address_and_port(int sock, bool peer, std::string& ip, int& port) {
   sockaddr_storage address{};
   socklen_t length = sizeof address;
@@ -64,6 +51,13 @@ void address_and_port(int sock, bool peer, std::string& ip, int& port) {
     port = ntohs(v6->sin6_port);
   }
   ip = text;
+}
+
+std::string peer_address(int sock) {
+  std::string ip = "?";
+  int port = 0;
+  address_and_port(sock, true, ip, port);
+  return ip;
 }
 
 // A whole answer written directly, for the cases where no request reached httplib (a head too
