@@ -137,7 +137,7 @@ void add_effects(Effects& into, const Effects& from) {
 // times the all-data one. A fold without the band around fn leaves Df free, say; scoring on it
 // would measure the extrapolation of an undetermined parameter, not the model.
 bool fold_determines(const ModelFitResult& fold, const ModelFitResult& all) {
-  if (!fold.covariance_ok) return false;
+  if (!fold.summary.usable || !fold.summary.covariance_ok) return false;
   for (std::size_t i = 0; i < all.uncertainties.size(); ++i) {
     if (!std::isfinite(all.uncertainties[i])) continue;  // held by a bound on all data
     if (std::isnan(fold.uncertainties[i])) continue;     // held by a bound in the fold
@@ -166,16 +166,27 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
   ModelFitData all{problem.points, model.correction, problem.rubber};
   model.note.clear();  // of a previous scoring (before the model's own correction)
   model.fit = fit_model(all, start, free, options.fit);
+  // A fit with no accepted point is no model: the caller (candidate or pair) catches this as
+  // it catches a model that cannot be evaluated.
+  if (!model.fit.summary.usable) {
+    throw NumericalFailure("the fit found no usable solution (" + model.fit.summary.termination +
+                           ": " + model.fit.summary.message + ")");
+  }
   model.params = model.fit.params;
   model.bic = model.fit.chi2 + static_cast<double>(free.size()) * std::log(model.fit.residuals);
   model.scored = !rival || rival->bic - model.bic > options.bic_margin;
+  if (!model.fit.summary.converged) {
+    model.note = "its fit stopped after " + std::to_string(model.fit.summary.iterations) +
+                 " iterations before converging (" + model.fit.summary.termination + ")";
+  }
   if (!model.scored) {
     take_heldout(model, *rival);
     model.fold_chi2 = rival->fold_chi2;
-    model.note = "not scored on held-out data: on all data it fits no better than the " +
-                 std::string(rival->effect == "baseline" ? "paper's model" : rival->effect) +
-                 " (BIC " + (model.bic >= rival->bic ? "+" : "") +
-                 std::to_string(static_cast<long long>(std::lround(model.bic - rival->bic))) + ")";
+    model.note += std::string(model.note.empty() ? "" : "; ") +
+                  "not scored on held-out data: on all data it fits no better than the " +
+                  std::string(rival->effect == "baseline" ? "paper's model" : rival->effect) +
+                  " (BIC " + (model.bic >= rival->bic ? "+" : "") +
+                  std::to_string(static_cast<long long>(std::lround(model.bic - rival->bic))) + ")";
     return;
   }
   model.heldout_chi2 = 0;
@@ -200,6 +211,9 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
     double chi2 = 0;
     try {
       const auto fit = fit_model(data, model.params, free, fold_options);
+      if (!fit.summary.usable) {
+        throw NumericalFailure("no usable solution (" + fit.summary.termination + ")");
+      }
       if (model.effect == "baseline" && !fold_determines(fit, model.fit)) {
         // Decided once, on the baseline, and then the same folds score every model.
         fold.used = false;
@@ -244,7 +258,7 @@ bool better_than(const ModelScore& a, const ModelScore& b, const DiagnosisOption
 // them. One held by its bound is set by the bound, not left undetermined (a membrane's damping
 // at its floor); an effect held entirely by its bounds is no effect (a lag at 0).
 bool effect_parameters_identified(const ModelScore& model, std::size_t base_count) {
-  if (!model.fit.covariance_ok) return false;
+  if (!model.fit.summary.usable || !model.fit.summary.covariance_ok) return false;
   for (std::size_t i = base_count; i < model.fit.values.size(); ++i) {
     if (std::isfinite(model.fit.uncertainties[i])) return true;
   }
@@ -506,14 +520,20 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
   ModelScore& base = report.baseline;
   base.effect = "baseline";
   {
+    const auto usable = [](ModelFitResult fit) {
+      if (!fit.summary.usable) {
+        throw NumericalFailure("the paper's model could not be fitted to these data (" +
+                               fit.summary.termination + ": " + fit.summary.message + ")");
+      }
+      return fit.params;
+    };
     MountParams p =
-        fit_model({input.points, {}, input.rubber_points}, start, base_free, options.fit).params;
+        usable(fit_model({input.points, {}, input.rubber_points}, start, base_free, options.fit));
     if (options.describing_function_correction) {
       for (int pass = 0; pass < 2; ++pass) {
         base.correction = describing_function_correction(p, input.points);
-        p = fit_model({input.points, base.correction, input.rubber_points}, p, base_free,
-                      options.fit)
-                .params;
+        p = usable(fit_model({input.points, base.correction, input.rubber_points}, p, base_free,
+                             options.fit));
       }
     }
     score(problem, base, p, base_free);
@@ -573,7 +593,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
         start_options.max_iterations = std::min(start_options.max_iterations, 25);
         auto fit = fit_model({input.points, base.correction, input.rubber_points}, p, all_free,
                              start_options);
-        if (!best || fit.chi2 < best->chi2) {
+        if (fit.summary.usable && (!best || fit.chi2 < best->chi2)) {
           best = std::move(fit);
           free = all_free;
         }
@@ -693,6 +713,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       } catch (const Error&) {
         continue;
       }
+      if (!trial.fit.summary.usable) continue;
       trial.score.bic =
           trial.fit.chi2 + static_cast<double>(trial.free.size()) * std::log(trial.fit.residuals);
       trial.seconds = seconds_since(t);

@@ -1,14 +1,12 @@
 #include "hem/global_fit.hpp"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
 
-#include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
+#include "hem/invariant.hpp"
 #include "hem/model_fit.hpp"
 
 namespace hem {
@@ -31,91 +29,23 @@ double& field(MountParams& p, FitParameter parameter) {
     case FitParameter::Df:
       return p.Df;
   }
-  throw InvalidInput("unknown fit parameter");
+  throw InternalError("unknown fit parameter");
 }
 
 double get(const MountParams& p, FitParameter parameter) {
   return field(const_cast<MountParams&>(p), parameter);  // read only
 }
 
-// The fit's coordinates. Ceres' numeric derivative steps by relative_step_size x |x|, so every
-// coordinate starts at 1 (not 0): p = p0 exp(x - 1) for the positive parameters (log units,
-// relative steps), Kl = Ku0 (x - 1) for the lower chamber, which may be 0.
-class Coordinates {
- public:
-  Coordinates(const MountParams& start, std::vector<FitParameter> free)
-      : start_(start), free_(std::move(free)) {}
-
-  MountParams params(const double* x) const {
-    MountParams p = start_;
-    for (std::size_t i = 0; i < free_.size(); ++i) {
-      if (free_[i] == FitParameter::Kl) {
-        p.Kl_n_per_m5 = start_.Ku_n_per_m5 * (x[i] - 1.0);
-      } else {
-        field(p, free_[i]) = get(start_, free_[i]) * std::exp(x[i] - 1.0);
-      }
-    }
-    return p;
-  }
-  // d p_i / d x_i at x.
-  double derivative(std::size_t i, const double* x) const {
-    if (free_[i] == FitParameter::Kl) return start_.Ku_n_per_m5;
-    return get(start_, free_[i]) * std::exp(x[i] - 1.0);
-  }
-  const std::vector<FitParameter>& free() const { return free_; }
-
- private:
-  MountParams start_;
-  std::vector<FitParameter> free_;
-};
-
-// Residuals of every point: (Re, Im) of K*_model - K*_measured over their uncertainties.
-struct WeightedResiduals {
-  const Coordinates* coordinates;
-  std::span<const FrfPoint> points;
-  std::vector<std::pair<double, double>> sigmas;
-  std::span<const std::complex<double>> correction;  // per point, or empty
-
-  bool evaluate(const double* x, double* residuals) const {
-    try {
-      const EquivalentLinearModel model(coordinates->params(x));
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        const auto& p = points[i];
-        std::complex<double> k = model.stiffness(p.frequency_hz, p.amplitude_m);  // Eq. (24)
-        if (!correction.empty()) k *= correction[i];
-        const std::complex<double> r = k - p.stiffness_n_per_m;
-        residuals[2 * i] = r.real() / sigmas[i].first;
-        residuals[2 * i + 1] = r.imag() / sigmas[i].second;
-      }
-      return true;
-    } catch (const Error&) {
-      return false;  // outside the valid parameter range: Ceres shortens the step
-    }
-  }
-  bool operator()(double const* const* parameters, double* residuals) const {
-    return evaluate(parameters[0], residuals);
-  }
-};
-
-// Ceres owns the functor it is given; this one forwards to ours.
-struct Forwarder {
-  const WeightedResiduals* residuals;
-  bool operator()(double const* const* parameters, double* out) const {
-    return (*residuals)(parameters, out);
-  }
-};
-
 std::vector<BandResidual> band_residuals(std::span<const FrfPoint> points,
-                                         const MountParams& params,
-                                         const std::vector<std::pair<double, double>>& sigmas,
+                                         const MountParams& params, double fallback_relative,
                                          const std::vector<ResidualBand>& bands,
                                          std::span<const std::complex<double>> correction) {
-  const EquivalentLinearModel model(params);
+  const auto predicted = predict(params, points, correction);
   std::vector<std::complex<double>> r(points.size());
+  std::vector<std::pair<double, double>> sigmas;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    std::complex<double> k = model.stiffness(points[i].frequency_hz, points[i].amplitude_m);
-    if (!correction.empty()) k *= correction[i];
-    r[i] = k - points[i].stiffness_n_per_m;
+    r[i] = predicted[i] - points[i].stiffness_n_per_m;
+    sigmas.push_back(point_uncertainties(points[i], fallback_relative));
   }
   std::vector<BandResidual> out;
   for (const bool imaginary : {false, true}) {
@@ -198,82 +128,33 @@ GlobalFitResult fit_global(std::span<const FrfPoint> points, const MountParams& 
     }
   }
 
-  const Coordinates coordinates(start, options.free);
-  if (!options.correction.empty() && options.correction.size() != points.size()) {
-    throw InvalidInput("global fit: " + std::to_string(options.correction.size()) +
-                       " corrections for " + std::to_string(points.size()) + " points");
-  }
-  WeightedResiduals residuals{&coordinates, points, {}, options.correction};
-  for (const auto& p : points)
-    residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
-
-  std::vector<double> x(static_cast<std::size_t>(n), 1.0);
-  ceres::Problem problem;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<Forwarder, ceres::CENTRAL>(
-      new Forwarder{&residuals});
-  cost->AddParameterBlock(n);
-  cost->SetNumResiduals(m);
-  problem.AddResidualBlock(cost, nullptr, x.data());
-
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.num_threads = 1;
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver_options, &problem, &ceres_summary);
+  // The one fitter (model_fit.hpp) with the base parameters in log units (Kl linear, from 0),
+  // on the equivalent-linear model (the harmonic balance is that model when no effect is
+  // nonlinear), with the identification's tighter stopping rules.
+  std::vector<FreeParameter> free;
+  for (const auto parameter : options.free)
+    free.push_back(base_parameter(params_key(parameter), start));
+  const ModelFitResult fit =
+      fit_model({points, options.correction, {}}, start, free, options.solver);
 
   GlobalFitResult result;
   result.free = options.free;
-  result.params = coordinates.params(x.data());
-  result.summary.termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
-  result.summary.message = ceres_summary.message;
-  result.summary.usable = ceres_summary.IsSolutionUsable();
-  result.summary.iterations = static_cast<int>(ceres_summary.iterations.size());
-  result.summary.initial_cost = ceres_summary.initial_cost;
-  result.summary.final_cost = ceres_summary.final_cost;
-  result.summary.brief_report = ceres_summary.BriefReport();
-  result.chi2 = 2.0 * ceres_summary.final_cost;
+  result.params = fit.params;
+  result.values = fit.values;
+  result.summary = fit.summary;
+  result.chi2 = fit.chi2;
   result.degrees_of_freedom = m - n;
-  result.reduced_chi2 = result.chi2 / result.degrees_of_freedom;
-
-  // Covariance of x from the Jacobian (J^T J)^-1, then to SI units by dp/dx.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
-  std::vector<double> cov(static_cast<std::size_t>(n * n), 0.0);
-  result.summary.covariance_ok = covariance.Compute(blocks, &problem) &&
-                                 covariance.GetCovarianceBlock(x.data(), x.data(), cov.data());
-  const double scale = options.scale_covariance_by_chi2 ? std::max(1.0, result.reduced_chi2) : 1.0;
-  result.uncertainties.assign(static_cast<std::size_t>(n), 0.0);
-  result.correlation.assign(static_cast<std::size_t>(n),
-                            std::vector<double>(static_cast<std::size_t>(n), 0.0));
-  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
-    result.values.push_back(result.value(result.free[i]));
-    if (!result.summary.covariance_ok) continue;
-    const double var_x = cov[i * static_cast<std::size_t>(n) + i] * scale;
-    result.uncertainties[i] =
-        std::sqrt(std::max(0.0, var_x)) * std::abs(coordinates.derivative(i, x.data()));
-  }
-  if (result.summary.covariance_ok) {
-    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
-      for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
-        const double cii = cov[i * static_cast<std::size_t>(n) + i];
-        const double cjj = cov[j * static_cast<std::size_t>(n) + j];
-        result.correlation[i][j] =
-            cii > 0 && cjj > 0 ? cov[i * static_cast<std::size_t>(n) + j] / std::sqrt(cii * cjj)
-                               : 0.0;
-      }
-    }
-  }
+  result.reduced_chi2 = fit.reduced_chi2;
+  const double scale =
+      options.scale_covariance_by_chi2 ? std::sqrt(std::max(1.0, result.reduced_chi2)) : 1.0;
+  // Undefined uncertainties (a parameter held by its bound, a rank-deficient Jacobian) are 0
+  // here, as the identification report has always given them, with covariance_ok false.
+  for (const double u : fit.uncertainties)
+    result.uncertainties.push_back(std::isfinite(u) ? u * scale : 0.0);
+  result.correlation = fit.correlation;
   result.residuals =
-      band_residuals(points, result.params, residuals.sigmas, options.bands, options.correction);
+      band_residuals(points, result.params, options.solver.fallback_relative_uncertainty,
+                     options.bands, options.correction);
   return result;
 }
 

@@ -11,6 +11,7 @@
 
 #include "hem/error.hpp"
 #include "hem/harmonic_balance.hpp"
+#include "hem/invariant.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 
@@ -139,7 +140,7 @@ FreeParameter base_parameter(std::string_view key, const MountParams& reference)
                          0.0,
                          reference.Ku_n_per_m5};
   }
-  throw InvalidInput("fit: " + std::string(key) + " is not a base parameter that can be fitted");
+  throw InternalError("fit: " + std::string(key) + " is not a base parameter that can be fitted");
 }
 
 std::pair<double, double> point_uncertainties(const FrfPoint& p, double fallback_relative) {
@@ -222,10 +223,9 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   static std::once_flag quiet;
   std::call_once(quiet, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
   validate(start);
-  if (!data.correction.empty() && data.correction.size() != data.points.size()) {
-    throw InvalidInput("fit: " + std::to_string(data.correction.size()) + " corrections for " +
-                       std::to_string(data.points.size()) + " points");
-  }
+  // The correction is made by hem from these points (describing_function_correction).
+  check_invariant(data.correction.empty() || data.correction.size() == data.points.size(),
+                  "fit: one correction per point");
   const int n = static_cast<int>(free.size());
   const int m = 2 * static_cast<int>(data.points.size() + data.rubber_points.size());
   if (n == 0) throw InvalidInput("fit: no free parameter");
@@ -268,9 +268,9 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-10;
-  solver.parameter_tolerance = 1e-9;
-  solver.gradient_tolerance = 1e-12;
+  solver.function_tolerance = options.function_tolerance;
+  solver.parameter_tolerance = options.parameter_tolerance;
+  solver.gradient_tolerance = options.gradient_tolerance;
   solver.logging_type = ceres::SILENT;
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
@@ -293,8 +293,14 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   result.chi2 = 2.0 * cost_at_solution;
   result.residuals = m;
   result.reduced_chi2 = result.chi2 / (m - n);
-  result.iterations = static_cast<int>(summary.iterations.size());
-  result.message = summary.message;
+  result.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
+  result.summary.message = summary.message;
+  result.summary.usable = summary.IsSolutionUsable();
+  result.summary.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.summary.iterations = static_cast<int>(summary.iterations.size());
+  result.summary.initial_cost = summary.initial_cost;
+  result.summary.final_cost = cost_at_solution;
+  result.summary.brief_report = summary.BriefReport();
 
   // Covariance (J^T J)^-1 of the coordinates from the Jacobian at the solution, by SVD: a
   // direction the data do not determine (singular value below 1e-9 of the largest) leaves the
@@ -327,13 +333,13 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   for (Eigen::Index j = 0; j < k_inside; ++j)
     reduced.col(j) = jacobian.col(inside[static_cast<std::size_t>(j)]);
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(k_inside, k_inside, 0.0);
-  result.covariance_ok = evaluated && reduced.allFinite();
-  if (k_inside > 0 && result.covariance_ok) {
+  bool& covariance_ok = result.summary.covariance_ok;
+  covariance_ok = evaluated && reduced.allFinite();
+  if (k_inside > 0 && covariance_ok) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(reduced, Eigen::ComputeThinV);
     const auto& singular = svd.singularValues();
-    result.covariance_ok =
-        singular.size() == k_inside && singular[k_inside - 1] > 1e-9 * singular[0];
-    if (result.covariance_ok) {
+    covariance_ok = singular.size() == k_inside && singular[k_inside - 1] > 1e-9 * singular[0];
+    if (covariance_ok) {
       const Eigen::VectorXd inverse_squares = singular.array().square().inverse();
       cov = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
     }
@@ -341,14 +347,28 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   for (std::size_t i = 0; i < free.size(); ++i) {
     result.keys.push_back(free[i].key);
     result.values.push_back(coordinates.value(i, x[i]));
-    double u = result.covariance_ok ? std::numeric_limits<double>::quiet_NaN()
-                                    : std::numeric_limits<double>::infinity();
+    double u = covariance_ok ? std::numeric_limits<double>::quiet_NaN()
+                             : std::numeric_limits<double>::infinity();
     const auto at = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(i));
-    if (result.covariance_ok && at != inside.end()) {
+    if (covariance_ok && at != inside.end()) {
       const auto k = at - inside.begin();
       u = std::sqrt(std::max(0.0, cov(k, k))) * std::abs(coordinates.derivative(i, x[i]));
     }
     result.uncertainties.push_back(u);
+  }
+  const auto count = free.size();
+  result.correlation.assign(count, std::vector<double>(count, 0.0));
+  for (std::size_t i = 0; i < count; ++i) {
+    result.correlation[i][i] = 1;
+    const auto a = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(i));
+    if (!covariance_ok || a == inside.end()) continue;
+    for (std::size_t j = 0; j < count; ++j) {
+      const auto b = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(j));
+      if (b == inside.end() || i == j) continue;
+      const auto ka = a - inside.begin(), kb = b - inside.begin();
+      const double norm = std::sqrt(cov(ka, ka) * cov(kb, kb));
+      result.correlation[i][j] = norm > 0 ? cov(ka, kb) / norm : 0.0;
+    }
   }
   return result;
 }

@@ -57,6 +57,14 @@ struct PeriodicOptions {
   StepBudget* budget = nullptr;
 };
 
+// How the Newton shooting on the period map ended.
+enum class Shooting {
+  off,            // max_newton_iterations 0: settled by marching alone
+  converged,      // a periodic orbit (a stable one, where require_stable_orbit)
+  not_converged,  // no contraction or no convergence: marched from the best iterate
+  unstable_orbit  // an orbit, but unstable (a rig never shows it): marched off it
+};
+
 struct PeriodicResponse {
   std::vector<std::complex<double>> output_harmonics;  // complex amplitude, Re(F e^{j h w t})
   std::complex<double> drive_fundamental;
@@ -65,8 +73,8 @@ struct PeriodicResponse {
   bool converged = false;
   int settle_periods = 0;
   double settle_change_rel = 0;
-  int newton_iterations = 0;
-  bool unstable_orbit = false;  // shooting found a periodic orbit but it is unstable (marched)
+  Shooting shooting = Shooting::off;  // of the last shot, retries included
+  int newton_iterations = 0;          // Newton steps of that shot
 };
 
 // Unit phasors e^{-j 2 pi m / N}, m = 0..N-1, and the drive grid helpers.
@@ -104,26 +112,23 @@ class PeriodicSolver {
   PeriodicResponse solve(State x) const {
     PeriodicResponse response;
     periods_integrated_ = 0;
-    response.newton_iterations = shoot(x);
+    auto shot = shoot(x);
     for (int retry = 0;
-         response.newton_iterations == kNotConverged && retry < options_.shooting_retries;
-         ++retry) {
+         shot.outcome == Shooting::not_converged && retry < options_.shooting_retries; ++retry) {
       for (int k = 0; k < options_.retry_march_periods; ++k)
         integrate_period(x);
-      response.newton_iterations = shoot(x);
+      shot = shoot(x);
     }
-    if (response.newton_iterations == kUnstable) {
-      // Shooting again would find the same orbit; march off it toward the attractor.
-      response.unstable_orbit = true;
-      response.newton_iterations = kNotConverged;
-    }
+    // An unstable orbit is not shot again (Newton would find it again): marching leaves it.
+    response.shooting = shot.outcome;
+    response.newton_iterations = shot.iterations;
 
     // March until the per-period fundamental of the output has settled. After shooting one
     // quiet period suffices. Marching alone, the change is extrapolated to the end of the
     // transient with the decay rate of its envelope over the last kWindow periods: a slowly
     // decaying transient changes little per period but has far to go.
     constexpr int kWindow = 8;
-    const bool shot = response.newton_iterations >= 0;
+    const bool on_orbit = shot.outcome == Shooting::converged;
     std::vector<double> changes;
     std::complex<double> previous = period_fundamental(x);
     double change = 0;
@@ -139,7 +144,7 @@ class PeriodicSolver {
       const double step = std::abs(current - previous) / std::max(std::abs(current), 1e-300);
       previous = current;
       changes.push_back(step);
-      if (shot) {
+      if (on_orbit) {
         change = step;
         if (change < options_.settle_tolerance_rel) break;
         continue;
@@ -184,10 +189,15 @@ class PeriodicSolver {
     return sum * (2.0 / options_.steps_per_period);
   }
 
-  // Newton on the period map; returns the iterations used, or -1 if it did not converge (the
-  // state is then left at the best iterate and marching does the rest).
-  int shoot(State& x) const {
-    if (options_.max_newton_iterations == 0) return kNotConverged;
+  struct Shot {
+    Shooting outcome;
+    int iterations;
+  };
+
+  // Newton on the period map. Where it does not converge the state is left at the best iterate
+  // and marching does the rest.
+  Shot shoot(State& x) const {
+    if (options_.max_newton_iterations == 0) return {Shooting::off, 0};
     const State scale = system_.scale();
     const std::vector<int> active = system_.active();
     const auto n = static_cast<Eigen::Index>(active.size());
@@ -237,7 +247,8 @@ class PeriodicSolver {
     for (int iteration = 0; iteration < options_.max_newton_iterations; ++iteration) {
       if (norm(r) < 1e-13) {
         if (jacobian.size() == 0 && options_.require_stable_orbit) jacobian = jacobian_at(x, r);
-        return stable(jacobian) ? iteration : leave_unstable(x);
+        return stable(jacobian) ? Shot{Shooting::converged, iteration}
+                                : leave_unstable(x, iteration);
       }
       jacobian = jacobian_at(x, r);
       const Eigen::VectorXd delta = jacobian.partialPivLu().solve(-r);
@@ -258,23 +269,24 @@ class PeriodicSolver {
           break;
         }
       }
-      if (!accepted) return kNotConverged;  // not contracting: let marching settle
+      if (!accepted) {
+        return {Shooting::not_converged, iteration + 1};  // not contracting: let marching settle
+      }
     }
-    if (!(norm(r) < 1e-9)) return kNotConverged;
-    if (options_.require_stable_orbit && !stable(jacobian_at(x, r))) return leave_unstable(x);
-    return options_.max_newton_iterations;
+    const int all = options_.max_newton_iterations;
+    if (!(norm(r) < 1e-9)) return {Shooting::not_converged, all};
+    if (options_.require_stable_orbit && !stable(jacobian_at(x, r))) return leave_unstable(x, all);
+    return {Shooting::converged, all};
   }
 
   // An unstable orbit is a fixed point of marching too, up to round-off: nudge the state off it
   // (by 1e-3 of each variable's scale) so that the transient to the attractor is seen.
-  int leave_unstable(State& x) const {
+  Shot leave_unstable(State& x, int iterations) const {
     const State scale = system_.scale();
     for (const int i : system_.active())
       x[static_cast<std::size_t>(i)] += 1e-3 * scale[static_cast<std::size_t>(i)];
-    return kUnstable;
+    return {Shooting::unstable_orbit, iterations};
   }
-
-  static constexpr int kNotConverged = -1, kUnstable = -2;
 
   void record(State& x, PeriodicResponse& response) const {
     const int harmonics = options_.harmonics;

@@ -462,14 +462,20 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
       static_cast<double>(response.settle_periods + options.recorded_periods) * steps;
   std::ostringstream message;
   message << (response.converged ? "settled" : "not settled") << " after "
-          << response.settle_periods << " periods (shooting "
-          << (response.newton_iterations >= 0
-                  ? std::to_string(response.newton_iterations) + " Newton steps"
-                  : std::string(!options.shooting         ? "off; marched"
-                                : response.unstable_orbit ? "found an unstable orbit; marched"
-                                                          : "did not converge; marched"))
-          << "), last per-period change " << response.settle_change_rel << ", " << steps
-          << " RK4 steps per period";
+          << response.settle_periods << " periods (shooting " << [&]() -> std::string {
+    switch (response.shooting) {
+      case detail::Shooting::converged:
+        return std::to_string(response.newton_iterations) + " Newton steps";
+      case detail::Shooting::off:
+        return "off; marched";
+      case detail::Shooting::unstable_orbit:
+        return "found an unstable orbit; marched";
+      case detail::Shooting::not_converged:
+        break;
+    }
+    return "did not converge; marched";
+  }() << "), last per-period change "
+      << response.settle_change_rel << ", " << steps << " RK4 steps per period";
   summary.message = message.str();
   return result;
 }

@@ -11,6 +11,7 @@
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
+#include "hem/model_fit.hpp"
 #include "hem/presets.hpp"
 #include "hem/rig.hpp"
 #include "hem/signal.hpp"
@@ -71,6 +72,36 @@ TEST(GlobalFit, FindsTheModelsOwnParametersFromAFarStart) {
   EXPECT_TRUE(test::near_rel(fit.params.Ku_n_per_m5, truth.Ku_n_per_m5, 1e-6));
   EXPECT_TRUE(test::near_rel(fit.params.Df, truth.Df, 1e-6));
   EXPECT_EQ(fit.degrees_of_freedom, 2 * static_cast<int>(points.size()) - 5);
+}
+
+// One fitter: the global fit is fit_model with the base parameters, and its summary tells a fit
+// the iteration limit stopped from one that converged.
+TEST(GlobalFit, IsTheModelFitOfTheBaseParametersWithItsSummary) {
+  const MountParams& truth = preset("inertia-track-216").params;
+  const auto points = model_points(truth, 0.003, 3);
+  const MountParams start = perturbed(truth, 1.1);
+  GlobalFitOptions options;
+  const auto global = fit_global(points, start, options);
+  std::vector<FreeParameter> free;
+  for (const auto parameter : options.free)
+    free.push_back(base_parameter(params_key(parameter), start));
+  const auto model = fit_model({points, {}, {}}, start, free, options.solver);
+  ASSERT_EQ(global.values.size(), model.values.size());
+  for (std::size_t i = 0; i < model.values.size(); ++i) {
+    EXPECT_EQ(global.values[i], model.values[i]) << model.keys[i];
+    EXPECT_EQ(global.uncertainties[i], model.uncertainties[i]) << model.keys[i];
+  }
+  EXPECT_EQ(global.chi2, model.chi2);
+  EXPECT_TRUE(global.summary.converged) << global.summary.message;
+  EXPECT_EQ(global.summary.termination, "CONVERGENCE");
+  EXPECT_GT(global.summary.iterations, 1);
+
+  options.solver.max_iterations = 1;
+  const auto stopped = fit_global(points, start, options);
+  EXPECT_EQ(stopped.summary.termination, "NO_CONVERGENCE");
+  EXPECT_FALSE(stopped.summary.converged);
+  EXPECT_TRUE(stopped.summary.usable);  // an accepted step, not an optimum
+  EXPECT_GT(stopped.chi2, 1.5 * global.chi2);
 }
 
 TEST(GlobalFit, ReportsCovarianceChiSquareAndResidualBands) {

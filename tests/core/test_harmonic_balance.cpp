@@ -43,16 +43,86 @@ double worst_against_time_domain(const MountParams& p, std::initializer_list<dou
   return worst;
 }
 
-TEST(HarmonicBalance, IsTheEquivalentLinearModelWithoutNonlinearEffects) {
+// The linear terms the equivalent-linear model writes in closed form, taken through the harmonic
+// balance's own amplitude Newton instead: an entrained-air volume so large (1e6 m^3) that its
+// softening is below 1e-15 forces that path without changing the physics. The two computations
+// share no code past the parameters.
+TEST(HarmonicBalance, GeneralBalanceOfTheLinearTermsEqualsTheEquivalentLinearClosedForm) {
   MountParams p = sample1();
   p.effects.rubber_viscoelasticity = RubberViscoelasticity{{{40e3, 1.0 / (2 * units::kPi * 60)}}};
   p.effects.chamber_wall_damping = ChamberWallDamping{2e5};
   p.effects.force_sensor_lag = ForceSensorLag{100e-6};
-  const HarmonicBalanceModel hb(p);
-  const EquivalentLinearModel el(p);
-  for (const double f : {4.0, 16.5, 40.0, 150.0})
-    EXPECT_LT(relative_difference(hb.stiffness(f, 1e-3), el.stiffness(f, 1e-3)), 1e-14);
+  p.effects.drive_point_mass = DrivePointMass{0.03};
+  p.effects.lower_chamber_compliance = LowerChamberCompliance{0.05 * p.Ku_n_per_m5};
+  const EquivalentLinearModel closed_form(p);
+  MountParams forced = p;
+  forced.effects.entrained_air = EntrainedAir{1e6};
+  const HarmonicBalanceModel balance(forced);
+  for (const double a : {0.1, 1.0}) {
+    for (const double f : {4.0, 16.5, 40.0, 150.0}) {
+      EXPECT_LT(relative_difference(balance.stiffness(f, mm_to_m(a)),
+                                    closed_form.stiffness(f, mm_to_m(a))),
+                1e-10)
+          << f << " Hz " << a << " mm";
+    }
+  }
 }
+
+// Each linear term on its own against the time domain, with the track's quadratic loss removed
+// (Df = 0) so that the whole model is linear and the one-harmonic balance is exact: what is
+// left is the time domain's own error (RK4 on 256+ steps a period: 6e-8 measured).
+class LinearTermAgainstTheTimeDomain
+    : public ::testing::TestWithParam<std::pair<const char*, void (*)(MountParams&)>> {};
+
+TEST_P(LinearTermAgainstTheTimeDomain, AgreesToTheIntegrationError) {
+  MountParams p = sample1();
+  p.Df = 0;
+  GetParam().second(p);
+  ASSERT_EQ(p.effects.active_ids().size(), 1u);
+  const HarmonicBalanceModel model(p);
+  MountParams without = p;
+  without.effects = {};
+  const HarmonicBalanceModel base(without);
+  double worst = 0, effect_size = 0;
+  for (const double f : {3.0, 16.0, 40.0, 150.0}) {
+    const auto td = simulate_dwell(p, f, mm_to_m(0.5));
+    ASSERT_TRUE(td.summary.converged) << f << " Hz: " << td.summary.message;
+    const auto hb = model.stiffness(f, mm_to_m(0.5));
+    worst = std::max(worst, relative_difference(hb, td.stiffness_n_per_m));
+    effect_size = std::max(effect_size, relative_difference(hb, base.stiffness(f, 5e-4)));
+  }
+  std::printf("%s: harmonic balance vs time domain %.1e, the term itself moves K* by %.1f %%\n",
+              GetParam().first, worst, 100 * effect_size);
+  EXPECT_LT(worst, 1e-6);
+  // The comparison means something only where the term changes K* far beyond that.
+  EXPECT_GT(effect_size, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EachLinearTerm, LinearTermAgainstTheTimeDomain,
+    ::testing::Values(
+        std::pair<const char*, void (*)(MountParams&)>{
+            "rubber_viscoelasticity",
+            [](MountParams& p) {
+              p.effects.rubber_viscoelasticity =
+                  RubberViscoelasticity{{{40e3, 1.0 / (2 * units::kPi * 60)}}};
+            }},
+        std::pair<const char*, void (*)(MountParams&)>{
+            "chamber_wall_damping",
+            [](MountParams& p) { p.effects.chamber_wall_damping = ChamberWallDamping{1e6}; }},
+        std::pair<const char*, void (*)(MountParams&)>{
+            "force_sensor_lag",
+            [](MountParams& p) { p.effects.force_sensor_lag = ForceSensorLag{100e-6}; }},
+        std::pair<const char*, void (*)(MountParams&)>{
+            "drive_point_mass",
+            [](MountParams& p) { p.effects.drive_point_mass = DrivePointMass{0.5}; }},
+        std::pair<const char*, void (*)(MountParams&)>{"lower_chamber_compliance",
+                                                       [](MountParams& p) {
+                                                         p.effects.lower_chamber_compliance =
+                                                             LowerChamberCompliance{0.05 *
+                                                                                    p.Ku_n_per_m5};
+                                                       }}),
+    [](const auto& test_info) { return std::string(test_info.param.first); });
 
 TEST(HarmonicBalance, BalanceOfTheBaseModelEqualsTheExactQuarticSolve) {
   // A turbulent law too weak to ever exceed the laminar one takes the nonlinear path but adds

@@ -9,6 +9,7 @@
 
 #include "hem/effect_candidates.hpp"
 #include "hem/error.hpp"
+#include "hem/invariant.hpp"
 #include "hem/presets.hpp"
 #include "hem_test.hpp"
 
@@ -56,7 +57,7 @@ TEST(ModelFit, ReturnsTheTruthOfNoiseFreeData) {
   EXPECT_NEAR(fit.params.effects.drive_point_mass->mr_kg, 0.04, 1e-7);
   EXPECT_LT(fit.chi2, 1e-6);
   EXPECT_EQ(fit.residuals, 2 * static_cast<int>(points.size()));
-  ASSERT_TRUE(fit.covariance_ok);
+  ASSERT_TRUE(fit.summary.covariance_ok);
   ASSERT_EQ(fit.uncertainties.size(), 3u);
   for (const double u : fit.uncertainties) {
     EXPECT_TRUE(std::isfinite(u));
@@ -80,7 +81,7 @@ TEST(ModelFit, AParameterHeldByItsBoundLeavesTheCovariance) {
   const auto fit = fit_model({points, {}, {}}, start, free);
   EXPECT_NEAR(fit.params.effects.drive_point_mass->mr_kg, 0.0, 1e-9);
   EXPECT_NEAR(fit.params.kr_n_per_m / truth.kr_n_per_m, 1.0, 1e-6);
-  ASSERT_TRUE(fit.covariance_ok);
+  ASSERT_TRUE(fit.summary.covariance_ok);
   EXPECT_TRUE(std::isfinite(fit.uncertainties[0]));
   EXPECT_TRUE(std::isnan(fit.uncertainties[1]));
 }
@@ -92,7 +93,27 @@ TEST(ModelFit, RejectsFewerResidualsThanParameters) {
   const std::vector free{base_parameter("kr_n_per_m", truth), base_parameter("br_ns_per_m", truth),
                          base_parameter("Ku_n_per_m5", truth)};
   EXPECT_THROW(fit_model({points, {}, {}}, truth, free), InvalidInput);
-  EXPECT_THROW(base_parameter("no_such_parameter", truth), InvalidInput);
+}
+
+// What only hem itself can get wrong is an InternalError (exit 1 / 500), not the caller's
+// InvalidInput (exit 2 / 400): the parameter keys and the corrections are made inside hem.
+TEST(ModelFit, BrokenInternalInvariantsAreInternalErrors) {
+  const MountParams truth = preset("inertia-track-216").params;
+  EXPECT_THROW(base_parameter("no_such_parameter", truth), InternalError);
+  const auto points = points_of(truth);
+  const std::vector<std::complex<double>> too_few(points.size() - 1, 1.0);
+  const std::vector free{base_parameter("kr_n_per_m", truth)};
+  try {
+    (void)fit_model({points, too_few, {}}, truth, free);
+    ADD_FAILURE() << "a correction per point was not checked";
+  } catch (const Error&) {
+    ADD_FAILURE() << "a broken invariant was reported as the caller's error";
+  } catch (const InternalError& e) {
+    EXPECT_TRUE(test::contains(e.what(), "model_fit.cpp:"));
+    EXPECT_TRUE(test::contains(e.what(), "one correction per point"));
+  }
+  EXPECT_NO_THROW(check_invariant(true, "holds"));
+  EXPECT_THROW(check_invariant(false, "does not hold"), InternalError);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // K*_model - K*_measured (Eq. 24 with the exact fluid amplitude) divided by each point's
 // standard uncertainty, started from the PIM values. Parameters are fitted in log units
 // (p = p0 exp(x)) for conditioning; the covariance comes from the Jacobian at the solution.
+// It is the one fitter of model_fit.hpp in the identification's configuration.
 
 #include <complex>
 #include <span>
@@ -11,7 +12,9 @@
 #include <string_view>
 #include <vector>
 
+#include "hem/fit_summary.hpp"
 #include "hem/measurement.hpp"
+#include "hem/model_fit.hpp"
 #include "hem/params.hpp"
 
 namespace hem {
@@ -33,17 +36,14 @@ struct GlobalFitOptions {
   // Parameters fitted; Kl is fitted in linear units (it may be 0), relative to Ku.
   std::vector<FitParameter> free{FitParameter::kr, FitParameter::br, FitParameter::Ap,
                                  FitParameter::Ku, FitParameter::Df};
-  // Standard uncertainty of k and k' as a fraction of |K*|, for points that carry none (then the
-  // chi-square measures misfit against this guess, not against the noise).
-  double fallback_relative_uncertainty = 0.01;
-  // Levenberg-Marquardt iterations at most.
-  int max_iterations = 100;
-  // Stop when the cost changes by less than this fraction in one step.
-  double function_tolerance = 1e-12;
-  // Stop when the step in log units is below this (relative change of every parameter).
-  double parameter_tolerance = 1e-10;
-  // Stop when the max-norm of the gradient is below this.
-  double gradient_tolerance = 1e-14;
+  // The one fitter's options (model_fit.hpp), with the identification's tighter stopping rules:
+  // the fallback uncertainty of points that carry none is a fraction of |K*| (the chi-square
+  // then measures misfit against this guess, not against the noise).
+  ModelFitOptions solver{.fallback_relative_uncertainty = 0.01,
+                         .max_iterations = 100,
+                         .function_tolerance = 1e-12,
+                         .parameter_tolerance = 1e-10,
+                         .gradient_tolerance = 1e-14};
   // Multiply the covariance by the reduced chi-square when it exceeds 1 (Birge ratio): honest
   // uncertainties when the model does not describe the data to within the noise.
   bool scale_covariance_by_chi2 = false;
@@ -65,16 +65,7 @@ struct BandResidual {
   double rms_normalised = 0;  // RMS of (model - measured) / uncertainty
 };
 
-struct GlobalFitSummary {
-  std::string termination;  // Ceres' termination type, e.g. "CONVERGENCE"
-  std::string message;      // Ceres' message
-  bool usable = false;      // converged (or stopped with a usable solution)
-  int iterations = 0;
-  double initial_cost = 0;  // 1/2 chi-square at the start
-  double final_cost = 0;
-  bool covariance_ok = false;  // the Jacobian had full rank at the solution
-  std::string brief_report;
-};
+using GlobalFitSummary = FitSummary;
 
 struct GlobalFitResult {
   MountParams params;                 // start with the fitted values in place

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hem/fit_summary.hpp"
 #include "hem/measurement.hpp"
 #include "hem/params.hpp"
 
@@ -49,20 +50,26 @@ struct ModelFitData {
 struct ModelFitOptions {
   double fallback_relative_uncertainty = 0.01;  // for points without uncertainties
   int max_iterations = 60;
+  // Ceres' stopping rules: relative change of the cost in one step, step in the coordinates
+  // relative to their size, max-norm of the gradient.
+  double function_tolerance = 1e-10;
+  double parameter_tolerance = 1e-9;
+  double gradient_tolerance = 1e-12;
 };
 
 struct ModelFitResult {
   MountParams params;
   std::vector<std::string> keys;  // free parameters, in the order below
   // SI, one standard deviation; NaN for a parameter held by its bound, infinite for every
-  // parameter when the Jacobian of the others is rank deficient (covariance_ok false).
+  // parameter when the Jacobian of the others is rank deficient (summary.covariance_ok false).
   std::vector<double> values, uncertainties;
+  // Correlation of the free parameters (keys order); 0 off the diagonal for one held by its
+  // bound or when the covariance is undefined.
+  std::vector<std::vector<double>> correlation;
   double chi2 = 0;
   int residuals = 0;  // 2 x (points + rubber points)
   double reduced_chi2 = 0;
-  bool covariance_ok = false;
-  int iterations = 0;
-  std::string message;
+  FitSummary summary;
 };
 
 // Throws InvalidInput when there are fewer residuals than free parameters or the start is
