@@ -24,6 +24,7 @@ add_library(hem_server
   src/job_queue.cpp
   src/api_model.cpp
   src/api_openapi.cpp
+  src/api_routes.cpp
   src/api_rig.cpp
   src/api_samples.cpp
   src/core_json.cpp
@@ -36,9 +37,14 @@ add_library(hem_server
   src/property_plot.cpp
   src/svg_plot.cpp
   src/params_json.cpp
+  src/services/diagnosis_service.cpp
+  src/services/fixed_points_service.cpp
+  src/services/identification_service.cpp
+  src/services/measured_run.cpp
+  src/services/simulation_service.cpp
 )
 add_library(hem::server ALIAS hem_server)
-target_include_directories(hem_server PUBLIC include)
+target_include_directories(hem_server PUBLIC include PRIVATE src)
 target_link_libraries(hem_server PUBLIC hem::core hem::db nlohmann_json::nlohmann_json
                                   PRIVATE PkgConfig::HTTPLIB hem_warnings)
 target_compile_definitions(hem_server PUBLIC HEM_VERSION="${PROJECT_VERSION}"

@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "api_routes.hpp"
 #include "hem/measurement.hpp"
 #include "hem_db/records.hpp"
 #include "http_common.hpp"
@@ -36,10 +37,10 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
 std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
                                    std::span<const FrfPoint> measured);
 
-void register_sample_routes(httplib::Server& server, ApiContext& context);
-void register_rig_routes(httplib::Server& server, ApiContext& context);
-void register_identify_routes(httplib::Server& server, ApiContext& context);
-void register_diagnose_routes(httplib::Server& server, ApiContext& context);
+void register_sample_routes(ApiRoutes& routes, ApiContext& context);
+void register_rig_routes(ApiRoutes& routes, ApiContext& context);
+void register_identify_routes(ApiRoutes& routes, ApiContext& context);
+void register_diagnose_routes(ApiRoutes& routes, ApiContext& context);
 // Stores demo samples made by the virtual rig if the database has none.
 void seed_demo_data(ApiContext& context, std::ostream* log);
 

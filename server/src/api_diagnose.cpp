@@ -16,6 +16,7 @@
 #include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_server/svg_plot.hpp"
+#include "services/diagnosis_service.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -36,49 +37,40 @@ std::vector<std::string> string_list(const json* value, const std::string& key) 
 void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
   std::optional<long long> rubber_id;
-  DiagnosisOptions options;
+  services::DiagnosisRequest request;
+  request.name = "sample " + std::to_string(id);
   if (!req.body.empty()) {
     const json body_json = json_body(req);
     JsonObjectReader body(body_json, "request body");
     rubber_id = body.optional_integer("rubber_sample_id");
-    options.candidates = string_list(body.raw("candidates"), "candidates");
-    options.pairs = body.optional_boolean("pairs").value_or(true);
+    request.candidates = string_list(body.raw("candidates"), "candidates");
+    request.pairs = body.optional_boolean("pairs").value_or(true);
     body.finish();
   }
   // Read and check everything now, so that a bad request is answered at once, not in the job.
-  DiagnosisInput input;
   {
     auto store = context.stores.lease();
-    input.known = store->sample(id).geometry;
-    input.points = average_repeated_points(store->frf_points_of_sample(id));
+    request.known = store->sample(id).geometry;
+    request.points = store->frf_points_of_sample(id);
     if (rubber_id) {
       (void)store->sample(*rubber_id);
-      input.rubber_points = average_repeated_points(store->frf_points_of_sample(*rubber_id));
+      request.rubber_points = store->frf_points_of_sample(*rubber_id);
     }
   }
-  if (input.points.empty()) {
+  if (request.points.empty()) {
     throw InvalidInput("sample " + std::to_string(id) + " has no dwells yet");
   }
-  if (rubber_id && input.rubber_points.empty()) {
+  if (rubber_id && request.rubber_points.empty()) {
     throw InvalidInput("rubber sample " + std::to_string(*rubber_id) + " has no dwells");
   }
-  const auto missing = input.known.missing_keys();
-  for (const auto* key : {"Ai_m2", "di_m", "rho_kg_per_m3", "mu_pa_s"}) {
-    if (std::find(missing.begin(), missing.end(), key) != missing.end()) {
-      throw InvalidInput("sample " + std::to_string(id) + " lacks the geometry key " + key +
-                         " a diagnosis needs (PATCH the sample to add it)");
-    }
-  }
-  for (const auto& candidate : options.candidates)
-    (void)effect_candidate(candidate);  // unknown ids are the caller's mistake: 400 now
+  services::PreparedDiagnosis prepared = services::prepare_diagnosis(std::move(request));
 
   json job = context.jobs.submit(
-      id, [&context, id, input = std::move(input), options](const JobProgress& progress) {
-        DiagnosisOptions o = options;
-        o.progress = progress;
-        const DiagnosisReport report = diagnose(input, o);
+      id, [&context, id, prepared = std::move(prepared)](const JobProgress& progress) {
+        const auto diagnosis = services::run_diagnosis(prepared, progress);
+        const DiagnosisReport& report = diagnosis.report;
         JobOutcome outcome;
-        outcome.result = diagnosis_json(report);
+        outcome.result = diagnosis.json;
         auto store = context.stores.lease();
         const db::Diagnosis stored =
             store->add_diagnosis(id, {report.cause, dump_json(outcome.result), std::nullopt});
@@ -161,18 +153,31 @@ void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Resp
 
 }  // namespace
 
-void register_diagnose_routes(httplib::Server& server, ApiContext& context) {
-  server.Post(R"(/api/samples/(\d+)/diagnose)",
-              [&context](const httplib::Request& req, httplib::Response& res) {
-                start_diagnosis(context, req, res);
-              });
-  server.Get(R"(/api/jobs/([A-Za-z0-9]+))",
+void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
+  const std::vector<PathParameter> sample_id{integer_parameter("id")};
+  routes.add(Method::post, "/api/samples/{id}/diagnose", sample_id,
+             {.summary = "start a diagnosis: what the model gets wrong, its cause, the gain (as "
+                         "hem diagnose --json); body may name rubber_sample_id, candidates "
+                         "(effect ids), pairs (boolean); answers 202 {job} with Location "
+                         "/api/jobs/{job id}; 503 when the queue is full",
+              .success = "{job}",
+              .success_status = 202,
+              .request_body = "{rubber_sample_id, candidates, pairs}"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               start_diagnosis(context, req, res);
+             });
+  routes.add(Method::get, "/api/jobs/{id}", {matching("id", "[A-Za-z0-9]+", "j1")},
+             {.summary = "a job: status (queued, running, done, failed), progress 0-1, stage; "
+                         "when done diagnosis_id and result (the diagnosis); when failed error",
+              .success = "the job"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const auto job = context.jobs.find(req.matches[1].str());
                if (!job) throw NotFound("no job " + req.matches[1].str());
                send_json(res, *job);
              });
-  server.Get(R"(/api/samples/(\d+)/diagnoses)",
+  routes.add(Method::get, "/api/samples/{id}/diagnoses", sample_id,
+             {.summary = "stored diagnoses of a sample",
+              .success = "{diagnoses: [{id, created, cause, gain}]}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
                auto store = context.stores.lease();
@@ -182,7 +187,8 @@ void register_diagnose_routes(httplib::Server& server, ApiContext& context) {
                  list.push_back(diagnosis_summary(d));
                send_json(res, {{"diagnoses", list}});
              });
-  server.Get(R"(/api/diagnoses/(\d+))",
+  routes.add(Method::get, "/api/diagnoses/{id}", sample_id,
+             {.summary = "a stored diagnosis", .success = "the diagnosis"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                auto store = context.stores.lease();
                const db::Diagnosis d = store->diagnosis(path_id(req));
@@ -192,20 +198,31 @@ void register_diagnose_routes(httplib::Server& server, ApiContext& context) {
                result["created"] = iso_time(d.created_at);
                send_json(res, result);
              });
-  server.Get(R"(/api/diagnoses/(\d+)/plots/(k|k2)\.svg)", [&context](const httplib::Request& req,
-                                                                     httplib::Response& res) {
-    std::string result;
-    {
-      auto store = context.stores.lease();
-      result = store->diagnosis(path_id(req)).result_json;
-    }
-    res.set_content(residual_plot(json::parse(result), req.matches[2].str()), "image/svg+xml");
-  });
-  server.Post(R"(/api/samples/(\d+)/models)",
-              [&context](const httplib::Request& req, httplib::Response& res) {
-                adopt_model(context, req, res);
-              });
-  server.Get(R"(/api/samples/(\d+)/models)",
+  routes.add(Method::get, "/api/diagnoses/{id}/plots/{property}.svg",
+             {integer_parameter("id"), one_of("property", {"k", "k2"})},
+             {.summary = "residuals over the uncertainty, before (the paper's model) and after "
+                         "(extended), per amplitude",
+              .success = "image/svg+xml"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               std::string result;
+               {
+                 auto store = context.stores.lease();
+                 result = store->diagnosis(path_id(req)).result_json;
+               }
+               res.set_content(residual_plot(json::parse(result), req.matches[2].str()),
+                               "image/svg+xml");
+             });
+  routes.add(Method::post, "/api/samples/{id}/models", sample_id,
+             {.summary = "adopt a model: params (hem-params with effects), label, source; the "
+                         "plots overlay the latest model",
+              .success = "{model}",
+              .success_status = 201,
+              .request_body = "{params, label, source}"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               adopt_model(context, req, res);
+             });
+  routes.add(Method::get, "/api/samples/{id}/models", sample_id,
+             {.summary = "models of a sample", .success = "{models: [...]}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
                auto store = context.stores.lease();

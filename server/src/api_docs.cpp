@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "api_routes.hpp"
 #include "hem/error.hpp"
-#include "http_common.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -32,29 +32,36 @@ std::filesystem::path docs_folder(const std::filesystem::path& web_root) {
   return (ec ? web_root : root).parent_path() / "docs";
 }
 
-void register_docs_routes(httplib::Server& server, const std::filesystem::path& web_root) {
+void register_docs_routes(ApiRoutes& routes, const std::filesystem::path& web_root) {
   const auto folder = docs_folder(web_root);
-  server.Get("/api/docs", [folder](const httplib::Request&, httplib::Response& res) {
-    std::vector<std::filesystem::path> pages;
-    std::error_code ec;
-    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-      if (entry.is_regular_file() && entry.path().extension() == ".md") pages.push_back(entry);
-    }
-    std::sort(pages.begin(), pages.end());
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& page : pages)
-      list.push_back({{"name", page.stem().string()}, {"title", title_of(page)}});
-    send_json(res, {{"pages", list}});
-  });
+  routes.add(Method::get, "/api/docs", {},
+             {.summary = "the help pages (docs/ of the project)",
+              .success = "{pages: [{name, title}]}",
+              .error_responses = false},
+             [folder](const httplib::Request&, httplib::Response& res) {
+               std::vector<std::filesystem::path> pages;
+               std::error_code ec;
+               for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+                 if (entry.is_regular_file() && entry.path().extension() == ".md")
+                   pages.push_back(entry);
+               }
+               std::sort(pages.begin(), pages.end());
+               nlohmann::json list = nlohmann::json::array();
+               for (const auto& page : pages)
+                 list.push_back({{"name", page.stem().string()}, {"title", title_of(page)}});
+               send_json(res, {{"pages", list}});
+             });
   // Page names are lower-case words and dashes: nothing can climb out of the folder.
-  server.Get(
-      R"(/api/docs/([a-z0-9-]+))", [folder](const httplib::Request& req, httplib::Response& res) {
-        const auto file = folder / (req.matches[1].str() + ".md");
-        std::ifstream in(file, std::ios::binary);
-        if (!in) throw NotFound("no help page '" + req.matches[1].str() + "'");
-        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        res.set_content(std::move(text), "text/markdown; charset=utf-8");
-      });
+  routes.add(Method::get, "/api/docs/{page}", {matching("page", "[a-z0-9-]+", "model")},
+             {.summary = "one help page as Markdown", .success = "text/markdown"},
+             [folder](const httplib::Request& req, httplib::Response& res) {
+               const auto file = folder / (req.matches[1].str() + ".md");
+               std::ifstream in(file, std::ios::binary);
+               if (!in) throw NotFound("no help page '" + req.matches[1].str() + "'");
+               std::string text((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+               res.set_content(std::move(text), "text/markdown; charset=utf-8");
+             });
 }
 
 }  // namespace hem::server::http

@@ -3,21 +3,29 @@
 
 #include <string>
 
+#include "api_routes.hpp"
 #include "hem/effect_catalogue.hpp"
 #include "hem_server/effect_catalogue_json.hpp"
-#include "http_common.hpp"
 
 namespace hem::server::http {
 
-void register_effects_routes(httplib::Server& server) {
+void register_effects_routes(ApiRoutes& routes) {
   // The catalogue is constant data: its JSON is made once.
-  server.Get("/api/effects", [body = effect_catalogue_to_json().dump()](const httplib::Request&,
-                                                                        httplib::Response& res) {
-    res.set_content(body, "application/json");
-  });
-  server.Get(R"(/api/effects/([a-z_]+))", [](const httplib::Request& req, httplib::Response& res) {
-    send_json(res, effect_info_to_json(effect_info(req.matches[1].str())));
-  });
+  routes.add(
+      Method::get, "/api/effects", {},
+      {.summary = "what the paper's model leaves out: per effect id, label, kind, text, "
+                  "law, range and parameters (key, units SI and typed, display_scale, "
+                  "typical_si, default_si), as hem effects --json",
+       .success = "{effects: [...]}",
+       .error_responses = false},
+      [body = effect_catalogue_to_json().dump()](const httplib::Request&, httplib::Response& res) {
+        res.set_content(body, "application/json");
+      });
+  routes.add(Method::get, "/api/effects/{id}", {matching("id", "[a-z_]+", "drive_point_mass")},
+             {.summary = "one effect of the catalogue", .success = "the effect"},
+             [](const httplib::Request& req, httplib::Response& res) {
+               send_json(res, effect_info_to_json(effect_info(req.matches[1].str())));
+             });
 }
 
 }  // namespace hem::server::http

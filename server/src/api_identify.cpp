@@ -7,6 +7,7 @@
 #include "hem_server/identify_json.hpp"
 #include "hem_server/json_body.hpp"
 #include "hem_server/params_json.hpp"
+#include "services/identification_service.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -22,35 +23,26 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     global_fit = body.optional_boolean("global_fit").value_or(true);
     body.finish();
   }
-  IdentificationSample sample;
-  std::vector<FrfPoint> rubber;
+  services::IdentificationRequest request;
+  request.global_fit = global_fit;
   {
     auto store = context.stores.lease();
     const db::Sample stored = store->sample(id);
-    sample.name = stored.name;
-    sample.known = stored.geometry;
-    sample.points = store->frf_points_of_sample(id);
-    if (rubber_id) rubber = store->frf_points_of_sample(*rubber_id);
+    request.name = stored.name;
+    request.known = stored.geometry;
+    request.points = store->frf_points_of_sample(id);
+    if (rubber_id) request.rubber_points = store->frf_points_of_sample(*rubber_id);
   }
-  if (sample.points.empty())
+  if (request.points.empty())
     throw InvalidInput("sample " + std::to_string(id) + " has no dwells yet");
-  if (rubber_id && rubber.empty()) {
+  if (rubber_id && request.rubber_points.empty()) {
     throw InvalidInput("rubber sample " + std::to_string(*rubber_id) + " has no dwells");
   }
-  IdentifyOptions options;
-  options.global_fit = global_fit;
   // Data the paper's method cannot take (no Q crossing, a high band below kr) are the caller's
-  // data, not the server's failure: 422 with the reason.
-  const IdentificationReport report = [&] {
-    try {
-      return identify(std::span(&sample, 1), rubber, options);
-    } catch (const NotFound& e) {
-      throw HttpError(422, "not_identifiable", e.what());
-    } catch (const NumericalFailure& e) {
-      throw HttpError(422, "not_identifiable", e.what());
-    }
-  }();
-  nlohmann::json result = identification_json(report.samples.front(), report);
+  // data, not the server's failure: NotIdentifiable, 422 with the reason.
+  const services::IdentificationOutcome outcome = services::identify_measurement(request);
+  const IdentificationReport& report = outcome.report;
+  nlohmann::json result = outcome.json;
   auto store = context.stores.lease();
   const db::Identification identification =
       store->add_identification(id, {global_fit ? "pim+global-fit" : "pim", result.dump()});
@@ -64,8 +56,11 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
 
 }  // namespace
 
-void register_identify_routes(httplib::Server& server, ApiContext& context) {
-  server.Get(R"(/api/samples/(\d+)/identifications)",
+void register_identify_routes(ApiRoutes& routes, ApiContext& context) {
+  const std::vector<PathParameter> sample_id{integer_parameter("id")};
+  routes.add(Method::get, "/api/samples/{id}/identifications", sample_id,
+             {.summary = "stored identifications of a sample, newest last",
+              .success = "{identifications: [...]}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
                auto store = context.stores.lease();
@@ -79,10 +74,14 @@ void register_identify_routes(httplib::Server& server, ApiContext& context) {
                }
                send_json(res, {{"identifications", list}});
              });
-  server.Post(R"(/api/samples/(\d+)/identify)",
-              [&context](const httplib::Request& req, httplib::Response& res) {
-                identify_sample(context, req, res);
-              });
+  routes.add(Method::post, "/api/samples/{id}/identify", sample_id,
+             {.summary = "the paper's PIM and the global fit; body may name rubber_sample_id",
+              .success = "as hem identify --json",
+              .success_status = 201,
+              .request_body = "{rubber_sample_id}"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               identify_sample(context, req, res);
+             });
 }
 
 }  // namespace hem::server::http

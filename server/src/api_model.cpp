@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "api_errors.hpp"
+#include "api_routes.hpp"
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
 #include "hem/finite_output.hpp"
@@ -14,7 +15,7 @@
 #include "hem_server/core_json.hpp"
 #include "hem_server/json_body.hpp"
 #include "hem_server/params_json.hpp"
-#include "http_common.hpp"
+#include "services/simulation_service.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -68,43 +69,20 @@ void simulate(const httplib::Request& req, httplib::Response& res) {
     throw InvalidInput("request body: " + std::to_string(count) + " points asked, at most " +
                        std::to_string(limit) + " for " + method);
   }
-  std::vector<FrfPoint> points;
-  points.reserve(count);
-  std::optional<EquivalentLinearModel> linear;
-  if (method == "equivalent-linear") linear.emplace(params);
-  // The point count bounds the equivalent-linear work; a time-domain dwell costs from a
+  services::SimulationRequest request;
+  request.params = params;
+  for (const double a_mm : amplitudes_mm)
+    request.amplitudes_m.push_back(units::mm_to_m(a_mm));
+  request.frequencies_hz = frequencies;
+  request.method = method;
+  // The point count bounds the frequency-domain work; a time-domain dwell costs from a
   // millisecond to minutes with the model's stiffness, so its work is estimated and budgeted.
-  StepBudget budget(StepBudget::kDefaultLimitSteps, "fewer points, or method equivalent-linear");
-  TimeDomainOptions td_options;
-  td_options.budget = &budget;
-  double estimate = 0;
-  if (!linear) {
-    for (const double a_mm : amplitudes_mm) {
-      for (const double f : frequencies)
-        estimate += estimated_dwell_steps(params, f, units::mm_to_m(a_mm), td_options);
-    }
-  }
-  const auto compute = [&] {
-    budget.require_estimate_within(estimate);
-    for (const double a_mm : amplitudes_mm) {
-      for (const double f : frequencies) {
-        FrfPoint point;
-        point.amplitude_m = units::mm_to_m(a_mm);
-        point.frequency_hz = f;
-        if (linear) {
-          point.stiffness_n_per_m = linear->stiffness(f, point.amplitude_m);
-        } else {
-          const auto dwell = simulate_dwell(params, f, point.amplitude_m, td_options);
-          point.stiffness_n_per_m = dwell.stiffness_n_per_m;
-          point.thd = dwell.total_harmonic_distortion;
-        }
-        points.push_back(std::move(point));
-      }
-    }
-    require_finite(points);
-  };
-  answer_model_errors_as_422(compute);
-  send_json(res, {{"method", method}, {"points", frf_points_to_json(points)}});
+  request.cost_advice = "fewer points, or method equivalent-linear";
+  const services::SimulationOutcome outcome =
+      answer_model_errors_as_422([&] { return services::simulate_grid(request); });
+  send_json(res, {{"method", outcome.method},
+                  {"points", frf_points_to_json(outcome.points)},
+                  {"warnings", outcome.warnings}});
 }
 
 void list_presets(const httplib::Request&, httplib::Response& res) {
@@ -122,9 +100,16 @@ void list_presets(const httplib::Request&, httplib::Response& res) {
 
 }  // namespace
 
-void register_model_routes(httplib::Server& server) {
-  server.Post("/api/simulate", simulate);
-  server.Get("/api/presets", list_presets);
+void register_model_routes(ApiRoutes& routes) {
+  routes.add(Method::post, "/api/simulate", {},
+             {.summary = "model FRF: params or preset, amplitudes_mm, frequencies_hz or freq_hz "
+                         "LO:HI:STEP, method",
+              .success = "{method, points}",
+              .request_body = "{params | preset, amplitudes_mm, frequencies_hz | freq_hz, method}"},
+             simulate);
+  routes.add(Method::get, "/api/presets", {},
+             {.summary = "the paper's samples as hem-params", .success = "{presets: [...]}"},
+             list_presets);
 }
 
 }  // namespace hem::server::http

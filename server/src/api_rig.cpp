@@ -149,10 +149,15 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
 
 }  // namespace
 
-void register_rig_routes(httplib::Server& server, ApiContext& context) {
-  server.Post("/api/rig", [&context](const httplib::Request& req, httplib::Response& res) {
-    rig(context, req, res);
-  });
+void register_rig_routes(ApiRoutes& routes, ApiContext& context) {
+  routes.add(
+      Method::post, "/api/rig", {},
+      {.summary = "run the virtual rig (preset or params, effects, protocol, noise, "
+                  "scatter, seed) and store a new sample with its run",
+       .success = "{sample, run}",
+       .success_status = 201,
+       .request_body = "{preset | params, effects, protocol, noise, scatter, seed, name}"},
+      [&context](const httplib::Request& req, httplib::Response& res) { rig(context, req, res); });
 }
 
 void seed_demo_data(ApiContext& context, std::ostream* log) {

@@ -21,6 +21,8 @@
 #include "hem_server/params_json.hpp"
 #include "hem_server/property_plot.hpp"
 #include "hem_server/svg_plot.hpp"
+#include "services/fixed_points_service.hpp"
+#include "services/measured_run.hpp"
 
 namespace hem::server::http {
 
@@ -161,50 +163,20 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
         1 + std::count(body.begin(), body.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
     require_utf8(body.substr(*bad, 1), "line " + std::to_string(line));
   }
-  // The header decides the format: read the comment lines and the header row.
-  std::istringstream head(body);
-  std::string line, first_comment;
-  std::vector<std::string> columns;
-  while (std::getline(head, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      if (first_comment.empty()) first_comment = line.substr(line.find_first_not_of("# "));
-      continue;
-    }
-    std::stringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');)
-      columns.push_back(cell);
-    break;
-  }
-  const auto format = detect_csv_format(columns, first_comment);
-  if (!format) {
-    throw InvalidInput("the body is neither hem-timeseries v1 nor hem-frf v1 (header: " +
-                       excerpt(line, 200) + ")");
-  }
+  services::MeasuredRunOptions options;
+  options.keep_signals = true;
+  services::MeasuredRun measured = services::read_measured_run(
+      [&body] { return std::make_unique<std::istringstream>(body); }, options);
   db::NewRun run;
   run.protocol = protocol;
   run.source = db::RunSource::upload;
   run.file_name = file_name;
   run.file_sha256_hex = db::sha256_hex(body);
   run.file_size_bytes = static_cast<std::int64_t>(body.size());
-  std::istringstream in(body);
-  CsvHeader header;
-  if (*format == CsvFormat::timeseries) {
-    run.format = "hem-timeseries v1";
-    header = stream_timeseries_csv(in, [&](DwellSignals&& dwell) {
-      db::NewDwell stored;
-      stored.point = estimate_dwell(dwell).point;
-      stored.signals = std::move(dwell);
-      run.dwells.push_back(std::move(stored));
-    });
-  } else {
-    run.format = "hem-frf v1";
-    FrfCsv frf = read_frf_csv(in);
-    header = frf.header;
-    for (auto& point : frf.points)
-      run.dwells.push_back({std::move(point), std::nullopt});
-  }
+  run.format = measured.format_name();
+  for (auto& dwell : measured.dwells)
+    run.dwells.push_back({std::move(dwell.point), std::move(dwell.signals)});
+  const CsvHeader& header = measured.header;
   for (const auto& [key, value] : header.metadata)
     run.metadata.emplace(key, value);
   if (run.protocol.empty()) {
@@ -214,24 +186,36 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
   return run;
 }
 
-void register_sample_routes(httplib::Server& server, ApiContext& context) {
-  server.Get("/api/samples", [&context](const httplib::Request&, httplib::Response& res) {
-    auto store = context.stores.lease();
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& summary : store->list_samples()) {
-      nlohmann::json entry = sample_json(summary.sample);
-      entry["run_count"] = summary.run_count;
-      entry["last_change_at"] = iso_time(summary.last_change_at);
-      list.push_back(std::move(entry));
-    }
-    send_json(res, {{"samples", list}});
-  });
-  server.Post("/api/samples", [&context](const httplib::Request& req, httplib::Response& res) {
-    const db::NewSample sample = new_sample_from(json_body(req));
-    auto store = context.stores.lease();
-    send_json(res, sample_json(store->create_sample(sample)), 201);
-  });
-  server.Get(R"(/api/samples/(\d+))",
+void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
+  const std::vector<PathParameter> sample_id{integer_parameter("id")};
+  routes.add(
+      Method::get, "/api/samples", {},
+      {.summary = "list samples (kind, run count, last change)", .success = "{samples: [...]}"},
+      [&context](const httplib::Request&, httplib::Response& res) {
+        auto store = context.stores.lease();
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& summary : store->list_samples()) {
+          nlohmann::json entry = sample_json(summary.sample);
+          entry["run_count"] = summary.run_count;
+          entry["last_change_at"] = iso_time(summary.last_change_at);
+          list.push_back(std::move(entry));
+        }
+        send_json(res, {{"samples", list}});
+      });
+  routes.add(Method::post, "/api/samples", {},
+             {.summary = "create a sample: name, kind (rubber, inertia_track, orifice, "
+                         "orifice_plate, track_decoupler, track_decoupler_plate), notes, geometry "
+                         "as hem-params fields",
+              .success = "the sample",
+              .success_status = 201,
+              .request_body = "{name, kind, notes, geometry}"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const db::NewSample sample = new_sample_from(json_body(req));
+               auto store = context.stores.lease();
+               send_json(res, sample_json(store->create_sample(sample)), 201);
+             });
+  routes.add(Method::get, "/api/samples/{id}", sample_id,
+             {.summary = "one sample with its runs", .success = "the sample"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                auto store = context.stores.lease();
                const db::Sample sample = store->sample(path_id(req));
@@ -242,47 +226,62 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
                json["runs"] = runs;
                send_json(res, json);
              });
-  server.Patch(R"(/api/samples/(\d+))",
-               [&context](const httplib::Request& req, httplib::Response& res) {
-                 const SampleFields fields = sample_fields(json_body(req), true);
-                 db::SamplePatch patch;
-                 patch.name = fields.name;
-                 if (fields.name && fields.name->empty())
-                   throw InvalidInput("request body: name may not be empty");
-                 if (fields.kind) patch.kind = mount_kind_from_string(*fields.kind);
-                 patch.notes = fields.notes;
-                 patch.geometry = fields.geometry;
-                 patch.geometry_keys_to_clear = fields.cleared;
-                 patch.effects_json = fields.effects_json;
-                 auto store = context.stores.lease();
-                 send_json(res, sample_json(store->update_sample(path_id(req), patch)));
-               });
-  server.Delete(R"(/api/samples/(\d+))",
-                [&context](const httplib::Request& req, httplib::Response& res) {
-                  auto store = context.stores.lease();
-                  store->delete_sample(path_id(req));
-                  res.status = 204;
-                });
+  routes.add(Method::patch, "/api/samples/{id}", sample_id,
+             {.summary = "change name, kind, notes, geometry (null clears a key)",
+              .success = "the sample",
+              .request_body = "{name, kind, notes, geometry}"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const SampleFields fields = sample_fields(json_body(req), true);
+               db::SamplePatch patch;
+               patch.name = fields.name;
+               if (fields.name && fields.name->empty())
+                 throw InvalidInput("request body: name may not be empty");
+               if (fields.kind) patch.kind = mount_kind_from_string(*fields.kind);
+               patch.notes = fields.notes;
+               patch.geometry = fields.geometry;
+               patch.geometry_keys_to_clear = fields.cleared;
+               patch.effects_json = fields.effects_json;
+               auto store = context.stores.lease();
+               send_json(res, sample_json(store->update_sample(path_id(req), patch)));
+             });
+  routes.add(Method::delete_, "/api/samples/{id}", sample_id,
+             {.summary = "delete a sample and everything of it",
+              .success = "no content",
+              .success_status = 204},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               auto store = context.stores.lease();
+               store->delete_sample(path_id(req));
+               res.status = 204;
+             });
 
-  server.Post(R"(/api/samples/(\d+)/runs)", [&context](const httplib::Request& req,
-                                                       httplib::Response& res) {
-    const std::string type = req.get_header_value("Content-Type");
-    if (type.rfind("text/csv", 0) != 0) {
-      throw HttpError(
-          415, "unsupported_media_type",
-          "upload a run as text/csv (hem-timeseries v1 or hem-frf v1), got '" + type + "'");
-    }
-    const long long id = path_id(req);
-    {
-      auto store = context.stores.lease();
-      (void)store->sample(id);  // 404 before the work of parsing
-    }
-    const db::NewRun run =
-        parse_upload(req.body, req.get_param_value("file_name"), req.get_param_value("protocol"));
-    auto store = context.stores.lease();
-    send_json(res, run_summary_json(store->add_run(id, run)), 201);
-  });
-  server.Get(R"(/api/samples/(\d+)/runs)",
+  routes.add(
+      Method::post, "/api/samples/{id}/runs", sample_id,
+      {.summary = "upload a run: body hem-timeseries v1 or hem-frf v1 as text/csv; a bad "
+                  "file stores nothing",
+       .success = "the run",
+       .success_status = 201,
+       .query = {{"file_name", "the file's name, kept with the run"},
+                 {"protocol", "the test plan's name (else the file's protocol metadata)"}},
+       .request_body = "hem-timeseries v1 or hem-frf v1 (text/csv)"},
+      [&context](const httplib::Request& req, httplib::Response& res) {
+        const std::string type = req.get_header_value("Content-Type");
+        if (type.rfind("text/csv", 0) != 0) {
+          throw HttpError(
+              415, "unsupported_media_type",
+              "upload a run as text/csv (hem-timeseries v1 or hem-frf v1), got '" + type + "'");
+        }
+        const long long id = path_id(req);
+        {
+          auto store = context.stores.lease();
+          (void)store->sample(id);  // 404 before the work of parsing
+        }
+        const db::NewRun run = parse_upload(req.body, req.get_param_value("file_name"),
+                                            req.get_param_value("protocol"));
+        auto store = context.stores.lease();
+        send_json(res, run_summary_json(store->add_run(id, run)), 201);
+      });
+  routes.add(Method::get, "/api/samples/{id}/runs", sample_id,
+             {.summary = "runs of a sample", .success = "{runs: [...]}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                auto store = context.stores.lease();
                nlohmann::json list = nlohmann::json::array();
@@ -290,37 +289,44 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
                  list.push_back(run_summary_json(run));
                send_json(res, {{"runs", list}});
              });
-  server.Get(R"(/api/runs/(\d+))", [&context](const httplib::Request& req, httplib::Response& res) {
-    const bool signals = req.get_param_value("signals") == "1";
-    auto store = context.stores.lease();
-    const db::Run run =
-        store->run(path_id(req), signals ? db::SignalsWanted::include : db::SignalsWanted::omit);
-    nlohmann::json dwells = nlohmann::json::array();
-    for (const auto& dwell : run.dwells) {
-      nlohmann::json entry = frf_point_to_json(dwell.point);
-      entry["id"] = dwell.id;
-      entry["samples"] = dwell.sample_count;
-      if (dwell.signals) {
-        nlohmann::json displacement = nlohmann::json::array(), force = nlohmann::json::array();
-        for (const double y : dwell.signals->displacement_m)
-          displacement.push_back(units::m_to_mm(y));
-        for (const double f : dwell.signals->force_n)
-          force.push_back(f);
-        entry["time_s"] = dwell.signals->time_s;
-        entry["displacement_mm"] = displacement;
-        entry["force_n"] = force;
-      }
-      dwells.push_back(std::move(entry));
-    }
-    nlohmann::json json = run_summary_json(run.summary);
-    json["dwells"] = dwells;
-    send_json(res, json);
-  });
+  routes.add(Method::get, "/api/runs/{id}", sample_id,
+             {.summary = "a run and its dwells",
+              .success = "the run",
+              .query = {{"signals", "1: the dwells' time signals too"}}},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const bool signals = req.get_param_value("signals") == "1";
+               auto store = context.stores.lease();
+               const db::Run run = store->run(
+                   path_id(req), signals ? db::SignalsWanted::include : db::SignalsWanted::omit);
+               nlohmann::json dwells = nlohmann::json::array();
+               for (const auto& dwell : run.dwells) {
+                 nlohmann::json entry = frf_point_to_json(dwell.point);
+                 entry["id"] = dwell.id;
+                 entry["samples"] = dwell.sample_count;
+                 if (dwell.signals) {
+                   nlohmann::json displacement = nlohmann::json::array(),
+                                  force = nlohmann::json::array();
+                   for (const double y : dwell.signals->displacement_m)
+                     displacement.push_back(units::m_to_mm(y));
+                   for (const double f : dwell.signals->force_n)
+                     force.push_back(f);
+                   entry["time_s"] = dwell.signals->time_s;
+                   entry["displacement_mm"] = displacement;
+                   entry["force_n"] = force;
+                 }
+                 dwells.push_back(std::move(entry));
+               }
+               nlohmann::json json = run_summary_json(run.summary);
+               json["dwells"] = dwells;
+               send_json(res, json);
+             });
 
   // The FRF points and the plots are the dashboard's heaviest reads: served from
   // context.responses until the database changes.
-  server.Get(
-      R"(/api/samples/(\d+)/frf)", [&context](const httplib::Request& req, httplib::Response& res) {
+  routes.add(
+      Method::get, "/api/samples/{id}/frf", sample_id,
+      {.summary = "all dynamic-stiffness points of the sample", .success = "{points: [...]}"},
+      [&context](const httplib::Request& req, httplib::Response& res) {
         const long long id = path_id(req);
         auto store = context.stores.lease();
         const auto body =
@@ -332,31 +338,46 @@ void register_sample_routes(httplib::Server& server, ApiContext& context) {
       });
   // Fixed points cost 0.1-0.7 s for a sample of 200 runs: cached like the FRF points (the
   // p99 of such reads under load was 8.7 s when each request computed them anew).
-  server.Get(R"(/api/samples/(\d+)/fixed-points)",
+  routes.add(Method::get, "/api/samples/{id}/fixed-points", sample_id,
+             {.summary = "fixed points P, Q, R, S, T (as hem fixed-points --json)",
+              .success = "{P, Q, R, S, T}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
                auto store = context.stores.lease();
                const auto body = context.responses.get_or_make(
                    "fixed-points " + std::to_string(id), store.generation(), [&] {
                      const auto points = store->frf_points_of_sample(id);
-                     return dump_json(fixed_points_to_json(find_fixed_points(points)));
+                     return dump_json(services::find_fixed_points_of(points).json);
                    });
                send_shared(res, body, "application/json");
              });
-  server.Get(R"(/api/samples/(\d+)/plots/(K|k|phi|k2|b)\.(svg|json))",
-             [&context](const httplib::Request& req, httplib::Response& res) {
-               const long long id = path_id(req);
-               const Property property = property_from_string(req.matches[2].str());
-               const bool log_x = req.get_param_value("log") == "1";
-               const bool svg = req.matches[3] == "svg";
-               const std::string key = "plot " + std::to_string(id) + ' ' + req.matches[2].str() +
-                                       (log_x ? " log." : " lin.") + req.matches[3].str();
-               auto store = context.stores.lease();
-               const auto body = context.responses.get_or_make(key, store.generation(), [&] {
-                 return plot_body(*store, id, property, log_x, svg);
-               });
-               send_shared(res, body, svg ? "image/svg+xml" : "application/json");
-             });
+  const std::vector<PathParameter> plot_parameters{
+      integer_parameter("id"), one_of("property", {"K", "k", "phi", "k2", "b"})};
+  const auto plot = [&context](bool svg) {
+    return [&context, svg](const httplib::Request& req, httplib::Response& res) {
+      const long long id = path_id(req);
+      const Property property = property_from_string(req.matches[2].str());
+      const bool log_x = req.get_param_value("log") == "1";
+      const std::string key = "plot " + std::to_string(id) + ' ' + req.matches[2].str() +
+                              (log_x ? " log." : " lin.") + (svg ? "svg" : "json");
+      auto store = context.stores.lease();
+      const auto body = context.responses.get_or_make(
+          key, store.generation(), [&] { return plot_body(*store, id, property, log_x, svg); });
+      send_shared(res, body, svg ? "image/svg+xml" : "application/json");
+    };
+  };
+  const std::vector<QueryParameter> log_query{{"log", "1: logarithmic frequency axis"}};
+  routes.add(Method::get, "/api/samples/{id}/plots/{property}.svg", plot_parameters,
+             {.summary = "the property against frequency, a curve per amplitude, fixed points, "
+                         "model overlaid",
+              .success = "image/svg+xml",
+              .query = log_query},
+             plot(true));
+  routes.add(Method::get, "/api/samples/{id}/plots/{property}.json", plot_parameters,
+             {.summary = "the same series as JSON, for the page",
+              .success = "{series, fixed_points}",
+              .query = log_query},
+             plot(false));
 }
 
 // Model curves for the plot: the sample's latest model (hem-params), else its geometry if it is

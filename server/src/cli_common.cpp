@@ -14,6 +14,7 @@
 #include "hem/timeseries_csv.hpp"
 #include "hem/units.hpp"
 #include "hem_server/params_json.hpp"
+#include "services/measured_run.hpp"
 
 namespace hem::server {
 
@@ -62,8 +63,9 @@ double max_steps_option(const Arguments& args) {
 
 namespace {
 
-// The dynamic-stiffness points of either CSV format. A file is opened twice (its header tells
-// the format, then it is streamed: a time-series file may be hundreds of MB); stdin is kept.
+// The dynamic-stiffness points of either CSV format (services/measured_run.hpp, as an upload is
+// read). A file is opened twice (its header tells the format, then it is streamed: a
+// time-series file may be hundreds of MB); stdin is kept.
 std::vector<FrfPoint> read_frf_points_unprefixed(const std::string& path,
                                                  const CsvReaderOptions& csv, std::ostream& err,
                                                  std::string_view command) {
@@ -77,39 +79,14 @@ std::vector<FrfPoint> read_frf_points_unprefixed(const std::string& path,
     if (!*file) throw InvalidInput("cannot open " + path);
     return file;
   };
-  std::optional<CsvFormat> format;
-  {
-    const auto head = open();
-    format = detect_csv_format(CsvReader(*head, csv).header());
+  services::MeasuredRunOptions options;
+  options.csv = csv;
+  const services::MeasuredRun run = services::read_measured_run(open, options);
+  if (run.format == CsvFormat::timeseries) {
+    err << "hem " << command << ": " << path << ": " << run.dwells.size()
+        << " dwells reduced to K*, " << run.flagged << " flagged (see hem frf)\n";
   }
-  if (!format) {
-    throw InvalidInput(path + ": neither hem-frf v1 nor hem-timeseries v1 (see docs/formats.md)");
-  }
-  const auto body = open();
-  try {
-    if (*format == CsvFormat::frf) {
-      FrfCsvReadOptions options;
-      options.csv = csv;
-      return read_frf_csv(*body, options).points;
-    }
-    std::vector<FrfPoint> points;
-    int flagged = 0;
-    TimeseriesCsvReadOptions options;
-    options.csv = csv;
-    stream_timeseries_csv(
-        *body,
-        [&](DwellSignals&& dwell) {
-          auto estimate = estimate_dwell(dwell);
-          if (!estimate.point.flags.empty()) ++flagged;
-          points.push_back(std::move(estimate.point));
-        },
-        options);
-    err << "hem " << command << ": " << path << ": " << points.size() << " dwells reduced to K*, "
-        << flagged << " flagged (see hem frf)\n";
-    return points;
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(path + ": " + e.what());
-  }
+  return run.points();
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "hem_server/cli_common.hpp"
 #include "hem_server/diagnosis_json.hpp"
 #include "hem_server/params_json.hpp"
+#include "services/diagnosis_service.hpp"
 
 namespace hem::server {
 namespace {
@@ -44,10 +45,11 @@ constexpr std::string_view kUsage =
     "hem-params file `hem simulate` accepts. The method, its rates and limits: "
     "docs/diagnosis.md.\n";
 
+// The service averages repeated dwells.
 std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
-  const auto points = read_frf_points(path, {}, err, "diagnose");
+  auto points = read_frf_points(path, {}, err, "diagnose");
   if (points.empty()) throw InvalidInput(path + ": no data points");
-  return average_repeated_points(points);
+  return points;
 }
 
 std::vector<std::string> split_ids(const std::string& list) {
@@ -75,16 +77,18 @@ int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::o
   if (args.positional().size() != 1) {
     throw InvalidInput("give one DATA.csv (see hem diagnose --help)");
   }
-  DiagnosisInput input;
-  input.known = load_params_file(args.required("geometry")).params;
-  input.points = read_points(args.positional().front(), err);
-  if (const auto path = args.value("rubber")) input.rubber_points = read_points(*path, err);
-  DiagnosisOptions options;
-  if (const auto list = args.value("candidates")) options.candidates = split_ids(*list);
-  options.pairs = !args.has("no-pairs");
+  services::DiagnosisRequest request;
+  request.name = args.positional().front();
+  request.known = load_params_file(args.required("geometry")).params;
+  request.points = read_points(args.positional().front(), err);
+  if (const auto path = args.value("rubber")) request.rubber_points = read_points(*path, err);
+  if (const auto list = args.value("candidates")) request.candidates = split_ids(*list);
+  request.pairs = !args.has("no-pairs");
 
-  const DiagnosisReport report = diagnose(input, options);
-  const json j = diagnosis_json(report);
+  const services::PreparedDiagnosis prepared = services::prepare_diagnosis(std::move(request));
+  const services::DiagnosisOutcome outcome = services::run_diagnosis(prepared);
+  const DiagnosisReport& report = outcome.report;
+  const json& j = outcome.json;
   if (const auto path = args.value("extended-params")) {
     std::ofstream file(*path);
     file << params_to_json(report.extended.params).dump(2) << '\n';
@@ -95,7 +99,7 @@ int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::o
   } else {
     out << "cause: " << report.cause << " (gain " << report.gain << ")\n" << report.summary << '\n';
   }
-  err << "hem diagnose: " << input.points.size() << " points, " << report.ranking.size()
+  err << "hem diagnose: " << prepared.input.points.size() << " points, " << report.ranking.size()
       << " candidates, " << report.fold_names.size() << " folds, " << report.seconds << " s\n";
   return kExitOk;
 }

@@ -23,6 +23,7 @@
 #include "hem_server/cli_args.hpp"
 #include "hem_server/cli_common.hpp"
 #include "hem_server/core_json.hpp"
+#include "services/fixed_points_service.hpp"
 
 namespace hem::server {
 namespace {
@@ -52,42 +53,6 @@ std::string_view display_unit(Property property) {
     default:
       return "N/mm";
   }
-}
-
-nlohmann::json finite_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-}
-
-// The stable fields (core_json.hpp, shared with the REST API) plus what a person checking a
-// fixed point wants: each member crossing, the band, what was left out.
-nlohmann::json report_to_json(const FixedPointReport& report) {
-  nlohmann::json json = fixed_points_to_json(report);
-  for (const Property property : kProperties) {
-    auto& list = json[std::string(1, fixed_point_label(property))];
-    const auto& points = report.of(property);
-    for (std::size_t i = 0; i < points.size() && i < list.size(); ++i) {
-      list[i]["property"] = std::string(to_string(property));
-      list[i]["closed_form"] = points[i].closed_form;
-      nlohmann::json members = nlohmann::json::array();
-      for (const auto& c : points[i].members) {
-        members.push_back({{"amplitude_a_mm", units::m_to_mm(c.amplitude_a_m)},
-                           {"amplitude_b_mm", units::m_to_mm(c.amplitude_b_m)},
-                           {"frequency_hz", c.frequency_hz},
-                           {"value", to_display_units(property, c.value)},
-                           {"frequency_uncertainty_hz", finite_or_null(c.frequency_uncertainty_hz)},
-                           {"value_uncertainty",
-                            finite_or_null(to_display_units(property, c.value_uncertainty))}});
-      }
-      list[i]["members"] = members;
-    }
-  }
-  json["lo_hz"] = report.lo_hz;
-  json["hi_hz"] = report.hi_hz;
-  json["coincident_stretches"] = report.coincident_stretches;
-  json["shallow_crossings"] = report.shallow_crossings;
-  json["units"] = {{"frequency_hz", "Hz"}, {"P", "N/mm"},   {"Q", "N/mm"},          {"R", "deg"},
-                   {"S", "N/mm"},          {"T", "N s/mm"}, {"amplitudes_mm", "mm"}};
-  return json;
 }
 
 std::string number(double value, int precision) {
@@ -146,12 +111,13 @@ int fixed_points_command(std::span<const std::string> raw, std::ostream& out, st
 
   const std::vector<FrfPoint> points = read_frf_points(path, csv, err, "fixed-points");
   if (points.empty()) throw InvalidInput(path + ": no points");
-  FixedPointReport report;
+  services::FixedPointsOutcome found;
   try {
-    report = find_fixed_points(points, options);
+    found = services::find_fixed_points_of(points, options);
   } catch (const InvalidInput& e) {
     throw InvalidInput(path + ": " + e.what());
   }
+  const FixedPointReport& report = found.report;
 
   // The model's fixed points for the same amplitudes and band; a model that cannot give them
   // (nonlinear effects, one frequency) says so in place of the numbers.
@@ -167,11 +133,11 @@ int fixed_points_command(std::span<const std::string> raw, std::ostream& out, st
   }
 
   if (args.has("json")) {
-    nlohmann::json json = report_to_json(report);
+    nlohmann::json json = found.json;
     json["source"] = path;
     if (source) {
-      json["predicted"] =
-          predicted ? report_to_json(*predicted) : nlohmann::json{{"message", predicted_error}};
+      json["predicted"] = predicted ? services::fixed_points_json(*predicted)
+                                    : nlohmann::json{{"message", predicted_error}};
       json["predicted"]["params_source"] = source->name;
     }
     out << json.dump(2) << '\n';

@@ -24,6 +24,8 @@
 #include "hem_server/cli_common.hpp"
 #include "hem_server/identify_json.hpp"
 #include "hem_server/params_json.hpp"
+#include "services/identification_service.hpp"
+#include "services/not_identifiable.hpp"
 
 namespace hem::server {
 namespace {
@@ -51,11 +53,11 @@ constexpr std::string_view kUsage =
     "hem-timeseries v1. With Ku_n_per_m5 and Ap_m2 in G.json the sample is an orifice and li_m\n"
     "(if given) its physical length. Without --rubber, kr and br come from G.json or are fitted.\n";
 
-// FRF points of a hem-frf or hem-timeseries file, repeated dwells averaged.
+// FRF points of a hem-frf or hem-timeseries file (the service averages repeated dwells).
 std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
-  const auto points = read_frf_points(path, {}, err, "identify");
+  auto points = read_frf_points(path, {}, err, "identify");
   if (points.empty()) throw InvalidInput(path + ": no data points");
-  return average_repeated_points(points);
+  return points;
 }
 
 void print_summary(std::ostream& out, const json& j) {
@@ -107,32 +109,30 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   const std::string data_path = args.positional().front();
   const std::string geometry_path = args.required("geometry");
 
-  IdentificationSample sample;
-  sample.name = data_path;
-  sample.known = load_params_file(geometry_path).params;
-  sample.points = read_points(data_path, err);
-  std::vector<FrfPoint> rubber;
-  if (const auto path = args.value("rubber")) rubber = read_points(*path, err);
-
-  IdentifyOptions options;
-  options.global_fit = !args.has("no-fit");
-  if (args.has("no-time-domain")) options.time_domain_passes = 0;
+  services::IdentificationRequest request;
+  request.name = data_path;
+  request.known = load_params_file(geometry_path).params;
+  request.points = read_points(data_path, err);
+  if (const auto path = args.value("rubber")) request.rubber_points = read_points(*path, err);
+  request.global_fit = !args.has("no-fit");
+  request.describing_function_correction = !args.has("no-time-domain");
   // What the data cannot give (no hydraulic loss at fn, k_inf below kr) is said of the data.
-  const IdentificationReport report = [&] {
+  const services::IdentificationOutcome outcome = [&] {
     try {
-      return identify(std::span(&sample, 1), rubber, options);
-    } catch (const NumericalFailure& e) {
-      throw NumericalFailure(data_path + ": cannot identify: " + e.what());
+      return services::identify_measurement(std::move(request));
+    } catch (const services::NotIdentifiable& e) {
+      throw services::NotIdentifiable(data_path + ": cannot identify: " + e.what());
     }
   }();
-  const json j = identification_json(report.samples.front(), report);
+  const IdentificationReport& report = outcome.report;
+  const json& j = outcome.json;
   if (args.has("json")) {
     out << j.dump(2) << '\n';
   } else {
     print_summary(out, j);
   }
   const auto& s = report.samples.front();
-  err << "hem identify: " << sample.points.size() << " points, fq "
+  err << "hem identify: " << outcome.point_count << " points, fq "
       << format_number(std::round(s.fq_hz * 1000) / 1000) << " Hz, kr from " << s.kr_source
       << ", br from " << s.br_source << '\n';
   return kExitOk;

@@ -39,12 +39,15 @@ class HttpError : public std::runtime_error {
   std::string code_;
 };
 
-// Routes of each area, registered on the server.
-void register_model_routes(httplib::Server& server);
-void register_openapi_route(httplib::Server& server);
-void register_effects_routes(httplib::Server& server);
+class ApiRoutes;
+
+// Routes of each area, registered with their descriptions (api_routes.hpp).
+void register_model_routes(ApiRoutes& routes);
+void register_effects_routes(ApiRoutes& routes);
 // docs/ beside the web folder (docs_folder), for the Help view.
 std::filesystem::path docs_folder(const std::filesystem::path& web_root);
-void register_docs_routes(httplib::Server& server, const std::filesystem::path& web_root);
+void register_docs_routes(ApiRoutes& routes, const std::filesystem::path& web_root);
+// GET /api/openapi.json, describing every route added before it: register it last.
+void register_openapi_route(ApiRoutes& routes);
 
 }  // namespace hem::server::http

@@ -20,6 +20,7 @@
 #include "hem_server/json_text.hpp"
 #include "http_common.hpp"
 #include "request_guard.hpp"
+#include "services/not_identifiable.hpp"
 
 namespace hem::server {
 namespace http {
@@ -241,6 +242,8 @@ struct HttpServer::Impl {
             http::send_error(res, 422, "too_costly", e.what());
           } catch (const InvalidInput& e) {
             http::send_error(res, 400, "invalid_input", e.what());
+          } catch (const services::NotIdentifiable& e) {
+            http::send_error(res, 422, "not_identifiable", e.what());
           } catch (const NumericalFailure& e) {
             // A method that cannot deliver for this input (no Q crossing, k' <= 0): the
             // request must change, the server did not fail.
@@ -278,17 +281,22 @@ struct HttpServer::Impl {
       }
     });
 
-    http.Get("/api/health", [](const httplib::Request&, httplib::Response& res) {
-      http::send_json(res, {{"status", "ok"}, {"version", HEM_VERSION}});
-    });
-    http::register_model_routes(http);
-    http::register_openapi_route(http);
-    http::register_effects_routes(http);
-    http::register_docs_routes(http, options.web_root);
-    http::register_sample_routes(http, *api);
-    http::register_rig_routes(http, *api);
-    http::register_identify_routes(http, *api);
-    http::register_diagnose_routes(http, *api);
+    http::ApiRoutes routes(http);
+    routes.add(http::Method::get, "/api/health", {},
+               {.summary = "liveness and version",
+                .success = "{status, version}",
+                .error_responses = false},
+               [](const httplib::Request&, httplib::Response& res) {
+                 http::send_json(res, {{"status", "ok"}, {"version", HEM_VERSION}});
+               });
+    http::register_model_routes(routes);
+    http::register_effects_routes(routes);
+    http::register_docs_routes(routes, options.web_root);
+    http::register_sample_routes(routes, *api);
+    http::register_rig_routes(routes, *api);
+    http::register_identify_routes(routes, *api);
+    http::register_diagnose_routes(routes, *api);
+    http::register_openapi_route(routes);
     http.Get(R"(/(?!api/).*)", [this](const httplib::Request& req, httplib::Response& res) {
       serve_static(req, res);
     });

@@ -176,16 +176,33 @@ TEST(CliSimulate, EffectsFromTheParamsFile) {
     const double w = 2 * units::kPi * a[i].at("frequency_hz");
     EXPECT_NEAR(a[i].at("k_n_per_mm") - b[i].at("k_n_per_mm"), -0.03 * w * w * 1e-3, 1e-9);
   }
-  // A nonlinear effect has no describing function yet: the equivalent-linear method says so,
-  // the time domain runs it.
+  // A nonlinear effect: the default method takes it through its describing function (the
+  // harmonic balance), within that approximation's error of the time domain (< 3 %, as in
+  // test_harmonic_balance), and the time domain reports that error.
   j["effects"] = {{"entrained_air", {{"V0_m3", 3e-5}}}};
   const auto file = params_file(j, "air.json");
-  expect_usage_error("simulate --params " + file + " --amplitude-mm 1 --freq-hz 10",
-                     "no describing function for entrained_air");
-  const auto td =
-      run_hem("simulate --params " + file + " --amplitude-mm 1 --freq-hz 10 --method time-domain");
-  EXPECT_EQ(td.exit_code, 0) << td.err;
-  EXPECT_EQ(parse_csv(td.out).size(), 1u);
+  const auto fd = run_hem("simulate --params " + file + " --amplitude-mm 1 --freq-hz 10,16,40");
+  ASSERT_EQ(fd.exit_code, 0) << fd.err;
+  const auto td = run_hem("simulate --params " + file +
+                          " --amplitude-mm 1 --freq-hz 10,16,40 --method time-domain");
+  ASSERT_EQ(td.exit_code, 0) << td.err;
+  const auto f_rows = parse_csv(fd.out);
+  const auto t_rows = parse_csv(td.out);
+  ASSERT_EQ(f_rows.size(), 3u);
+  ASSERT_EQ(t_rows.size(), 3u);
+  const auto no_air =
+      parse_csv(run_hem("simulate --preset sample1 --amplitude-mm 1 --freq-hz 10,16,40").out);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::complex<double> f(f_rows[i].at("k_n_per_mm"), f_rows[i].at("k2_n_per_mm"));
+    const std::complex<double> t(t_rows[i].at("k_n_per_mm"), t_rows[i].at("k2_n_per_mm"));
+    const std::complex<double> n(no_air[i].at("k_n_per_mm"), no_air[i].at("k2_n_per_mm"));
+    EXPECT_LT(std::abs(f - t) / std::abs(t), 0.03) << i;
+    EXPECT_NEAR(t_rows[i].at("describing_function_error_rel"), std::abs(t - f) / std::abs(f), 1e-9)
+        << i;
+    if (i == 2) {
+      EXPECT_LT(f.real(), 0.97 * n.real());  // the air softens the chamber
+    }
+  }
 }
 
 }  // namespace

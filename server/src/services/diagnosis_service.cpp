@@ -1,0 +1,42 @@
+#include "services/diagnosis_service.hpp"
+
+#include <algorithm>
+
+#include "hem/effect_candidates.hpp"
+#include "hem/error.hpp"
+#include "hem/identify.hpp"
+#include "hem_server/diagnosis_json.hpp"
+
+namespace hem::server::services {
+
+PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
+  if (request.points.empty()) throw InvalidInput(request.name + ": no data points");
+  PreparedDiagnosis prepared;
+  prepared.input.known = std::move(request.known);
+  prepared.input.points = average_repeated_points(request.points);
+  prepared.input.rubber_points = average_repeated_points(request.rubber_points);
+  const auto missing = prepared.input.known.missing_keys();
+  for (const auto* key : {"Ai_m2", "di_m", "rho_kg_per_m3", "mu_pa_s"}) {
+    if (std::find(missing.begin(), missing.end(), key) != missing.end()) {
+      throw InvalidInput(request.name + ": the geometry lacks the key " + key +
+                         " a diagnosis needs");
+    }
+  }
+  for (const auto& candidate : request.candidates)
+    (void)effect_candidate(candidate);  // an unknown id is the caller's mistake
+  prepared.options.candidates = std::move(request.candidates);
+  prepared.options.pairs = request.pairs;
+  return prepared;
+}
+
+DiagnosisOutcome run_diagnosis(const PreparedDiagnosis& prepared,
+                               const DiagnosisProgress& progress) {
+  DiagnosisOptions options = prepared.options;
+  options.progress = progress;
+  DiagnosisOutcome outcome;
+  outcome.report = diagnose(prepared.input, options);
+  outcome.json = diagnosis_json(outcome.report);
+  return outcome;
+}
+
+}  // namespace hem::server::services

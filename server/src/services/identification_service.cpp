@@ -1,0 +1,34 @@
+#include "services/identification_service.hpp"
+
+#include <span>
+
+#include "hem/error.hpp"
+#include "hem_server/identify_json.hpp"
+#include "services/not_identifiable.hpp"
+
+namespace hem::server::services {
+
+IdentificationOutcome identify_measurement(IdentificationRequest request) {
+  if (request.points.empty()) throw InvalidInput(request.name + ": no data points");
+  IdentificationSample sample;
+  sample.name = request.name;
+  sample.known = request.known;
+  sample.points = average_repeated_points(request.points);
+  const std::vector<FrfPoint> rubber = average_repeated_points(request.rubber_points);
+  IdentifyOptions options;
+  options.global_fit = request.global_fit;
+  if (!request.describing_function_correction) options.time_domain_passes = 0;
+  IdentificationOutcome outcome;
+  try {
+    outcome.report = identify(std::span(&sample, 1), rubber, options);
+  } catch (const NotFound& e) {  // no fixed point Q in the data
+    throw NotIdentifiable(e.what());
+  } catch (const NumericalFailure& e) {
+    throw NotIdentifiable(e.what());
+  }
+  outcome.json = identification_json(outcome.report.samples.front(), outcome.report);
+  outcome.point_count = sample.points.size();
+  return outcome;
+}
+
+}  // namespace hem::server::services

@@ -1,0 +1,37 @@
+#pragma once
+// Identifying one sample, for `hem identify` and POST /api/samples/{id}/identify alike: the
+// faces read their inputs (a file, the store) and print the outcome; what is computed, and from
+// which points, is decided here once.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hem/identify.hpp"
+#include "hem/measurement.hpp"
+#include "hem/params.hpp"
+
+namespace hem::server::services {
+
+struct IdentificationRequest {
+  std::string name;  // the sample's name or file: in the report
+  PartialMountParams known;
+  std::vector<FrfPoint> points;         // as measured: repeated dwells are averaged here
+  std::vector<FrfPoint> rubber_points;  // the main-rubber-only mount's, or empty
+  bool global_fit = true;
+  // The describing-function correction of the global fit (`hem identify --no-time-domain`
+  // turns it off).
+  bool describing_function_correction = true;
+};
+
+struct IdentificationOutcome {
+  IdentificationReport report;
+  nlohmann::json json;          // as `hem identify --json` prints it
+  std::size_t point_count = 0;  // after averaging
+};
+
+// Throws InvalidInput for missing data or geometry, NotIdentifiable (with the method's reason)
+// where the paper's method cannot take the data.
+IdentificationOutcome identify_measurement(IdentificationRequest request);
+
+}  // namespace hem::server::services
