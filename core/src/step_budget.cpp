@@ -32,8 +32,7 @@ void StepBudget::require_estimate_within(double estimated_steps) const {
 }
 
 void StepBudget::charge(double steps) {
-  used_ += steps;
-  if (used_ <= limit_) return;
+  if (used_.fetch_add(steps) + steps <= limit_) return;
   throw TooCostly("this request took more than the limit of " + rounded(limit_) +
                   " integration steps and was stopped" +
                   (advice_.empty() ? "" : " (" + advice_ + ")"));

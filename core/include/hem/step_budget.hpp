@@ -5,6 +5,7 @@
 // integrator charges every period it integrates, so that a request the estimate misjudged still
 // stops at the limit with a clean error instead of holding a core for minutes.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -19,7 +20,9 @@ class TooCostly : public InvalidInput {
   using InvalidInput::InvalidInput;
 };
 
-// One request's budget. Not thread-safe: one request is integrated on one thread.
+// One request's budget, shared by the dwells of the request that run on the thread pool at the
+// same time: charge() is thread-safe. Whether a request is stopped does not depend on the
+// threads: the charges of its dwells are fixed, and whichever crosses the limit throws.
 class StepBudget {
  public:
   // 2e8 RK4 steps: 30 s of one core of the 2-core build machine while it was loaded (160 ns a
@@ -33,7 +36,7 @@ class StepBudget {
   explicit StepBudget(double limit_steps = kDefaultLimitSteps, std::string advice = "");
 
   double limit_steps() const { return limit_; }
-  double used_steps() const { return used_; }
+  double used_steps() const { return used_.load(); }
 
   // Throws TooCostly "this request needs about 4e+09 integration steps; the limit is 2e+08
   // (advice)" when the estimate is above the limit.
@@ -44,7 +47,7 @@ class StepBudget {
 
  private:
   double limit_;
-  double used_ = 0;
+  std::atomic<double> used_{0};
   std::string advice_;
 };
 

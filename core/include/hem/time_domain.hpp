@@ -56,7 +56,8 @@ struct TimeDomainOptions {
   // Keep the recorded time signals (samples_per_period per period) in the result.
   bool keep_signals = false;
   // Charged with every integrated period when set: the dwell stops with TooCostly once the
-  // request it belongs to has used up its steps (not owned; one request, one thread).
+  // request it belongs to has used up its steps (not owned; thread-safe, shared by the dwells
+  // of one request that run at the same time).
   StepBudget* budget = nullptr;
 };
 
