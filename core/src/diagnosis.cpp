@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <set>
 
@@ -13,6 +14,7 @@
 #include "hem/fixed_points.hpp"
 #include "hem/identify.hpp"
 #include "hem/pim.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -178,14 +180,19 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
                  std::to_string(static_cast<long long>(std::lround(model.bic - rival->bic))) + ")";
     return;
   }
-  model.heldout_chi2 = 0;
-  model.heldout_residuals = 0;
-  model.fold_chi2.clear();
-  for (auto& fold : problem.folds) {
-    if (!fold.used) {
-      model.fold_chi2.push_back(std::nan(""));
-      continue;
-    }
+  // The folds are independent refits: each on a core, into its own slot, summed in fold order
+  // afterwards (the same sum for any number of threads).
+  struct FoldScore {
+    bool scored = false;
+    double chi2 = std::nan("");
+    int residuals = 0;
+    std::string note;
+  };
+  std::vector<FoldScore> scores(problem.folds.size());
+  parallel_for(problem.folds.size(), [&](std::size_t k) {
+    auto& fold = problem.folds[k];
+    auto& out = scores[k];
+    if (!fold.used) return;
     const auto train = subset(problem.points, fold.train);
     const auto held = subset(problem.points, fold.held);
     std::vector<std::complex<double>> train_c, held_c;
@@ -197,27 +204,34 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
     // From the all-data optimum a fold's optimum is a short walk away.
     ModelFitOptions fold_options = options.fit;
     fold_options.max_iterations = std::min(fold_options.max_iterations, 12);
-    double chi2 = 0;
     try {
       const auto fit = fit_model(data, model.params, free, fold_options);
       if (model.effect == "baseline" && !fold_determines(fit, model.fit)) {
         // Decided once, on the baseline, and then the same folds score every model.
         fold.used = false;
-        model.fold_chi2.push_back(std::nan(""));
-        continue;
+        return;
       }
-      chi2 = chi_square(held, predict(fit.params, held, held_c), fallback);
+      out.chi2 = chi_square(held, predict(fit.params, held, held_c), fallback);
     } catch (const NumericalFailure& e) {
       // The refit without the fold, or its prediction, failed numerically (a membrane that
       // bottoms where the harmonic balance does not converge): the fold is predicted by the
       // all-data fit instead, which is kinder to the model, and the note says so.
-      chi2 = chi_square(held, predict(model.params, held, held_c), fallback);
-      model.note += std::string(model.note.empty() ? "" : "; ") + "fold '" + fold.name +
-                    "' scored with the all-data fit (its refit failed: " + e.what() + ")";
+      out.chi2 = chi_square(held, predict(model.params, held, held_c), fallback);
+      out.note = "fold '" + fold.name +
+                 "' scored with the all-data fit (its refit failed: " + e.what() + ")";
     }
-    model.fold_chi2.push_back(chi2);
-    model.heldout_chi2 += chi2;
-    model.heldout_residuals += 2 * static_cast<int>(held.size());
+    out.residuals = 2 * static_cast<int>(held.size());
+    out.scored = true;
+  });
+  model.heldout_chi2 = 0;
+  model.heldout_residuals = 0;
+  model.fold_chi2.clear();
+  for (const auto& fold : scores) {
+    model.fold_chi2.push_back(fold.chi2);
+    if (!fold.scored) continue;
+    model.heldout_chi2 += fold.chi2;
+    model.heldout_residuals += fold.residuals;
+    if (!fold.note.empty()) model.note += (model.note.empty() ? "" : "; ") + fold.note;
   }
   model.heldout_rms =
       model.heldout_residuals > 0 ? std::sqrt(model.heldout_chi2 / model.heldout_residuals) : 0;
@@ -548,37 +562,68 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
 
   // 2. Every candidate, fitted with the base parameters, then scored on the folds.
   const double total_steps = static_cast<double>(ids.size()) + (options.pairs ? 3.0 : 0.0) + 1.0;
-  for (std::size_t c = 0; c < ids.size(); ++c) {
+  // The candidates are independent given the baseline: each on a core, into its own slot of
+  // the ranking (the folds and the starts within a candidate take the idle cores). Progress
+  // is reported as candidates start, one report at a time.
+  std::mutex progress_mutex;
+  std::size_t candidates_started = 0;
+  report.ranking.resize(ids.size());
+  // Started dearest first, so that the last to finish is a cheap one and the cores stay busy to
+  // the end: the decoupler (a harmonic balance with the membrane's contact, 60 % of a hidden
+  // mass's diagnosis), then the candidates with more start values. Only the order of work.
+  std::vector<std::size_t> order(ids.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto cost_rank = [&](std::size_t c) {
     const auto& candidate = effect_candidate(ids[c]);
-    progress((1.0 + static_cast<double>(c)) / total_steps, "fitting candidate " + ids[c] + " (" +
-                                                               std::to_string(c + 1) + " of " +
-                                                               std::to_string(ids.size()) + ")");
+    return std::pair(ids[c] == "decoupler" ? 0 : 1, -candidate.starts);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost_rank(a) < cost_rank(b); });
+  parallel_for(ids.size(), [&](std::size_t k) {
+    const std::size_t c = order[k];
+    const auto& candidate = effect_candidate(ids[c]);
+    {
+      const std::lock_guard lock(progress_mutex);
+      ++candidates_started;
+      progress(static_cast<double>(candidates_started) / total_steps,
+               "fitting candidate " + ids[c] + " (" + std::to_string(candidates_started) + " of " +
+                   std::to_string(ids.size()) + ")");
+    }
     const auto t = Clock::now();
-    ModelScore model;
+    ModelScore& model = report.ranking[c];
     model.effect = ids[c];
     model.magnitude_name = std::string(candidate.magnitude_name);
-    std::optional<ModelFitResult> best;
-    std::vector<FreeParameter> free = base_free;
-    for (int variant = 0; variant < candidate.starts; ++variant) {
+    // Every start is fitted (each on a core), the best kept; the first of equals, as in order.
+    struct Start {
+      std::optional<ModelFitResult> fit;
+      std::vector<FreeParameter> free;
+    };
+    std::vector<Start> starts(static_cast<std::size_t>(std::max(candidate.starts, 0)));
+    parallel_for(starts.size(), [&](std::size_t variant) {
       MountParams p = base.params;
       // A base parameter the paper's model pushed to its floor (br under a lagging force
       // sensor) restarts from the PIM: in log units its gradient there is nil.
       if (p.br_ns_per_m < 1e-3 * start.br_ns_per_m) p.br_ns_per_m = start.br_ns_per_m;
-      candidate.add(p, context, variant);
+      candidate.add(p, context, static_cast<int>(variant));
       auto all_free = base_free;
       for (auto& f : candidate.parameters(p))
         all_free.push_back(std::move(f));
       try {
         ModelFitOptions start_options = options.fit;
         start_options.max_iterations = std::min(start_options.max_iterations, 25);
-        auto fit = fit_model({input.points, base.correction, input.rubber_points}, p, all_free,
-                             start_options);
-        if (!best || fit.chi2 < best->chi2) {
-          best = std::move(fit);
-          free = all_free;
-        }
+        starts[variant].fit = fit_model({input.points, base.correction, input.rubber_points}, p,
+                                        all_free, start_options);
+        starts[variant].free = std::move(all_free);
       } catch (const Error&) {
-        // a start outside the model's valid range: try the next one
+        // a start outside the model's valid range: the others decide
+      }
+    });
+    std::optional<ModelFitResult> best;
+    std::vector<FreeParameter> free = base_free;
+    for (auto& s : starts) {
+      if (s.fit && (!best || s.fit->chi2 < best->chi2)) {
+        best = std::move(s.fit);
+        free = std::move(s.free);
       }
     }
     if (!best) {
@@ -588,8 +633,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       take_heldout(model, base);
       model.bic = base.bic;
       model.seconds = seconds_since(t);
-      report.ranking.push_back(std::move(model));
-      continue;
+      return;
     }
     try {
       // Scored first with the baseline's correction; a candidate that then beats the baseline
@@ -626,8 +670,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
     model.gain = model.heldout_rms > 0 ? base.heldout_rms / model.heldout_rms : 1.0;
     model.significant = model.identifiable && better_than(model, base, options);
     model.seconds = seconds_since(t);
-    report.ranking.push_back(std::move(model));
-  }
+  });
   std::stable_sort(report.ranking.begin(), report.ranking.end(),
                    [](const ModelScore& a, const ModelScore& b) {
                      if (a.significant != b.significant) return a.significant;
@@ -669,8 +712,10 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
       const ModelScore* first = nullptr;
       double seconds = 0;
     };
-    std::vector<Trial> trials;
-    for (const auto& [first, second] : combinations) {
+    // Every pair fitted on all data, each on a core, into its own slot; the kept ones in order.
+    std::vector<std::optional<Trial>> fitted(combinations.size());
+    parallel_for(combinations.size(), [&](std::size_t k) {
+      const auto [first, second] = combinations[k];
       const auto t = Clock::now();
       const auto& a = effect_candidate(first->effect);
       const auto& b = effect_candidate(second->effect);
@@ -691,19 +736,26 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
         trial.fit = fit_model({input.points, first->correction, input.rubber_points}, p, trial.free,
                               pair_options);
       } catch (const Error&) {
-        continue;
+        return;
       }
       trial.score.bic =
           trial.fit.chi2 + static_cast<double>(trial.free.size()) * std::log(trial.fit.residuals);
       trial.seconds = seconds_since(t);
-      if (leader->bic - trial.score.bic > options.bic_margin) trials.push_back(std::move(trial));
+      if (leader->bic - trial.score.bic > options.bic_margin) fitted[k] = std::move(trial);
+    });
+    std::vector<Trial> trials;
+    for (auto& trial : fitted) {
+      if (trial) trials.push_back(std::move(*trial));
     }
     std::sort(trials.begin(), trials.end(),
               [](const Trial& x, const Trial& y) { return x.score.bic < y.score.bic; });
     if (static_cast<int>(trials.size()) > options.pair_candidates) {
       trials.resize(static_cast<std::size_t>(options.pair_candidates));
     }
-    for (auto& trial : trials) {
+    // The kept pairs scored on the folds, each on a core, into its own slot.
+    std::vector<std::optional<ModelScore>> scored(trials.size());
+    parallel_for(trials.size(), [&](std::size_t k) {
+      auto& trial = trials[k];
       const auto t = Clock::now();
       ModelScore pair = std::move(trial.score);
       try {
@@ -713,15 +765,18 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
         score(problem, pair, trial.fit.params, trial.free);
         pair.identifiable = effect_parameters_identified(pair, base_free.size());
       } catch (const Error&) {
-        continue;
+        return;
       }
-      const auto& a = effect_candidate(trial.first->effect);
-      pair.magnitude = a.magnitude(pair.params);  // the first effect's size
-      pair.magnitude_name = std::string(a.magnitude_name);
+      const auto& first = effect_candidate(trial.first->effect);
+      pair.magnitude = first.magnitude(pair.params);  // the first effect's size
+      pair.magnitude_name = std::string(first.magnitude_name);
       pair.gain = pair.heldout_rms > 0 ? base.heldout_rms / pair.heldout_rms : 1.0;
       pair.significant = pair.identifiable && better_than(pair, *leader, options);
       pair.seconds = trial.seconds + seconds_since(t);
-      report.pairs.push_back(std::move(pair));
+      scored[k] = std::move(pair);
+    });
+    for (auto& pair : scored) {
+      if (pair) report.pairs.push_back(std::move(*pair));
     }
     std::sort(
         report.pairs.begin(), report.pairs.end(),

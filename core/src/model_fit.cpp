@@ -11,6 +11,7 @@
 
 #include "hem/error.hpp"
 #include "hem/harmonic_balance.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 
@@ -184,8 +185,6 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
   // state takes thousands of periods to settle. Where the time domain does not settle in a few
   // hundred periods (or throws), that point keeps the harmonic balance as it is (factor 1).
   options.max_settle_periods = 300;
-  std::vector<std::complex<double>> out;
-  out.reserve(points.size());
   // The membrane's contact sets the time step; past this many steps a period the point keeps
   // factor 1 as well (the rig's own decoupler presets need about 3000 at 2 Hz).
   double contact_hz = 0;
@@ -195,23 +194,21 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
                   (params.rho_kg_per_m3 * d->ld_m * d->Ad_m2)) /
         (2 * units::kPi);
   }
-  for (const auto& p : points) {
-    std::complex<double> factor = 1.0;
-    if (options.min_steps_per_contact_period * contact_hz / p.frequency_hz > 20000) {
-      out.push_back(factor);
-      continue;
-    }
+  // The points are independent: each on a core of its own, into its own slot.
+  std::vector<std::complex<double>> out(points.size(), 1.0);
+  parallel_for(points.size(), [&](std::size_t i) {
+    const auto& p = points[i];
+    if (options.min_steps_per_contact_period * contact_hz / p.frequency_hz > 20000) return;
     try {
       const auto td = simulate_dwell(params, p.frequency_hz, p.amplitude_m, options);
       const auto hb = model.stiffness(p.frequency_hz, p.amplitude_m);
       if (td.summary.converged && std::isfinite(std::abs(td.stiffness_n_per_m / hb))) {
-        factor = td.stiffness_n_per_m / hb;
+        out[i] = td.stiffness_n_per_m / hb;
       }
     } catch (const Error&) {
       // as above: factor 1
     }
-    out.push_back(factor);
-  }
+  });
   return out;
 }
 

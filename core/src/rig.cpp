@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hem/error.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -102,10 +103,14 @@ RigRun run_rig(const MountParams& params, std::span<const DwellPlan> plan,
   run.truth = scattered(params, options.scatter_rel, options.seed);
   TimeDomainOptions td = options.time_domain;
   td.keep_signals = true;
-  for (std::size_t i = 0; i < plan.size(); ++i) {
+  // The dwells are independent (each has its own noise stream): run on every core, each into its
+  // own slot, so the run is the same for any number of threads.
+  run.dwells.resize(plan.size());
+  run.settling.resize(plan.size());
+  parallel_for(plan.size(), [&](std::size_t i) {
     const auto& dwell_plan = plan[i];
     auto result = simulate_dwell(run.truth, dwell_plan.frequency_hz, dwell_plan.amplitude_m, td);
-    DwellSignals dwell;
+    DwellSignals& dwell = run.dwells[i];
     dwell.amplitude_m = dwell_plan.amplitude_m;
     dwell.frequency_hz = dwell_plan.frequency_hz;
     dwell.time_s = std::move(result.signals.time_s);
@@ -121,9 +126,10 @@ RigRun run_rig(const MountParams& params, std::span<const DwellPlan> plan,
         dwell.force_n[k] += sigma_f * normal(rng);
       }
     }
-    if (!result.summary.converged) ++run.unsettled_dwells;
-    run.settling.push_back(result.summary);
-    run.dwells.push_back(std::move(dwell));
+    run.settling[i] = result.summary;
+  });
+  for (const auto& summary : run.settling) {
+    if (!summary.converged) ++run.unsettled_dwells;
   }
   return run;
 }

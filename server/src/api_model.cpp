@@ -8,6 +8,7 @@
 #include "hem/finite_output.hpp"
 #include "hem/presets.hpp"
 #include "hem/step_budget.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 #include "hem_server/cli_args.hpp"
@@ -91,15 +92,19 @@ void simulate(const httplib::Request& req, httplib::Response& res) {
         FrfPoint point;
         point.amplitude_m = units::mm_to_m(a_mm);
         point.frequency_hz = f;
-        if (linear) {
-          point.stiffness_n_per_m = linear->stiffness(f, point.amplitude_m);
-        } else {
-          const auto dwell = simulate_dwell(params, f, point.amplitude_m, td_options);
-          point.stiffness_n_per_m = dwell.stiffness_n_per_m;
-          point.thd = dwell.total_harmonic_distortion;
-        }
+        if (linear) point.stiffness_n_per_m = linear->stiffness(f, point.amplitude_m);
         points.push_back(std::move(point));
       }
+    }
+    if (!linear) {
+      // The dwells are independent: integrated on every core, each into its own point.
+      parallel_for(points.size(), [&](std::size_t i) {
+        auto& point = points[i];
+        const auto dwell =
+            simulate_dwell(params, point.frequency_hz, point.amplitude_m, td_options);
+        point.stiffness_n_per_m = dwell.stiffness_n_per_m;
+        point.thd = dwell.total_harmonic_distortion;
+      });
     }
     require_finite(points);
   };

@@ -1,10 +1,8 @@
 // POST /api/rig (a virtual test stored as a new sample with its run) and the demo data.
 
 #include <algorithm>
-#include <atomic>
 #include <optional>
 #include <ostream>
-#include <thread>
 
 #include "api_common.hpp"
 #include "api_errors.hpp"
@@ -15,6 +13,7 @@
 #include "hem/rig.hpp"
 #include "hem/signal.hpp"
 #include "hem/step_budget.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/units.hpp"
 #include "hem_db/sha256.hpp"
 #include "hem_server/cli_args.hpp"
@@ -189,19 +188,12 @@ void seed_demo_data(ApiContext& context, std::ostream* log) {
       requests.push_back(std::move(request));
     }
   }
-  // The rig runs on every core (one worker a core); the samples are stored in Table 2's order.
+  // The rig runs on every core (the thread pool, over the samples and within each over its
+  // dwells); the samples are stored in Table 2's order.
   std::vector<std::optional<RigRun>> runs(requests.size());
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> workers;
-  for (unsigned w = 0; w < std::max(1u, std::thread::hardware_concurrency()); ++w) {
-    workers.emplace_back([&] {
-      for (std::size_t i; (i = next++) < requests.size();) {
-        runs[i] = run_rig(requests[i].params, requests[i].plan, requests[i].options);
-      }
-    });
-  }
-  for (auto& worker : workers)
-    worker.join();
+  parallel_for(requests.size(), [&](std::size_t i) {
+    runs[i] = run_rig(requests[i].params, requests[i].plan, requests[i].options);
+  });
   for (std::size_t i = 0; i < requests.size(); ++i) {
     store_rig_run(context, requests[i], *runs[i]);
     if (log != nullptr) *log << "hem serve: demo " << requests[i].name << " stored\n" << std::flush;

@@ -1,13 +1,18 @@
 #include "hem_server/cli.hpp"
 
+#include <charconv>
 #include <exception>
 #include <iomanip>
+#include <optional>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem_server/params_json.hpp"
 
 namespace hem::server {
@@ -29,6 +34,9 @@ constexpr std::string_view kHelp =
     "  effects    what the paper's model leaves out: ids, physics, parameters, units, ranges\n"
     "  serve      the web dashboard and REST API on SQLite\n"
     "  presets    list the paper's samples; `hem presets NAME` prints one as hem-params JSON\n"
+    "\n"
+    "every command: --compute-threads N  threads for independent work (dwells, folds,\n"
+    "             candidates); default HEM_THREADS, else one a core; results do not depend on N\n"
     "\n"
     "exit status: 0 success, 2 bad usage or bad input (also input the numerical methods\n"
     "             cannot take, or a request over the cost limit), 1 internal failure\n";
@@ -55,7 +63,44 @@ int presets_command(std::span<const std::string> args, std::ostream& out) {
   return kExitOk;
 }
 
-int dispatch(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+// Takes `--compute-threads N` (or `--compute-threads=N`) out of a command's arguments, anywhere,
+// and sizes the thread pool by it. Not `--threads`: `hem serve --threads` is the number of
+// requests served at once.
+std::vector<std::string> without_compute_threads_option(std::span<const std::string> args) {
+  std::vector<std::string> kept;
+  bool sized = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::optional<std::string> value;
+    if (args[i] == "--compute-threads") {
+      if (i + 1 == args.size()) {
+        throw InvalidInput("--compute-threads needs a value (a thread count)");
+      }
+      value = args[++i];
+    } else if (args[i].starts_with("--compute-threads=")) {
+      value = args[i].substr(std::string_view("--compute-threads=").size());
+    } else {
+      kept.push_back(args[i]);
+      continue;
+    }
+    unsigned threads = 0;
+    const auto [end, error] =
+        std::from_chars(value->data(), value->data() + value->size(), threads);
+    if (error != std::errc() || end != value->data() + value->size() || threads < 1 ||
+        threads > 1024) {
+      throw InvalidInput("--compute-threads must be a whole number from 1 to 1024, got '" + *value +
+                         "'");
+    }
+    set_thread_count(threads);
+    sized = true;
+  }
+  // A bad HEM_THREADS is the caller's error at start, not inside the first request using it.
+  if (!sized) (void)default_thread_count();
+  return kept;
+}
+
+int dispatch(std::span<const std::string> all_args, std::ostream& out, std::ostream& err) {
+  const std::vector<std::string> kept = without_compute_threads_option(all_args);
+  const std::span<const std::string> args(kept);
   if (args.empty()) {
     err << kHelp;
     return kExitUsage;

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <ostream>
+#include <vector>
 
 #include "hem/equivalent_linear.hpp"
 #include "hem/error.hpp"
@@ -12,6 +13,7 @@
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
 #include "hem/step_budget.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 #include "hem_server/cli.hpp"
@@ -98,15 +100,26 @@ int simulate_command(std::span<const std::string> raw, std::ostream& out, std::o
     double error = -1, frequency_hz = 0, amplitude_mm = 0;
   } worst;
   int unsettled = 0;
-  for (const double a : amplitudes) {
-    for (const double f : frequencies) {
+  // The dwells are independent: integrated on every core, each into its own slot.
+  std::vector<TimeDomainResult> dwells;
+  if (method == "time-domain") {
+    dwells.resize(amplitudes.size() * frequencies.size());
+    parallel_for(dwells.size(), [&](std::size_t i) {
+      dwells[i] = simulate_dwell(source.params, frequencies[i % frequencies.size()],
+                                 amplitudes[i / frequencies.size()], td_options);
+    });
+  }
+  for (std::size_t ia = 0; ia < amplitudes.size(); ++ia) {
+    for (std::size_t jf = 0; jf < frequencies.size(); ++jf) {
+      const double a = amplitudes[ia];
+      const double f = frequencies[jf];
       FrfPoint point;
       point.amplitude_m = a;
       point.frequency_hz = f;
       if (method == "equivalent-linear") {
         point.stiffness_n_per_m = linear->stiffness(f, a);
       } else {
-        const auto dwell = simulate_dwell(source.params, f, a, td_options);
+        const auto& dwell = dwells[ia * frequencies.size() + jf];
         point.stiffness_n_per_m = dwell.stiffness_n_per_m;
         point.extra = {{"thd", dwell.total_harmonic_distortion},
                        {"n_periods", td_options.recorded_periods},

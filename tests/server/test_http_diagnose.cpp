@@ -29,10 +29,16 @@ long long rig_sample(httplib::Client& c) {
   return json_of(r)["sample"]["id"].get<long long>();
 }
 
+// Polls the job until it ends; while it runs (on every core of the thread pool), the server
+// still answers GET /api/health.
 json wait_for(httplib::Client& c, const std::string& location) {
   for (int i = 0; i < 1200; ++i) {
     const json job = json_of(c.Get(location));
     if (job["status"] == "done" || job["status"] == "failed") return job;
+    if (job["status"] == "running") {
+      const auto health = c.Get("/api/health");
+      EXPECT_TRUE(health && health->status == 200) << "GET /api/health during the job";
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   throw std::runtime_error("the job did not finish in 120 s");
