@@ -23,6 +23,7 @@ if [[ "${1:-}" == "--tests" ]]; then
   packages+=(clang libclang-rt-14-dev)  # clang's libFuzzer and sanitizers (preset fuzz)
   packages+=(libxml2-utils)          # xmllint: the plot tests parse every SVG as XML
   packages+=(wrk)                    # HTTP load generator of the REST benchmark
+  packages+=(python3-numpy)          # the NumPy peer of the Table 3 sweep (Debian's /usr/bin/python3)
   packages+=(chromium)               # the browser of the end-to-end tests (tests/e2e)
   command -v npm >/dev/null ||       # npm (and Node) for tests/e2e, unless one is there already
     packages+=(npm)                  #   (nodesource's nodejs brings its own npm)

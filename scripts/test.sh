@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds the release and the AddressSanitizer + UBSan presets, checks formatting, runs
-# the benchmarks briefly (each printed with its baseline), every test in both builds, and then
+# the benchmarks briefly (each printed with its baseline; the Table 3 sweep beside its NumPy
+# peer), every test in both builds, and then
 # each libFuzzer target for 10 s (scripts/fuzz.sh; a finding fails the script).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +18,8 @@ echo "== benchmarks (release build; Debian's libbenchmark warns it was built as 
 for bench in build/release/bench/bench_*; do
   "$bench" --benchmark_min_time=0.2
 done
+echo "== Table 3 in the time domain end to end vs the NumPy peer (tests/bench/table3_vs_numpy.sh)"
+tests/bench/table3_vs_numpy.sh build/release/hem
 
 total=0
 for preset in release asan; do

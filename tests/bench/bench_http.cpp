@@ -16,11 +16,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -251,6 +253,109 @@ BENCHMARK(BM_Health)->Iterations(1)->UseManualTime()->Unit(benchmark::kMilliseco
 BENCHMARK(BM_FrfJson)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlotSvg)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 
+// GET /api/health as a dashboard polls it (one keep-alive connection, a request every 5 ms for
+// wrk_seconds()), with the server idle and then while diagnosis jobs keep the job worker and
+// the thread pool on every core busy: the request threads must not starve. Not wrk: its one
+// connection would itself take a core from the diagnosis; this client sleeps between requests.
+struct PollLatency {
+  double p50_ms = -1, p99_ms = -1, max_ms = -1;
+  int requests = 0;
+};
+PollLatency g_idle, g_during;
+
+std::optional<PollLatency> poll_health(const std::function<bool()>& keep_going) {
+  httplib::Client c("127.0.0.1", server().port());
+  c.set_keep_alive(true);
+  std::vector<double> ms;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(wrk_seconds());
+  while (std::chrono::steady_clock::now() < end && keep_going()) {
+    const auto t = std::chrono::steady_clock::now();
+    const auto res = c.Get("/api/health");
+    if (!res || res->status != 200) return std::nullopt;
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (ms.size() < 20) return std::nullopt;
+  std::sort(ms.begin(), ms.end());
+  PollLatency out;
+  out.requests = static_cast<int>(ms.size());
+  out.p50_ms = ms[ms.size() / 2];
+  out.p99_ms = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+  out.max_ms = ms.back();
+  return out;
+}
+
+void report(benchmark::State& state, const PollLatency& latency) {
+  state.SetIterationTime(latency.requests * 1e-3 * latency.p50_ms);
+  state.SetItemsProcessed(latency.requests);
+  state.counters["p50_ms"] = latency.p50_ms;
+  state.counters["p99_ms"] = latency.p99_ms;
+  state.counters["max_ms"] = latency.max_ms;
+}
+
+void BM_HealthPolledIdle(benchmark::State& state) {
+  for (auto _ : state) {
+    const auto latency = poll_health([] { return true; });
+    if (!latency) {
+      fail(state, "GET /api/health failed while polled");
+      break;
+    }
+    g_idle = *latency;
+    report(state, *latency);
+  }
+}
+
+void BM_HealthPolledDuringDiagnosis(benchmark::State& state) {
+  if (!server().ready()) {
+    for (auto _ : state)
+      fail(state, "the benchmark's sample could not be made (POST /api/rig, identify)");
+    return;
+  }
+  httplib::Client c("127.0.0.1", server().port());
+  c.set_read_timeout(60, 0);
+  for (auto _ : state) {
+    // Enough jobs (each a full diagnosis, 1-3 s) to keep the worker busy past the window.
+    std::vector<std::string> jobs;
+    for (int i = 0; i < 4; ++i) {
+      const auto res = c.Post(server().sample() + "/diagnose", "{}", "application/json");
+      if (!res || res->status != 202) break;
+      jobs.push_back(nlohmann::json::parse(res->body)["job"]["id"].get<std::string>());
+    }
+    if (jobs.size() != 4) {
+      fail(state, "POST /diagnose did not queue four jobs");
+      break;
+    }
+    const auto running = [&] {
+      const auto res = c.Get("/api/jobs/" + jobs.back());
+      if (!res || res->status != 200) return false;
+      const auto status = nlohmann::json::parse(res->body)["status"];
+      return status == "queued" || status == "running";
+    };
+    // Polled only once a job runs, until the window ends or the last job is done.
+    for (int i = 0; i < 200; ++i) {
+      const auto res = c.Get("/api/jobs/" + jobs.front());
+      if (res && nlohmann::json::parse(res->body)["status"] == "running") break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const auto latency = poll_health(running);
+    if (!latency) {
+      fail(state, "GET /api/health failed, or the jobs ended too soon, during the diagnosis");
+      break;
+    }
+    g_during = *latency;
+    report(state, *latency);
+    // The jobs left are drained before the next benchmark.
+    while (running())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+BENCHMARK(BM_HealthPolledIdle)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HealthPolledDuringDiagnosis)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -265,5 +370,12 @@ int main(int argc, char** argv) {
       {{"BM_FrfJson", "BM_Health", "GET frf (174 points, JSON) vs GET health, wrk -c32 (req/s)"},
        {"BM_PlotSvg", "BM_Health",
         "GET plot k.svg (fixed points, model) vs GET health, wrk -c32 (req/s)"}});
+  if (g_idle.requests > 0 && g_during.requests > 0) {
+    std::printf(
+        "  GET /api/health polled every 5 ms, p99 while diagnoses run on every core vs idle: "
+        "%.2f ms vs %.2f ms (p50 %.2f vs %.2f, max %.2f vs %.2f; %d and %d requests)\n",
+        g_during.p99_ms, g_idle.p99_ms, g_during.p50_ms, g_idle.p50_ms, g_during.max_ms,
+        g_idle.max_ms, g_during.requests, g_idle.requests);
+  }
   return status != 0 ? status : (g_failed ? 1 : 0);
 }
