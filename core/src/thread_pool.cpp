@@ -12,6 +12,8 @@
 
 #include "hem/error.hpp"
 
+#include <sys/resource.h>
+
 namespace hem {
 namespace {
 
@@ -19,6 +21,7 @@ constexpr unsigned kMaxThreads = 1024;
 
 std::mutex pool_mutex;
 std::unique_ptr<ThreadPool> pool;
+int pool_nice = 0;
 
 void check_thread_count(unsigned threads, const std::string& what) {
   if (threads < 1 || threads > kMaxThreads) {
@@ -64,10 +67,13 @@ struct ThreadPool::Batch {
   std::size_t finished = 0;
 };
 
-ThreadPool::ThreadPool(unsigned threads) : threads_(threads) {
+ThreadPool::ThreadPool(unsigned threads, int nice) : threads_(threads), nice_(nice) {
   check_thread_count(threads, "the thread count");
   for (unsigned t = 1; t < threads; ++t)
-    workers_.emplace_back([this] { work(); });
+    workers_.emplace_back([this] {
+      if (nice_ != 0) lower_this_threads_priority(nice_);
+      work();
+    });
 }
 
 ThreadPool::~ThreadPool() {
@@ -143,7 +149,7 @@ unsigned default_thread_count() {
 
 ThreadPool& thread_pool() {
   const std::lock_guard lock(pool_mutex);
-  if (!pool) pool = std::make_unique<ThreadPool>(default_thread_count());
+  if (!pool) pool = std::make_unique<ThreadPool>(default_thread_count(), pool_nice);
   return *pool;
 }
 
@@ -152,7 +158,22 @@ void set_thread_count(unsigned threads) {
   const std::lock_guard lock(pool_mutex);
   if (pool && pool->threads() == threads) return;
   pool.reset();  // joins the old workers first
-  pool = std::make_unique<ThreadPool>(threads);
+  pool = std::make_unique<ThreadPool>(threads, pool_nice);
+}
+
+void set_compute_nice(int nice) {
+  const std::lock_guard lock(pool_mutex);
+  if (nice == pool_nice) return;
+  pool_nice = nice;
+  if (!pool) return;
+  const unsigned threads = pool->threads();
+  pool.reset();
+  pool = std::make_unique<ThreadPool>(threads, pool_nice);
+}
+
+void lower_this_threads_priority(int nice) {
+  // On Linux PRIO_PROCESS with who = 0 is the calling thread; failure leaves it as it was.
+  (void)::setpriority(PRIO_PROCESS, 0, nice);
 }
 
 void parallel_for(std::size_t n, const std::function<void(std::size_t)>& f) {

@@ -12,6 +12,10 @@
 
 namespace hem::server::http {
 
+// The nice value of the server's computing threads (thread pool, job worker): 10 below the
+// request threads, which then preempt them (CFS weight 110 against 1024).
+inline constexpr int kComputeNice = 10;
+
 // Sends `body` as JSON with `status`.
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
 // Sends a shared body (a cached answer) with status 200, without copying it into the response.

@@ -16,6 +16,7 @@
 #include "hem/error.hpp"
 #include "hem/step_budget.hpp"
 #include "hem/text.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem_db/error.hpp"
 #include "hem_server/json_text.hpp"
 #include "http_common.hpp"
@@ -335,6 +336,9 @@ HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>(std
                        ", where anyone could download it: choose another --db");
   }
   if (o.database.has_parent_path()) std::filesystem::create_directories(o.database.parent_path());
+  // The computing threads (the pool's workers, the job worker) yield to the request threads:
+  // GET /api/health answers at once while a diagnosis holds every core.
+  set_compute_nice(http::kComputeNice);
   impl_->api = std::make_unique<http::ApiContext>(o.database);
   if (o.seed_demo_data) http::seed_demo_data(*impl_->api, o.log);
   impl_->configure();

@@ -1,6 +1,7 @@
 #include "job_queue.hpp"
 
 #include "hem/error.hpp"
+#include "hem/thread_pool.hpp"
 #include "http_common.hpp"
 
 namespace hem::server::http {
@@ -61,6 +62,8 @@ std::optional<nlohmann::json> JobQueue::find(const std::string& id) const {
 }
 
 void JobQueue::run() {
+  // The job worker computes (a diagnosis, with the thread pool): below the request threads.
+  lower_this_threads_priority(kComputeNice);
   for (;;) {
     std::string id;
     JobWork work;

@@ -26,8 +26,9 @@ namespace hem {
 
 class ThreadPool {
  public:
-  // `threads` counts the caller: a pool of 1 runs everything on the calling thread.
-  explicit ThreadPool(unsigned threads);
+  // `threads` counts the caller: a pool of 1 runs everything on the calling thread. The
+  // workers run at `nice` (0: the process's priority; higher is lower, as nice(1)).
+  explicit ThreadPool(unsigned threads, int nice = 0);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -41,6 +42,7 @@ class ThreadPool {
   void work();
 
   unsigned threads_;
+  int nice_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::function<void()>> tasks_;
@@ -58,6 +60,13 @@ unsigned default_thread_count();
 // Replaces the process's pool by one of `threads` threads (1 to 1024, else InvalidInput). Not
 // while a parallel_for of the pool runs: call it at start-up (the CLI does) or between runs.
 void set_thread_count(unsigned threads);
+
+// Runs the pool's workers, from now on, at `nice` (a higher value is a lower priority), and
+// the calling thread with lower_this_threads_priority: `hem serve` computes at nice 10, so
+// that its request threads are served first when a diagnosis holds every core. Linux, where
+// each thread has its own nice value; a value the process may not take is ignored.
+void set_compute_nice(int nice);
+void lower_this_threads_priority(int nice);
 
 // thread_pool().parallel_for(n, f).
 void parallel_for(std::size_t n, const std::function<void(std::size_t)>& f);
