@@ -6,6 +6,7 @@
 #include "hem/finite_output.hpp"
 #include "hem/harmonic_balance.hpp"
 #include "hem/step_budget.hpp"
+#include "hem/thread_pool.hpp"
 #include "hem/units.hpp"
 
 namespace hem::server::services {
@@ -48,6 +49,17 @@ SimulationOutcome simulate_grid(const SimulationRequest& request) {
   if (time_domain) {
     out.extra_columns = {"thd", "n_periods", "settle_periods", "describing_function_error_rel"};
   }
+  // The dwells are independent: integrated on every core, each into its own slot (the same
+  // result for any number of threads).
+  const std::size_t frequencies = request.frequencies_hz.size();
+  std::vector<TimeDomainResult> dwells;
+  if (time_domain) {
+    dwells.resize(request.amplitudes_m.size() * frequencies);
+    parallel_for(dwells.size(), [&](std::size_t i) {
+      dwells[i] = simulate_dwell(request.params, request.frequencies_hz[i % frequencies],
+                                 request.amplitudes_m[i / frequencies], td_options);
+    });
+  }
   int unsettled = 0;
   // Beside the time domain the frequency-domain model is only a reference: where its amplitude
   // solve fails (a membrane bottoming hard), the run goes on without the comparison.
@@ -60,7 +72,7 @@ SimulationOutcome simulate_grid(const SimulationRequest& request) {
       if (!time_domain) {
         point.stiffness_n_per_m = frequency_domain.stiffness(f, a);
       } else {
-        const auto dwell = simulate_dwell(request.params, f, a, td_options);
+        const auto& dwell = dwells[out.points.size()];
         point.stiffness_n_per_m = dwell.stiffness_n_per_m;
         point.extra = {{"thd", dwell.total_harmonic_distortion},
                        {"n_periods", td_options.recorded_periods},
