@@ -259,7 +259,8 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
       out.global_fit = fit_global(sample.points, c, fit);
       for (int pass = 0; pass < options.time_domain_passes && out.global_fit->summary.usable;
            ++pass) {
-        fit.correction = describing_function_correction(out.global_fit->params, sample.points);
+        fit.correction = describing_function_correction(out.global_fit->params, sample.points,
+                                                        options.correction_method);
         out.global_fit = fit_global(sample.points, out.global_fit->params, fit);
       }
       out.describing_function_max_rel = 0;

@@ -11,6 +11,7 @@
 
 #include "hem/error.hpp"
 #include "hem/harmonic_balance.hpp"
+#include "hem/multi_harmonic_balance.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
 
@@ -175,8 +176,10 @@ std::vector<std::complex<double>> predict(const MountParams& params,
   return out;
 }
 
-std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
-                                                                 std::span<const FrfPoint> points) {
+namespace {
+
+std::vector<std::complex<double>> time_domain_correction(const MountParams& params,
+                                                         std::span<const FrfPoint> points) {
   const HarmonicBalanceModel model(params);
   TimeDomainOptions options;
   options.harmonics = 1;
@@ -209,6 +212,36 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
       }
     } catch (const Error&) {
       // as above: factor 1
+    }
+    out.push_back(factor);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
+                                                                 std::span<const FrfPoint> points,
+                                                                 CorrectionMethod method) {
+  if (method == CorrectionMethod::time_domain) return time_domain_correction(params, points);
+  // Harmonics up to 127: enough for 1e-4 on the track and orifice mounts (where the change test
+  // stops at H = 15-63); a membrane striking its cage is within 3e-4 there (255 would take it
+  // below 1e-4 at three times the cost), far below the 0.1 % a rig at 1 % noise resolves.
+  MultiHarmonicBalanceOptions options;
+  options.max_harmonics = 127;
+  const MultiHarmonicBalanceModel model(params, options);
+  std::vector<std::complex<double>> out;
+  out.reserve(points.size());
+  for (const auto& p : points) {
+    std::complex<double> factor = 1.0;
+    try {
+      const auto s = model.solve(p.frequency_hz, p.amplitude_m);
+      const std::complex<double> ratio = s.stiffness_n_per_m / s.one_harmonic_stiffness_n_per_m;
+      // At the cap (s.converged false) K* is still the balance's best; taken as well.
+      if (std::isfinite(ratio.real()) && std::isfinite(ratio.imag())) factor = ratio;
+    } catch (const Error&) {
+      // A parameter set where the balance fails (a fit's trial far outside the valid range):
+      // factor 1, as for a dwell the time domain does not settle.
     }
     out.push_back(factor);
   }

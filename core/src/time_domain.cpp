@@ -11,6 +11,7 @@
 #include "hem/frf_csv.hpp"
 #include "hem/step_budget.hpp"
 #include "hem/units.hpp"
+#include "mount_dynamics.hpp"
 #include "periodic_response.hpp"
 
 namespace hem {
@@ -28,16 +29,10 @@ class MountSystem {
   MountSystem(const MountParams& p, double frequency_hz, double amplitude_m, int steps_per_period,
               double fluid_scale_m, double contact_smoothing)
       : p_(p),
+        dynamics_(p, contact_smoothing),
         omega_(units::hz_to_rad_per_s(frequency_hz)),
         amplitude_(amplitude_m),
-        Kl_(p.Kl_n_per_m5 + (p.effects.lower_chamber_compliance
-                                 ? p.effects.lower_chamber_compliance->Kl_n_per_m5
-                                 : 0.0)),
-        mass_(p.mr_kg + (p.effects.drive_point_mass ? p.effects.drive_point_mass->mr_kg : 0.0)),
-        laminar_(32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m)),
-        local_(p.Df * p.xi_d / (2.0 * p.li_m)),
         fluid_scale_(fluid_scale_m),
-        contact_width_(p.effects.decoupler ? contact_smoothing * p.effects.decoupler->gap_m : 0.0),
         sin_(static_cast<std::size_t>(2 * steps_per_period + 1)),
         cos_(sin_.size()) {
     for (std::size_t j = 0; j < sin_.size(); ++j) {
@@ -52,20 +47,11 @@ class MountSystem {
     const auto j = static_cast<std::size_t>(half_step);
     const double y1 = amplitude_ * sin_[j];
     const double y1_rate = amplitude_ * omega_ * cos_[j];
-    const auto [p1, p2] = pressures(x, y1, y1_rate);
-    const double dp = p2 - p1;  // drives the fluid from the lower to the upper chamber
+    const auto [track, decoupler] = dynamics_.accelerations(fluid(x), y1, y1_rate);
     dxdt[0] = x[1];
-    dxdt[1] =
-        dp / (p_.rho_kg_per_m3 * p_.li_m) - track_friction(x[1]) - local_ * std::abs(x[1]) * x[1];
-    if (const auto& d = p_.effects.decoupler) {
-      const double u = x[kDecoupler + 1];
-      dxdt[kDecoupler] = u;
-      dxdt[kDecoupler + 1] = (dp - membrane_force(x[kDecoupler]) / d->Ad_m2 -
-                              0.5 * p_.rho_kg_per_m3 * d->xi * std::abs(u) * u) /
-                             (p_.rho_kg_per_m3 * d->ld_m);
-    } else {
-      dxdt[kDecoupler] = dxdt[kDecoupler + 1] = 0;
-    }
+    dxdt[1] = track;
+    dxdt[kDecoupler] = p_.effects.decoupler ? x[kDecoupler + 1] : 0.0;
+    dxdt[kDecoupler + 1] = decoupler;
     for (std::size_t i = 0; i < 3; ++i) {
       dxdt[kMaxwell + i] =
           i < maxwell_.size() ? y1_rate - x[kMaxwell + i] / maxwell_[i].tau_s : 0.0;
@@ -82,7 +68,8 @@ class MountSystem {
     double rubber = p_.kr_n_per_m * y1 + p_.br_ns_per_m * y1_rate;
     for (std::size_t i = 0; i < maxwell_.size(); ++i)
       rubber += maxwell_[i].k_n_per_m * x[kMaxwell + i];
-    return -mass_ * omega_ * omega_ * y1 + rubber - p_.Ap_m2 * pressures(x, y1, y1_rate).first;
+    return -dynamics_.mass() * omega_ * omega_ * y1 + rubber -
+           p_.Ap_m2 * dynamics_.pressures(fluid(x), y1, y1_rate).first;
   }
 
   State scale() const {
@@ -106,52 +93,13 @@ class MountSystem {
   }
 
  private:
-  // p1 from the upper chamber's volume change V (and its rate), p2 from the lower chamber's.
-  std::pair<double, double> pressures(const State& x, double y1, double y1_rate) const {
-    const auto& e = p_.effects;
-    const double Ad = e.decoupler ? e.decoupler->Ad_m2 : 0.0;
-    const double fluid = p_.Ai_m2 * x[0] + Ad * x[kDecoupler];
-    const double volume = fluid - p_.Ap_m2 * y1;
-    double p1 = p_.Ku_n_per_m5 * volume;
-    if (e.entrained_air) p1 /= 1.0 + std::abs(volume) / e.entrained_air->V0_m3;
-    if (e.chamber_wall_damping) {
-      const double rate = p_.Ai_m2 * x[1] + Ad * x[kDecoupler + 1] - p_.Ap_m2 * y1_rate;
-      p1 += e.chamber_wall_damping->cu_pa_s_per_m3 * rate;
-    }
-    return {p1, -Kl_ * fluid};
-  }
-
-  // Friction in the track as an acceleration: laminar C v (Eq. 16), or with the
-  // turbulent_track_flow effect the Darcy factor max(64/Re, s 0.3164 Re^-1/4).
-  double track_friction(double v) const {
-    const double laminar = laminar_ * v;
-    const auto& turbulent = p_.effects.turbulent_track_flow;
-    if (!turbulent || v == 0) return laminar;
-    const double reynolds = p_.rho_kg_per_m3 * std::abs(v) * p_.di_m / std::max(p_.mu_pa_s, 1e-300);
-    const double blasius =
-        turbulent->scale * 0.3164 / std::pow(reynolds, 0.25) * std::abs(v) * v / (2.0 * p_.di_m);
-    return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
-  }
-
-  // kd xd inside the gap, plus kc (|xd| - h) sign(xd) beyond it. With a smoothing width w the
-  // contact term is kc w (t^3 - t^4 / 2), t = (|xd| - h) / w, over 0 < t < 1: the force starts
-  // where the membrane touches the cage (not before), its slope rises as smoothstep(t) from 0 to
-  // kc, and it joins kc (|xd| - h - w/2) with equal value, slope and curvature (C2): once
-  // seated, the sharp law with the gap lengthened by w/2.
-  double membrane_force(double xd) const {
-    const auto& d = *p_.effects.decoupler;
-    const double beyond = std::abs(xd) - d.gap_m;
-    if (beyond <= 0) return d.kd_n_per_m * xd;
-    double seated = beyond - 0.5 * contact_width_;
-    if (beyond < contact_width_) {
-      const double t = beyond / contact_width_;
-      seated = contact_width_ * t * t * t * (1.0 - 0.5 * t);
-    }
-    return d.kd_n_per_m * xd + std::copysign(d.kc_n_per_m * seated, xd);
+  static detail::FluidState fluid(const State& x) {
+    return {x[0], x[1], x[kDecoupler], x[kDecoupler + 1]};
   }
 
   const MountParams& p_;
-  double omega_, amplitude_, Kl_, mass_, laminar_, local_, fluid_scale_, contact_width_;
+  detail::MountDynamics dynamics_;
+  double omega_, amplitude_, fluid_scale_;
   std::vector<MaxwellElement> maxwell_;
   std::vector<double> sin_, cos_;
 };

@@ -43,11 +43,14 @@ const DataSet& data() {
   return set;
 }
 
-void identify_benchmark(benchmark::State& state, bool global_fit, int time_domain_passes = 0) {
+void identify_benchmark(
+    benchmark::State& state, bool global_fit, int time_domain_passes = 0,
+    hem::CorrectionMethod method = hem::CorrectionMethod::multi_harmonic_balance) {
   const auto& d = data();
   hem::IdentifyOptions options;
   options.global_fit = global_fit;
   options.time_domain_passes = time_domain_passes;
+  options.correction_method = method;
   for (auto _ : state) {
     benchmark::DoNotOptimize(hem::identify(std::span(&d.sample, 1), d.rubber, options));
   }
@@ -61,11 +64,18 @@ void BM_IdentifyFixedPointsPimFit(benchmark::State& state) {
 BENCHMARK(BM_IdentifyFixedPointsPimFit)->Unit(benchmark::kMillisecond);
 
 // The default of hem identify: the fit repeated twice with the describing function's error
-// taken out by the time-domain model (two Table 3 protocols in the time domain).
-void BM_IdentifyWithTimeDomainCorrection(benchmark::State& state) {
+// taken out by the periodic K* of the time-domain model, from the multi-harmonic balance (two
+// Table 3 protocols of it).
+void BM_IdentifyDefault(benchmark::State& state) {
   identify_benchmark(state, true, 2);
 }
-BENCHMARK(BM_IdentifyWithTimeDomainCorrection)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IdentifyDefault)->Unit(benchmark::kMillisecond);
+
+// The same with the periodic K* by the time-domain shooting: the default before the balance.
+void BM_IdentifyTimeDomainShootingCorrection(benchmark::State& state) {
+  identify_benchmark(state, true, 2, hem::CorrectionMethod::time_domain);
+}
+BENCHMARK(BM_IdentifyTimeDomainShootingCorrection)->Unit(benchmark::kMillisecond);
 
 void BM_IdentifyFixedPointsPim(benchmark::State& state) {
   identify_benchmark(state, false);
@@ -113,6 +123,8 @@ int main(int argc, char** argv) {
         "whole identification vs a global fit alone from a 20 % start"},
        {"BM_GlobalFitFromPim", "BM_GlobalFitFromRoughStart",
         "global fit started from the PIM vs from a 20 % start"},
-       {"BM_IdentifyWithTimeDomainCorrection", "BM_IdentifyFixedPointsPimFit",
-        "identification with the time-domain correction (hem identify's default) vs without"}});
+       {"BM_IdentifyDefault", "BM_IdentifyTimeDomainShootingCorrection",
+        "hem identify's default: correction by the balance vs by time-domain shooting"},
+       {"BM_IdentifyDefault", "BM_IdentifyFixedPointsPimFit",
+        "hem identify's default vs --no-time-domain (no correction)"}});
 }

@@ -13,6 +13,7 @@
 
 #include "hem/global_fit.hpp"
 #include "hem/measurement.hpp"
+#include "hem/model_fit.hpp"
 #include "hem/params.hpp"
 #include "hem/pim.hpp"
 
@@ -43,11 +44,15 @@ struct IdentifyOptions {
   // stays the best estimate: on data of the time-domain rig the equivalent-linear model's own
   // error exceeds the noise and biases a fit of every point (fn of an orifice by > 1 Hz).
   double global_fit_max_reduced_chi2 = 3;
-  // Take the describing function's error out of the global fit: the time-domain model's K*
-  // over the equivalent-linear one at the fitted parameters multiplies the model, and the fit
-  // is repeated (this many passes; 0: the equivalent-linear model alone). On rig data the
-  // error (up to 2.2 % near fn at 1 mm) is far above the noise and biases every parameter.
+  // Take the describing function's error out of the global fit: the time-domain model's
+  // periodic K* over the equivalent-linear one at the fitted parameters multiplies the model,
+  // and the fit is repeated (this many passes; 0: the equivalent-linear model alone). On rig
+  // data the error (up to 2.2 % near fn at 1 mm) is far above the noise and biases every
+  // parameter.
   int time_domain_passes = 2;
+  // How that periodic K* is found: by the multi-harmonic balance, or by the time-domain
+  // shooting it is checked against (the same K* to 1e-4; the reference, ~100x slower).
+  CorrectionMethod correction_method = CorrectionMethod::multi_harmonic_balance;
   // Also free Kl in the global fit (the paper sets it to 0).
   bool fit_Kl = false;
   // Solver settings of the global fit; its `free` list is set per sample from what is known.

@@ -82,8 +82,21 @@ std::vector<std::complex<double>> predict(const MountParams& params,
 // The rubber-only mount of `params` (see ModelFitData::rubber_points).
 MountParams rubber_only(const MountParams& params);
 
-// K*_time-domain / K*_harmonic-balance at every point, for ModelFitData::correction.
-std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
-                                                                 std::span<const FrfPoint> points);
+// How the periodic K* of the time-domain model is found for the correction.
+enum class CorrectionMethod {
+  // The multi-harmonic balance (multi_harmonic_balance.hpp): the periodic state without a
+  // transient, ~100x faster.
+  multi_harmonic_balance,
+  // The time-domain shooting and marching (time_domain.hpp): the reference, and the way the
+  // correction was taken before.
+  time_domain,
+};
+
+// K*_periodic / K*_one-harmonic-balance at every point, for ModelFitData::correction: what the
+// describing functions miss. A point where the periodic state is not found (the balance does
+// not converge; the time domain does not settle within a few hundred periods) keeps factor 1.
+std::vector<std::complex<double>> describing_function_correction(
+    const MountParams& params, std::span<const FrfPoint> points,
+    CorrectionMethod method = CorrectionMethod::multi_harmonic_balance);
 
 }  // namespace hem
