@@ -223,13 +223,13 @@ std::vector<std::complex<double>> time_domain_correction(const MountParams& para
 std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
                                                                  std::span<const FrfPoint> points,
                                                                  CorrectionMethod method) {
-  if (method == CorrectionMethod::time_domain) return time_domain_correction(params, points);
-  // Harmonics up to 127: enough for 1e-4 on the track and orifice mounts (where the change test
-  // stops at H = 15-63); a membrane striking its cage is within 3e-4 there (255 would take it
-  // below 1e-4 at three times the cost), far below the 0.1 % a rig at 1 % noise resolves.
-  MultiHarmonicBalanceOptions options;
-  options.max_harmonics = 127;
-  const MultiHarmonicBalanceModel model(params, options);
+  // A membrane striking its cage needs harmonics up to the contact's frequency (~2 kHz): the
+  // balance then costs ~6x the shooting (bench_multi_harmonic, 93 ms against 15.5 ms a dwell),
+  // so a decoupler's parameter set keeps the shooting.
+  if (method == CorrectionMethod::time_domain || params.effects.decoupler) {
+    return time_domain_correction(params, points);
+  }
+  const MultiHarmonicBalanceModel model(params);
   std::vector<std::complex<double>> out;
   out.reserve(points.size());
   for (const auto& p : points) {
@@ -237,8 +237,7 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
     try {
       const auto s = model.solve(p.frequency_hz, p.amplitude_m);
       const std::complex<double> ratio = s.stiffness_n_per_m / s.one_harmonic_stiffness_n_per_m;
-      // At the cap (s.converged false) K* is still the balance's best; taken as well.
-      if (std::isfinite(ratio.real()) && std::isfinite(ratio.imag())) factor = ratio;
+      if (s.converged && std::isfinite(ratio.real()) && std::isfinite(ratio.imag())) factor = ratio;
     } catch (const Error&) {
       // A parameter set where the balance fails (a fit's trial far outside the valid range):
       // factor 1, as for a dwell the time domain does not settle.

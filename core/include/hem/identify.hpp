@@ -51,7 +51,7 @@ struct IdentifyOptions {
   // parameter.
   int time_domain_passes = 2;
   // How that periodic K* is found: by the multi-harmonic balance, or by the time-domain
-  // shooting it is checked against (the same K* to 1e-4; the reference, ~100x slower).
+  // shooting it is checked against (the same K* to 1e-4; the reference, 12-36x slower).
   CorrectionMethod correction_method = CorrectionMethod::multi_harmonic_balance;
   // Also free Kl in the global fit (the paper sets it to 0).
   bool fit_Kl = false;

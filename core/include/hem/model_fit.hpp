@@ -85,7 +85,8 @@ MountParams rubber_only(const MountParams& params);
 // How the periodic K* of the time-domain model is found for the correction.
 enum class CorrectionMethod {
   // The multi-harmonic balance (multi_harmonic_balance.hpp): the periodic state without a
-  // transient, ~100x faster.
+  // transient, 12-36x faster than shooting; a parameter set with a decoupler keeps the shooting
+  // (the membrane's contact needs up to 255 harmonics, where the balance is ~6x slower).
   multi_harmonic_balance,
   // The time-domain shooting and marching (time_domain.hpp): the reference, and the way the
   // correction was taken before.
