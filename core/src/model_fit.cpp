@@ -12,6 +12,7 @@
 #include "hem/error.hpp"
 #include "hem/harmonic_balance.hpp"
 #include "hem/invariant.hpp"
+#include "hem/multi_harmonic_balance.hpp"
 #include "hem/thread_pool.hpp"
 #include "hem/time_domain.hpp"
 #include "hem/units.hpp"
@@ -177,8 +178,10 @@ std::vector<std::complex<double>> predict(const MountParams& params,
   return out;
 }
 
-std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
-                                                                 std::span<const FrfPoint> points) {
+namespace {
+
+std::vector<std::complex<double>> time_domain_correction(const MountParams& params,
+                                                         std::span<const FrfPoint> points) {
   const HarmonicBalanceModel model(params);
   TimeDomainOptions options;
   options.harmonics = 1;
@@ -208,6 +211,34 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
       }
     } catch (const Error&) {
       // as above: factor 1
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
+                                                                 std::span<const FrfPoint> points,
+                                                                 CorrectionMethod method) {
+  // A membrane striking its cage needs harmonics up to the contact's frequency (~2 kHz): the
+  // balance then costs ~6x the shooting (bench_multi_harmonic, 93 ms against 15.5 ms a dwell),
+  // so a decoupler's parameter set keeps the shooting.
+  if (method == CorrectionMethod::time_domain || params.effects.decoupler) {
+    return time_domain_correction(params, points);
+  }
+  const MultiHarmonicBalanceModel model(params);
+  // The points are independent: each on a core of its own, into its own slot.
+  std::vector<std::complex<double>> out(points.size(), 1.0);
+  parallel_for(points.size(), [&](std::size_t i) {
+    const auto& p = points[i];
+    try {
+      const auto s = model.solve(p.frequency_hz, p.amplitude_m);
+      const std::complex<double> ratio = s.stiffness_n_per_m / s.one_harmonic_stiffness_n_per_m;
+      if (s.converged && std::isfinite(ratio.real()) && std::isfinite(ratio.imag())) out[i] = ratio;
+    } catch (const Error&) {
+      // A parameter set where the balance fails (a fit's trial far outside the valid range):
+      // factor 1, as for a dwell the time domain does not settle.
     }
   });
   return out;

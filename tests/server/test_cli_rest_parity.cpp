@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include <unistd.h>
+
 #include "hem/frf_csv.hpp"
 #include "hem/presets.hpp"
 #include "hem/rig.hpp"
@@ -99,12 +101,15 @@ json without_timings(json j) {
 class CliRestParity : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(std::filesystem::path(HEM_TEST_TMP_DIR) / "CliRestParity");
+    // ctest runs each test of the suite as a process of its own, in parallel: one folder each.
+    dir_ = new std::filesystem::path(std::filesystem::path(HEM_TEST_TMP_DIR) /
+                                     ("CliRestParity." + std::to_string(::getpid())));
     std::filesystem::remove_all(*dir_);
     std::filesystem::create_directories(*dir_);
     fixture_ = new Fixture(write_fixture(*dir_));
   }
   static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
     delete fixture_;
     delete dir_;
   }
