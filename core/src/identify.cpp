@@ -10,6 +10,7 @@
 
 #include "hem/error.hpp"
 #include "hem/fixed_points.hpp"
+#include "hem/frf_csv.hpp"
 #include "hem/units.hpp"
 
 namespace hem {
@@ -184,6 +185,13 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
     if (known.Ap_m2) {
       pim.Ap_m2 = {*known.Ap_m2, 0};
     } else {
+      if (out.fq_hz >= options.high_band_min_clearance * options.high_band_lo_hz) {
+        pim.untrusted_reason =
+            "fn " + format_number(std::round(out.fq_hz * 10) / 10) + " Hz lies in or near the " +
+            format_number(options.high_band_lo_hz) + "-" + format_number(options.high_band_hi_hz) +
+            " Hz band the PIM reads k_inf from, so k_inf holds the resonance and Ap and Df are "
+            "off (an orifice: take Ku and Ap from an identified inertia-track sample)";
+      }
       const double Ap = piston_area_from_high_band(band->k_inf.value, kr.value, p.Ku_n_per_m5);
       pim.Ap_m2 = {Ap, piston_area_uncertainty(Ap, p.Ku_n_per_m5, band->k_inf.uncertainty,
                                                kr.uncertainty, pim.Ku_n_per_m5.uncertainty)};
@@ -387,6 +395,24 @@ IdentificationReport identify(std::span<const IdentificationSample> samples,
   for (auto& r : results)
     report.samples.push_back(std::move(*r));
   return report;
+}
+
+IdentificationReport identify_with_track(std::span<const IdentificationSample> tracks,
+                                         IdentificationSample sample,
+                                         std::span<const FrfPoint> rubber_points,
+                                         const IdentifyOptions& options) {
+  if (tracks.empty()) throw InvalidInput(sample.name + ": no inertia-track sample for Ku and Ap");
+  for (const auto& track : tracks) {
+    if (!track.known.li_m) {
+      throw InvalidInput(track.name +
+                         ": the track sample's geometry misses li_m (Ku and Ap come from "
+                         "inertia-track samples)");
+    }
+  }
+  if (!sample.known.Ku_n_per_m5 || !sample.known.Ap_m2) sample.known.li_m.reset();
+  std::vector<IdentificationSample> all(tracks.begin(), tracks.end());
+  all.push_back(std::move(sample));
+  return identify(all, rubber_points, options);
 }
 
 }  // namespace hem

@@ -1,6 +1,8 @@
 // POST /api/samples/{id}/identify: the PIM and the global fit on the sample's stored points,
 // stored as an identification with the identified model.
 
+#include <cmath>
+
 #include "api_common.hpp"
 #include "hem/error.hpp"
 #include "hem/identify.hpp"
@@ -14,15 +16,26 @@ namespace {
 void identify_sample(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
   std::optional<long long> rubber_id;
+  std::vector<long long> track_ids;
   bool global_fit = true;
   if (!req.body.empty()) {
     const nlohmann::json json = json_body(req);
     JsonObjectReader body(json, "request body");
     rubber_id = body.optional_integer("rubber_sample_id");
+    if (const auto one = body.optional_integer("track_sample_id")) track_ids.push_back(*one);
+    if (const auto several = body.optional_number_list("track_sample_ids")) {
+      for (const double v : *several) {
+        if (!(v >= 1 && v == std::floor(v) && v < 9e15)) {
+          throw InvalidInput("request body: track_sample_ids must hold sample ids");
+        }
+        track_ids.push_back(static_cast<long long>(v));
+      }
+    }
     global_fit = body.optional_boolean("global_fit").value_or(true);
     body.finish();
   }
   IdentificationSample sample;
+  std::vector<IdentificationSample> tracks;
   std::vector<FrfPoint> rubber;
   {
     auto store = context.stores.lease();
@@ -31,6 +44,14 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     sample.known = stored.geometry;
     sample.points = store->frf_points_of_sample(id);
     if (rubber_id) rubber = store->frf_points_of_sample(*rubber_id);
+    for (const long long track_id : track_ids) {
+      const db::Sample stored_track = store->sample(track_id);
+      tracks.push_back(
+          {stored_track.name, store->frf_points_of_sample(track_id), stored_track.geometry});
+      if (tracks.back().points.empty()) {
+        throw InvalidInput("track sample " + std::to_string(track_id) + " has no dwells");
+      }
+    }
   }
   if (sample.points.empty())
     throw InvalidInput("sample " + std::to_string(id) + " has no dwells yet");
@@ -43,6 +64,7 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
   // data, not the server's failure: 422 with the reason.
   const IdentificationReport report = [&] {
     try {
+      if (!tracks.empty()) return identify_with_track(tracks, sample, rubber, options);
       return identify(std::span(&sample, 1), rubber, options);
     } catch (const NotFound& e) {
       throw HttpError(422, "not_identifiable", e.what());
@@ -50,13 +72,13 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
       throw HttpError(422, "not_identifiable", e.what());
     }
   }();
-  nlohmann::json result = identification_json(report.samples.front(), report);
+  nlohmann::json result = identification_json(report.samples.back(), report);
   auto store = context.stores.lease();
   const db::Identification identification =
       store->add_identification(id, {global_fit ? "pim+global-fit" : "pim", result.dump()});
   const db::Model model =
-      store->add_model(id, {"identified (" + report.samples.front().best_source + ")",
-                            params_to_json(report.samples.front().best).dump(), identification.id});
+      store->add_model(id, {"identified (" + report.samples.back().best_source + ")",
+                            params_to_json(report.samples.back().best).dump(), identification.id});
   result["identification_id"] = identification.id;
   result["model_id"] = model.id;
   send_json(res, result, 201);

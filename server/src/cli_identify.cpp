@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -30,11 +31,16 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 6> kOptions{{
+constexpr std::array<OptionSpec, 8> kOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
     {"rubber", true, "data of the main-rubber-only mount (kr, br from it)"},
+    {"track", true,
+     "data of inertia-track mounts of the same rubber and chamber, comma-separated: Ku and Ap "
+     "from them, averaged (the paper's way for an orifice; needs --track-geometry)"},
+    {"track-geometry", true,
+     "hem-params JSON of each --track mount (Ai, li, di, rho, mu), comma-separated"},
     {"json", false, "print JSON (the default output is a short summary)"},
     {"no-fit", false, "skip the global fit"},
     {"no-time-domain", false,
@@ -44,12 +50,14 @@ constexpr std::array<OptionSpec, 6> kOptions{{
 }};
 
 constexpr std::string_view kUsage =
-    "usage: hem identify DATA.csv --geometry G.json [--rubber RUBBER.csv] [--json]\n"
+    "usage: hem identify DATA.csv --geometry G.json [--rubber RUBBER.csv]\n"
+    "                    [--track T1.csv,T2.csv --track-geometry G1.json,G2.json] [--json]\n"
     "Identifies fn, Ku, Ap, kr, br, Df (and an orifice's equivalent length) by the paper's PIM\n"
     "(fixed point Q, Eqs. 2-5 and 47), the PIM with Ap corrected for the bias of its k_inf, and\n"
     "a global least-squares fit with parameter covariance. DATA.csv: hem-frf v1 or\n"
     "hem-timeseries v1. With Ku_n_per_m5 and Ap_m2 in G.json the sample is an orifice and li_m\n"
-    "(if given) its physical length. Without --rubber, kr and br come from G.json or are fitted.\n";
+    "(if given) its physical length; with --track, Ku and Ap come from the identified track\n"
+    "mounts (their average). Without --rubber, kr and br come from G.json or are fitted.\n";
 
 // FRF points of a hem-frf or hem-timeseries file, repeated dwells averaged.
 std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
@@ -84,6 +92,9 @@ void print_summary(std::ostream& out, const json& j) {
   line("k_inf", "k_inf_n_per_m", 1e-3, "N/mm");
   line("Df", "Df", 1, "");
   line("li (equivalent)", "li_equivalent_m", 1e3, "mm");
+  if (j["pim"]["untrusted_reason"].is_string()) {
+    out << "  paper's PIM untrusted: " << j["pim"]["untrusted_reason"].get<std::string>() << '\n';
+  }
   out << "  paper's PIM: Ap = " << value(j["pim"]["Ap_m2"], 1e6, 6)
       << " mm^2, Df = " << value(j["pim"]["Df"], 1, 6)
       << "; k_inf bias of the band mean = " << value(j["k_inf_bias_n_per_m"], 1e-3, 6) << " N/mm\n";
@@ -91,6 +102,14 @@ void print_summary(std::ostream& out, const json& j) {
     out << "  global fit: " << j["global_fit"]["termination"].get<std::string>()
         << ", reduced chi2 " << value(j["global_fit"]["reduced_chi2"], 1, 4) << '\n';
   }
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 }  // namespace
@@ -113,6 +132,23 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   sample.points = read_points(data_path, err);
   std::vector<FrfPoint> rubber;
   if (const auto path = args.value("rubber")) rubber = read_points(*path, err);
+  // --track A.csv,B.csv with --track-geometry GA.json,GB.json: one geometry per track file.
+  std::vector<IdentificationSample> tracks;
+  if (const auto paths = args.value("track")) {
+    const auto files = split_list(*paths);
+    const auto geometries = split_list(args.required("track-geometry"));
+    if (geometries.size() != files.size()) {
+      throw InvalidInput("--track-geometry needs one file per --track file (" +
+                         std::to_string(files.size()) + " tracks, " +
+                         std::to_string(geometries.size()) + " geometries)");
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      tracks.push_back(
+          {files[i], read_points(files[i], err), load_params_file(geometries[i]).params});
+    }
+  } else if (args.has("track-geometry")) {
+    throw InvalidInput("--track-geometry needs --track (the track mounts' data)");
+  }
 
   IdentifyOptions options;
   options.global_fit = !args.has("no-fit");
@@ -120,18 +156,19 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   // What the data cannot give (no hydraulic loss at fn, k_inf below kr) is said of the data.
   const IdentificationReport report = [&] {
     try {
+      if (!tracks.empty()) return identify_with_track(tracks, sample, rubber, options);
       return identify(std::span(&sample, 1), rubber, options);
     } catch (const NumericalFailure& e) {
       throw NumericalFailure(data_path + ": cannot identify: " + e.what());
     }
   }();
-  const json j = identification_json(report.samples.front(), report);
+  const json j = identification_json(report.samples.back(), report);
   if (args.has("json")) {
     out << j.dump(2) << '\n';
   } else {
     print_summary(out, j);
   }
-  const auto& s = report.samples.front();
+  const auto& s = report.samples.back();
   err << "hem identify: " << sample.points.size() << " points, fq "
       << format_number(std::round(s.fq_hz * 1000) / 1000) << " Hz, kr from " << s.kr_source
       << ", br from " << s.br_source << '\n';

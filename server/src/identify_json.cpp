@@ -120,22 +120,27 @@ json identification_json(const SampleIdentification& s, const IdentificationRepo
   for (std::size_t i = 0; i < p.Df.Df_per_point.size(); ++i) {
     df_points.push_back({{"amplitude_m", p.Df.amplitudes_m[i]}, {"Df", p.Df.Df_per_point[i]}});
   }
+  // An untrusted PIM (fn in its k_inf band) gives no Ap or Df, only the reason: a number
+  // several times off would be read as a result.
+  const bool trusted = p.untrusted_reason.empty();
+  const auto trusted_value = [&](double v) { return trusted ? json(v) : json(nullptr); };
   out["pim"] = {
       {"fn_hz", p.fn_hz.value},
       {"Ku_n_per_m5", p.Ku_n_per_m5.value},
       {"k_inf_n_per_m", p.k_inf_n_per_m.value},
       {"k_inf_amplitude_m", p.k_inf_amplitude_m},
-      {"Ap_m2", p.Ap_m2.value},
+      {"Ap_m2", trusted_value(p.Ap_m2.value)},
       {"li_equivalent_m", p.li_equivalent_m.value},
-      {"Df", p.Df.Df},
-      {"Df_per_amplitude", df_points},
+      {"Df", trusted_value(p.Df.Df)},
+      {"Df_per_amplitude", trusted ? df_points : json::array()},
+      {"untrusted_reason", trusted ? json(nullptr) : json(p.untrusted_reason)},
       {"uncertainty",
        {{"fn_hz", p.fn_hz.uncertainty},
         {"Ku_n_per_m5", p.Ku_n_per_m5.uncertainty},
         {"k_inf_n_per_m", p.k_inf_n_per_m.uncertainty},
-        {"Ap_m2", p.Ap_m2.uncertainty},
+        {"Ap_m2", trusted_value(p.Ap_m2.uncertainty)},
         {"li_equivalent_m", p.li_equivalent_m.uncertainty},
-        {"Df", p.Df.Df_uncertainty}}},
+        {"Df", trusted_value(p.Df.Df_uncertainty)}}},
       {"params", params_to_json(p.params)},
   };
   out["pim_corrected"] = {

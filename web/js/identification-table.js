@@ -31,6 +31,11 @@ function columns(result) {
     k_inf_n_per_m: [pim.k_inf_n_per_m, pu.k_inf_n_per_m], Df: [pim.Df, pu.Df],
     li_equivalent_m: [pim.li_equivalent_m, pu.li_equivalent_m],
   };
+  // fn inside the band the PIM reads k∞ from: its Ap and Df are not numbers to read (the server
+  // gives none), and the cell says so.
+  if (pim.untrusted_reason) {
+    for (const key of ['Ap_m2', 'Df']) pimColumn[key] = { untrusted: pim.untrusted_reason };
+  }
   const cu = corrected.uncertainty || {};
   const correctedColumn = {
     ...pimColumn,
@@ -54,6 +59,7 @@ function columns(result) {
 }
 
 function cell(entry, row) {
+  if (entry && entry.untrusted) return h('span', { class: 'untrusted', title: entry.untrusted }, 'not trusted: see below');
   if (!entry || entry[0] === undefined || entry[0] === null) return '–';
   const [value, sigma, held] = entry;
   const text = withUncertainty(value * row.scale, sigma === undefined ? NaN : sigma * row.scale);
@@ -77,6 +83,7 @@ export function identificationTable(result) {
 // The sentences under the table: the PIM's bias, Q, P, where kr and br came from, the fit.
 export function identificationNotes(result) {
   const notes = [];
+  if (result.pim && result.pim.untrusted_reason) notes.push(`The paper's PIM is not trusted here: ${result.pim.untrusted_reason}.`);
   const q = result.fixed_point_Q;
   if (q) {
     notes.push(`Q at ${withUncertainty(q.frequency_hz, q.frequency_uncertainty_hz)} Hz with k = ${sig(q.k_n_per_m / 1e3, 5)} N/mm gives fn (Eq. 37).`);

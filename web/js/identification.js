@@ -7,7 +7,7 @@ import { csvButton } from './export.js';
 import { slug } from './format.js';
 import { identificationNotes, identificationTable } from './identification-table.js';
 
-export function identificationCard(sample, rubber, { onModelChanged }) {
+export function identificationCard(sample, rubber, track, { onModelChanged }) {
   const status = h('p', { class: 'status', role: 'status' });
   const result = h('div', { class: 'table-wrap' });
   const button = h('button', { type: 'button', class: 'primary', onclick: run }, 'Identify');
@@ -16,7 +16,7 @@ export function identificationCard(sample, rubber, { onModelChanged }) {
     h('div', { class: 'card-head' }, h('h3', { id: heading }, 'Identification: PIM and global fit'),
       csvButton(() => result.querySelector('table'), () => `${slug(sample.name)}-identification`)),
     h('p', { class: 'muted' }, 'The paper\'s parameter identification method from the fixed points, the same corrected for its k∞ bias, and a global least-squares fit of all points; values ± one standard deviation.'),
-    h('div', { class: 'actions' }, rubber.element, button),
+    h('div', { class: 'actions' }, rubber.element, track.element, button),
     status, result);
 
   if (sample.kind === 'rubber') {
@@ -29,7 +29,7 @@ export function identificationCard(sample, rubber, { onModelChanged }) {
     status.className = 'status';
     status.textContent = 'Identifying…';
     try {
-      const report = await postJson(`/api/samples/${sample.id}/identify`, rubber.body());
+      const report = await postJson(`/api/samples/${sample.id}/identify`, { ...rubber.body(), ...track.body() });
       result.replaceChildren(identificationTable(report), identificationNotes(report));
       status.textContent = `Identified; the plots now overlay this model (model ${report.model_id}).`;
       onModelChanged();

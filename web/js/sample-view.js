@@ -9,6 +9,7 @@ import { kindLabel } from './format.js';
 import { identificationCard } from './identification.js';
 import { propertyPlot } from './property-plot.js';
 import { rubberPicker } from './rubber-picker.js';
+import { trackPicker } from './track-picker.js';
 import { runsCard } from './runs-card.js';
 import { uploadZone } from './upload.js';
 
@@ -42,6 +43,6 @@ export async function sampleView(id, { samples, reload }) {
     h('div', { class: 'sample-grid' },
       h('div', { class: 'main-column' }, plot.element, runsCard(sample)),
       h('div', { class: 'side' }, fixedPointsCard(sample), upload)),
-    identificationCard(sample, rubber, { onModelChanged: refresh }).element,
+    identificationCard(sample, rubber, trackPicker(samples, sample), { onModelChanged: refresh }).element,
     diagnosisCard(sample, rubberPicker(samples, sample), { onModelChanged: refresh }).element);
 }

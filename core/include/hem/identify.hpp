@@ -32,6 +32,10 @@ struct IdentifyOptions {
   // The band of the paper's k_inf (Section 2.4), at the smallest amplitude measured there.
   double high_band_lo_hz = 50;
   double high_band_hi_hz = 200;
+  // The PIM's Ap from k_inf is said untrusted when fn is above high_band_lo_hz times this: the
+  // band mean of k then holds the resonance (the tracks' fn of 16-27 Hz are below 0.7 x 50 Hz,
+  // the orifices' 57 and 155 Hz are in the band).
+  double high_band_min_clearance = 0.7;
   // Df (Eq. 47) from the amplitude curves whose frequency step at fn is at most this fraction
   // of fn (Case 1's 2 Hz at the tracks' 16-27 Hz, Case 2's 5 Hz at the orifices' 57-155 Hz), all
   // curves spanning fn if none is that fine.
@@ -78,6 +82,10 @@ struct PimResult {
   Estimate li_equivalent_m;  // Section 4.3 for an orifice; the physical li for a track
   LocalLossFit Df;           // Eq. (47)
   MountParams params;        // the complete parameter set of this step
+  // Why Ap (and so Df) of this step cannot be trusted, empty when they can: fn at or inside the
+  // band k_inf is read from (an orifice taken as a track: its resonance lifts the band mean, Ap
+  // and Df come out several times off). Ku and Ap from an identified track sample avoid it.
+  std::string untrusted_reason;
 };
 
 // The PIM with Ap corrected for the bias of k_inf, and the P-Q cross-check.
@@ -129,5 +137,16 @@ std::vector<FrfPoint> average_repeated_points(std::span<const FrfPoint> points);
 IdentificationReport identify(std::span<const IdentificationSample> samples,
                               std::span<const FrfPoint> rubber_points,
                               const IdentifyOptions& options = {});
+
+// The paper's way for an orifice (Section 4.3): Ku and Ap from identified inertia-track samples
+// of the same rubber and chamber (the average of their PIM Ku and corrected Ap: the paper's
+// 38.6 GN/m^5 is the average of its three tracks), then the orifice's equivalent length, Df and
+// the rest; the orifice's own li (its physical length) is not held. `sample` keeps a Ku or Ap it
+// knows. The report holds the tracks first, the sample last. Throws InvalidInput on no track or
+// a track without li_m.
+IdentificationReport identify_with_track(std::span<const IdentificationSample> tracks,
+                                         IdentificationSample sample,
+                                         std::span<const FrfPoint> rubber_points,
+                                         const IdentifyOptions& options = {});
 
 }  // namespace hem
