@@ -21,6 +21,7 @@ add_library(hem_server
   src/api_diagnose.cpp
   src/api_docs.cpp
   src/api_effects.cpp
+  src/api_paper.cpp
   src/job_queue.cpp
   src/api_model.cpp
   src/api_openapi.cpp

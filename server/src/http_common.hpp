@@ -43,6 +43,7 @@ class HttpError : public std::runtime_error {
 void register_model_routes(httplib::Server& server);
 void register_openapi_route(httplib::Server& server);
 void register_effects_routes(httplib::Server& server);
+void register_paper_routes(httplib::Server& server);
 // docs/ beside the web folder (docs_folder), for the Help view.
 std::filesystem::path docs_folder(const std::filesystem::path& web_root);
 void register_docs_routes(httplib::Server& server, const std::filesystem::path& web_root);

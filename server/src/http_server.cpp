@@ -284,6 +284,7 @@ struct HttpServer::Impl {
     http::register_model_routes(http);
     http::register_openapi_route(http);
     http::register_effects_routes(http);
+    http::register_paper_routes(http);
     http::register_docs_routes(http, options.web_root);
     http::register_sample_routes(http, *api);
     http::register_rig_routes(http, *api);

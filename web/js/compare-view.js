@@ -16,6 +16,28 @@ const axis = {
   k2: "out-of-phase stiffness k' (N/mm)", phi: 'loss angle φ (deg)', b: 'equivalent damping b (N·s/mm)',
 };
 const patterns = ['', '7 4', '2 3', '10 3 2 3'];
+// The numbers the paper prints for its figures (GET /api/paper/figures), fetched once.
+let paperNumbers;
+const paperFigures = () => (paperNumbers ||= getJson('/api/paper/figures').then((r) => r.numbers, () => []));
+
+// The paper's numbers of a figure as series beside the curves: a hollow diamond for a measured
+// minimum or peak, a thin dotted line over its band for a mean level, in the colour of the
+// chosen sample of that kind (only for kinds on the plot).
+function paperSeries(numbers, figureId, chosen) {
+  const out = [];
+  for (const n of numbers.filter((x) => x.figure === figureId && x.property === 'K')) {
+    const i = chosen.findIndex((s) => s.kind === n.kind);
+    if (i < 0) continue;
+    const color = palette[i % palette.length];
+    const value = `${n.modulus_n_per_mm} N/mm`;
+    if (n.frequency_hz !== undefined) {
+      out.push({ label: `paper: ${n.label}, ${value} at ${n.frequency_hz} Hz`, color, points: [[n.frequency_hz, n.modulus_n_per_mm]], line: false, paper: true });
+    } else {
+      out.push({ label: `paper: ${n.label}, ${value}`, color, points: [[n.from_hz, n.modulus_n_per_mm], [n.to_hz, n.modulus_n_per_mm]], dash: '2 4', width: 1.5, paper: true });
+    }
+  }
+  return out;
+}
 const amplitudeKey = (a) => Number(a.toPrecision(6));
 
 export function compareView(samples, { figure: initialFigure = '5' } = {}) {
@@ -80,9 +102,9 @@ export function compareView(samples, { figure: initialFigure = '5' } = {}) {
       chartHolder.replaceChildren(h('p', { class: 'muted' }, 'Choose a figure or some samples.'));
       return;
     }
-    let all;
+    let all, numbers;
     try {
-      all = await Promise.all(chosen.map((s) => points(s.id)));
+      [all, numbers] = await Promise.all([Promise.all(chosen.map((s) => points(s.id))), paperFigures()]);
     } catch (error) {
       chartHolder.replaceChildren(h('p', { class: 'error' }, error.message));
       return;
@@ -101,6 +123,7 @@ export function compareView(samples, { figure: initialFigure = '5' } = {}) {
       });
     });
     const figure = figures.find((f) => f.id === state.figure);
+    if (figure && series.length && state.property === 'K') series.push(...paperSeries(numbers, figure.id, chosen));
     const p = property(state.property);
     chartHolder.replaceChildren(series.length
       ? chartFigure({ title: figure ? figure.title : 'comparison', xLabel: 'frequency (Hz)', yLabel: axis[state.property], logX: state.log, series, width: 1000, height: 560 },

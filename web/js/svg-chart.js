@@ -43,6 +43,8 @@ function tickLabel(v, step) {
   return v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9)));
 }
 
+const diamond = (x, y, colour, cls) => `<path${cls ? ` class="${cls}"` : ''} d="M${px(x)},${px(y - 7)}L${px(x + 7)},${px(y)}L${px(x)},${px(y + 7)}L${px(x - 7)},${px(y)}Z" fill="#ffffff" fill-opacity="0.6" stroke="${colour}" stroke-width="2"/>`;
+
 export function renderChart({ title, xLabel, yLabel, logX = false, series, width = 800, height = 500, zeroLine = false }) {
   const ok = ([x, y]) => Number.isFinite(x) && Number.isFinite(y) && !(logX && x <= 0);
   let xLo = Infinity, xHi = -Infinity, yLo = Infinity, yHi = -Infinity;
@@ -93,13 +95,17 @@ export function renderChart({ title, xLabel, yLabel, logX = false, series, width
   series.forEach((s, i) => {
     const colour = s.color || palette[i % palette.length];
     const points = s.points.filter(ok);
-    out.push(`<g class="series" clip-path="url(#frame)"><title>${escape(s.label)}</title>`);
+    out.push(`<g class="series${s.paper ? ' paper' : ''}" clip-path="url(#frame)"><title>${escape(s.label)}</title>`);
     if (s.line !== false && points.length) {
       const d = points.map(([x, y], j) => `${j ? 'L' : 'M'}${px(mapX(x))},${px(mapY(y))}`).join('');
       out.push(`<path d="${d}" fill="none" stroke="${colour}" stroke-width="${s.width || 2}"${dash(s)}/>`);
     }
     if (s.markers) {
       for (const [x, y] of points) out.push(`<circle cx="${px(mapX(x))}" cy="${px(mapY(y))}" r="3" fill="${colour}"/>`);
+    }
+    // A number the paper prints: a hollow diamond, apart from the measured points' dots.
+    if (s.paper && s.line === false) {
+      for (const [x, y] of points) out.push(diamond(mapX(x), mapY(y), colour, 'paper-mark'));
     }
     out.push('</g>');
   });
@@ -109,6 +115,7 @@ export function renderChart({ title, xLabel, yLabel, logX = false, series, width
     const y = top + 8 + 20 * row, x = width - right + 16;
     out.push(`<g class="legend"><line x1="${x}" y1="${y}" x2="${x + 24}" y2="${y}" stroke="${colour}" stroke-width="2"${dash(s)}${s.line === false ? ' stroke-opacity="0"' : ''}/>`
       + `${s.markers ? `<circle cx="${x + 12}" cy="${y}" r="3" fill="${colour}"/>` : ''}`
+      + `${s.paper && s.line === false ? diamond(x + 12, y, colour, '') : ''}`
       + `<text x="${x + 30}" y="${y + 4}">${escape(s.label)}</text></g>`);
   });
   out.push('</svg>\n');

@@ -194,11 +194,27 @@ export const scenarios = [
         await page.locator(`[data-figure="${figure}"]`).click();
         const chart = page.locator('.compare-chart svg.plot');
         await chart.locator('title', { hasText: `Fig. ${figure}:` }).first().waitFor({ state: 'attached' });
-        const legend = await chart.locator('g.legend text').allTextContents();
+        const all = await chart.locator('g.legend text').allTextContents();
+        const legend = all.filter((l) => !l.startsWith('paper: '));
         const samples = [...new Set(legend.map((l) => l.split(' · ')[0]))];
         assert.deepEqual(samples, names, `Fig. ${figure}`);
         assert.equal(legend.length, names.length * 2, `Fig. ${figure}: 0.1 and 1 mm of each`);
-        assert.equal(await chart.locator('g.series path').count(), names.length * 2);
+        assert.equal(await chart.locator('g.series:not(.paper) path').count(), names.length * 2);
+        if (figure === '5') {
+          // The paper's numbers beside the curves, from GET /api/paper/figures: the measured
+          // minimum and peak of types 2 and 3 as diamonds, the printed means as levels.
+          const served = await (await page.request.get(`${url}api/paper/figures`)).json();
+          const fig5 = served.numbers.filter((n) => n.figure === '5');
+          assert.equal(await chart.locator('path.paper-mark').count(), fig5.filter((n) => n.frequency_hz !== undefined).length);
+          assert.equal(await chart.locator('path.paper-mark').count(), 4);
+          const marks = all.filter((l) => l.startsWith('paper: '));
+          assert.equal(marks.length, fig5.length);
+          assert.ok(marks.includes('paper: type 2 second minimum, 209.29 N/mm at 132 Hz'), marks.join('; '));
+          assert.ok(marks.includes('paper: type 3 second peak, 402.38 N/mm at 170 Hz'), marks.join('; '));
+          assert.ok(marks.includes('paper: type 1 K∞ (50-200 Hz), 564.08 N/mm'), marks.join('; '));
+        } else {
+          assert.equal(await chart.locator('path.paper-mark').count(), 0, `Fig. ${figure}: no paper marks`);
+        }
         if (figure === '6') {
           await page.locator('.compare-view [role=tab][data-tab="k"]').click();
           await chart.locator('text', { hasText: 'in-phase stiffness k (N/mm)' }).waitFor();
