@@ -42,6 +42,10 @@ json build() {
       {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}});
   paths["/api/effects/{id}"]["parameters"] = effect_id;
   paths["/api/effects/{id}"]["get"] = operation("one effect of the catalogue", "the effect");
+  paths["/api/paper/figures"]["get"] = operation(
+      "the numbers the paper prints for its figures: per number figure, kind, label, property "
+      "K, modulus_n_per_mm and frequency_hz (an extremum) or from_hz, to_hz (a mean level)",
+      "{source, numbers: [...]}", false);
   paths["/api/docs"]["get"] =
       operation("the help pages (docs/ of the project)", "{pages: [{name, title}]}", false);
   paths["/api/docs/{page}"]["parameters"] = json::array(
@@ -75,9 +79,11 @@ json build() {
   paths["/api/samples/{id}/fixed-points"]["get"] =
       operation("fixed points P, Q, R, S, T (as hem fixed-points --json)", "{P, Q, R, S, T}");
   paths["/api/samples/{id}/identify"]["parameters"] = sample_id;
-  paths["/api/samples/{id}/identify"]["post"] =
-      operation("the paper's PIM and the global fit; body may name rubber_sample_id",
-                "as hem identify --json");
+  paths["/api/samples/{id}/identify"]["post"] = operation(
+      "the paper's PIM and the global fit; body may name rubber_sample_id (kr, br "
+      "from it), track_sample_id or track_sample_ids (Ku and Ap from those inertia-track "
+      "samples, averaged: the paper's way for an orifice), global_fit",
+      "as hem identify --json");
   paths["/api/samples/{id}/identifications"]["parameters"] = sample_id;
   paths["/api/samples/{id}/identifications"]["get"] =
       operation("stored identifications of a sample, newest last", "{identifications: [...]}");
