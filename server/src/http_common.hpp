@@ -48,6 +48,7 @@ class ApiRoutes;
 // Routes of each area, registered with their descriptions (api_routes.hpp).
 void register_model_routes(ApiRoutes& routes);
 void register_effects_routes(ApiRoutes& routes);
+void register_paper_routes(ApiRoutes& routes);
 // docs/ beside the web folder (docs_folder), for the Help view.
 std::filesystem::path docs_folder(const std::filesystem::path& web_root);
 void register_docs_routes(ApiRoutes& routes, const std::filesystem::path& web_root);

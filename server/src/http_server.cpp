@@ -292,6 +292,7 @@ struct HttpServer::Impl {
                });
     http::register_model_routes(routes);
     http::register_effects_routes(routes);
+    http::register_paper_routes(routes);
     http::register_docs_routes(routes, options.web_root);
     http::register_sample_routes(routes, *api);
     http::register_rig_routes(routes, *api);

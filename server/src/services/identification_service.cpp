@@ -18,15 +18,21 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
   IdentifyOptions options;
   options.global_fit = request.global_fit;
   if (!request.describing_function_correction) options.time_domain_passes = 0;
+  for (auto& track : request.tracks) {
+    if (track.points.empty()) throw InvalidInput(track.name + ": no data points");
+    track.points = average_repeated_points(track.points);
+  }
   IdentificationOutcome outcome;
   try {
-    outcome.report = identify(std::span(&sample, 1), rubber, options);
+    outcome.report = request.tracks.empty()
+                         ? identify(std::span(&sample, 1), rubber, options)
+                         : identify_with_track(request.tracks, sample, rubber, options);
   } catch (const NotFound& e) {  // no fixed point Q in the data
     throw NotIdentifiable(e.what());
   } catch (const NumericalFailure& e) {
     throw NotIdentifiable(e.what());
   }
-  outcome.json = identification_json(outcome.report.samples.front(), outcome.report);
+  outcome.json = identification_json(outcome.report.samples.back(), outcome.report);
   outcome.point_count = sample.points.size();
   return outcome;
 }

@@ -18,6 +18,9 @@ struct IdentificationRequest {
   PartialMountParams known;
   std::vector<FrfPoint> points;         // as measured: repeated dwells are averaged here
   std::vector<FrfPoint> rubber_points;  // the main-rubber-only mount's, or empty
+  // Identified inertia-track mounts of the same rubber and chamber: an orifice then takes Ku and
+  // Ap from them, the paper's way (identify_with_track); empty: the sample alone.
+  std::vector<IdentificationSample> tracks;
   bool global_fit = true;
   // The describing-function correction of the global fit (`hem identify --no-time-domain`
   // turns it off).
@@ -25,8 +28,8 @@ struct IdentificationRequest {
 };
 
 struct IdentificationOutcome {
-  IdentificationReport report;
-  nlohmann::json json;          // as `hem identify --json` prints it
+  IdentificationReport report;  // with tracks: the tracks first, the sample last
+  nlohmann::json json;          // the sample's, as `hem identify --json` prints it
   std::size_t point_count = 0;  // after averaging
 };
 
