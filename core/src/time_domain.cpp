@@ -125,9 +125,8 @@ TimeScales time_scales(const MountParams& p, double fluid_velocity_m_per_s) {
   TimeScales scales;
   if (const auto& d = p.effects.decoupler) {
     const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
-    const double free2 = (bulk * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;
-    track2 += free2;  // the coupled modes lie below the sum
-    scales.contact_hz = units::rad_per_s_to_hz(std::sqrt(free2 + d->kc_n_per_m / mass));
+    track2 += (bulk * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;  // coupled modes lie below
+    scales.contact_hz = detail::contact_frequency_hz(p);
   }
   scales.natural_hz = units::rad_per_s_to_hz(std::sqrt(track2));
   // Track friction linearised at the expected velocity: laminar C, the local loss
