@@ -2,8 +2,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
 find_package(Ceres REQUIRED)  # nonlinear least squares and covariance of the global fit
 
-# One concept per file: every src/*.cpp is part of the library.
-file(GLOB HEM_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+# One concept per file, one folder per stage of the flow (model, measurement, fixed_points,
+# identification, diagnosis, io, support): every src/**/*.cpp is part of the library.
+file(GLOB_RECURSE HEM_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 add_library(hem_core ${HEM_CORE_SOURCES})
 add_library(hem::core ALIAS hem_core)
 target_include_directories(hem_core PUBLIC include PRIVATE src)

@@ -21,7 +21,7 @@ target_link_libraries(hem_test_support INTERFACE GTest::gtest GTest::gtest_main 
 # <resolv.h>, defines the macro _res that Eigen uses as a name (docs/architecture.md).
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 function(hem_add_tests area)
-  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/test_*.cpp")
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/test_*.cpp")
   add_executable(test_${area} ${sources})
   target_link_libraries(test_${area} PRIVATE ${ARGN} hem_test_support hem_warnings)
   target_precompile_headers(test_${area} PRIVATE <Eigen/Dense> <gtest/gtest.h>

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 #include "hem_db/error.hpp"
 
 namespace hem::db::detail {

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 #include "hem_db/migrations.hpp"
 #include "hem_db/transaction.hpp"
 #include "store_detail.hpp"

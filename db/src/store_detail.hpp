@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "hem/params.hpp"
+#include "hem/model/params.hpp"
 #include "hem_db/records.hpp"
 #include "hem_db/statement.hpp"
 

@@ -6,8 +6,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include "hem/error.hpp"
-#include "hem/units.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 #include "hem_db/signal_blob.hpp"
 #include "hem_db/store.hpp"
 #include "hem_db/transaction.hpp"

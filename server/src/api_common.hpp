@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "api_routes.hpp"
-#include "hem/measurement.hpp"
+#include "hem/measurement/measurement.hpp"
 #include "hem_db/records.hpp"
 #include "http_common.hpp"
 #include "job_queue.hpp"

@@ -6,11 +6,11 @@
 #include <algorithm>
 
 #include "api_common.hpp"
-#include "hem/diagnosis.hpp"
-#include "hem/effect_candidates.hpp"
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/identify.hpp"
+#include "hem/diagnosis/diagnosis.hpp"
+#include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/diagnosis_json.hpp"
 #include "hem_server/json_body.hpp"
 #include "hem_server/json_text.hpp"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "api_routes.hpp"
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::server::http {
 namespace {

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "api_routes.hpp"
-#include "hem/effect_catalogue.hpp"
+#include "hem/model/effect_catalogue.hpp"
 #include "hem_server/effect_catalogue_json.hpp"
 
 namespace hem::server::http {

@@ -3,8 +3,8 @@
 // 422 by the handlers that run the model (the shared exception handler would answer a
 // NumericalFailure with 500, as if the server had failed).
 
-#include "hem/error.hpp"
-#include "hem/step_budget.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/step_budget.hpp"
 #include "http_common.hpp"
 
 namespace hem::server::http {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "api_common.hpp"
-#include "hem/error.hpp"
-#include "hem/identify.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/identify_json.hpp"
 #include "hem_server/json_body.hpp"
 #include "hem_server/params_json.hpp"

@@ -2,7 +2,7 @@
 // mean levels of K), which the dashboard marks beside the curves of its Fig. 5.
 
 #include "api_routes.hpp"
-#include "hem/paper_figures.hpp"
+#include "hem/model/paper_figures.hpp"
 
 namespace hem::server::http {
 

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/presets.hpp"
-#include "hem/thread_pool.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/thread_pool.hpp"
 #include "hem_server/params_json.hpp"
 
 namespace hem::server {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::server {
 namespace {

@@ -5,14 +5,14 @@
 #include <memory>
 #include <sstream>
 
-#include "hem/csv_reader.hpp"
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/presets.hpp"
-#include "hem/signal.hpp"
-#include "hem/step_budget.hpp"
-#include "hem/timeseries_csv.hpp"
-#include "hem/units.hpp"
+#include "hem/io/csv_reader.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/step_budget.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 #include "services/measured_run.hpp"
 

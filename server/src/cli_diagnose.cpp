@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "hem/diagnosis.hpp"
-#include "hem/error.hpp"
-#include "hem/identify.hpp"
+#include "hem/diagnosis/diagnosis.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/cli_common.hpp"

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "hem/effect_catalogue.hpp"
-#include "hem/error.hpp"
+#include "hem/model/effect_catalogue.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/effect_catalogue_json.hpp"

@@ -6,13 +6,13 @@
 #include <iostream>
 #include <ostream>
 
-#include "hem/csv_reader.hpp"
-#include "hem/error.hpp"
-#include "hem/finite_output.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/signal.hpp"
-#include "hem/timeseries_csv.hpp"
-#include "hem/units.hpp"
+#include "hem/io/csv_reader.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/finite_output.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 

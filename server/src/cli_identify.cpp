@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "hem/csv_reader.hpp"
-#include "hem/equivalent_linear.hpp"
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/identify.hpp"
-#include "hem/signal.hpp"
-#include "hem/timeseries_csv.hpp"
-#include "hem/units.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/io/csv_reader.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/cli_common.hpp"

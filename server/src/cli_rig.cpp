@@ -4,12 +4,12 @@
 #include <cmath>
 #include <ostream>
 
-#include "hem/error.hpp"
-#include "hem/finite_output.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/rig.hpp"
-#include "hem/step_budget.hpp"
-#include "hem/timeseries_csv.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/finite_output.hpp"
+#include "hem/support/step_budget.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_common.hpp"
 #include "hem_server/params_json.hpp"

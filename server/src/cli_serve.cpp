@@ -11,7 +11,7 @@
 #include <iostream>
 #include <thread>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/http_server.hpp"

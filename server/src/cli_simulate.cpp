@@ -7,11 +7,11 @@
 #include <optional>
 #include <ostream>
 
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/presets.hpp"
-#include "hem/time_domain.hpp"
-#include "hem/units.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/model/time_domain.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/cli_common.hpp"

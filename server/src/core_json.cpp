@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "hem/dynamic_properties.hpp"
-#include "hem/units.hpp"
+#include "hem/measurement/dynamic_properties.hpp"
+#include "hem/support/units.hpp"
 
 namespace hem::server {
 

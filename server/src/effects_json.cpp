@@ -4,8 +4,8 @@
 #include <set>
 #include <string>
 
-#include "hem/error.hpp"
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/json_text.hpp"
 
 namespace hem::server {

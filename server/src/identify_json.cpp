@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/units.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 
 namespace hem::server {

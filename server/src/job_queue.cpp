@@ -1,7 +1,7 @@
 #include "job_queue.hpp"
 
-#include "hem/error.hpp"
-#include "hem/thread_pool.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/thread_pool.hpp"
 #include "http_common.hpp"
 
 namespace hem::server::http {

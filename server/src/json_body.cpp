@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "hem/error.hpp"
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/json_text.hpp"
 
 namespace hem::server {

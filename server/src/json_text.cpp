@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "hem/error.hpp"
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::server {
 

@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "hem/error.hpp"
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/effects_json.hpp"
 #include "hem_server/json_text.hpp"
 

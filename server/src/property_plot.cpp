@@ -4,10 +4,10 @@
 #include <cmath>
 #include <map>
 
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/harmonic_balance.hpp"
-#include "hem/units.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/model/harmonic_balance.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/core_json.hpp"
 
 namespace hem::server {

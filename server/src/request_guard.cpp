@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
 
 namespace hem::server::http {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <string_view>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::server {
 namespace {

@@ -12,10 +12,10 @@
 #include <string_view>
 #include <vector>
 
-#include "hem/frf_csv.hpp"
-#include "hem/measurement.hpp"
-#include "hem/timeseries_csv.hpp"
-#include "hem/units.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/support/units.hpp"
 
 namespace {
 

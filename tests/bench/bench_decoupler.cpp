@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "bench_compare.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/time_domain.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/model/time_domain.hpp"
 
 namespace {
 

@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "bench_compare.hpp"
-#include "hem/diagnosis.hpp"
-#include "hem/identify.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
-#include "hem/thread_pool.hpp"
+#include "hem/diagnosis/diagnosis.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/thread_pool.hpp"
 
 namespace {
 

@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "bench_compare.hpp"
-#include "hem/equivalent_linear.hpp"
-#include "hem/fixed_points.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
 
 namespace {
 

@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "bench_compare.hpp"
-#include "hem/global_fit.hpp"
-#include "hem/identify.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
+#include "hem/identification/global_fit.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
 
 namespace {
 

@@ -4,12 +4,12 @@
 #include <vector>
 
 #include "bench_compare.hpp"
-#include "hem/equivalent_linear.hpp"
-#include "hem/paper_search.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/time_domain.hpp"
-#include "hem/units.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/paper_search.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/model/time_domain.hpp"
+#include "hem/support/units.hpp"
 
 namespace {
 

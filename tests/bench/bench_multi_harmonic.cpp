@@ -1,13 +1,13 @@
 // The periodic steady state by the multi-harmonic balance against the time-domain shooting it
-// is checked against (tests/core/test_multi_harmonic_balance.cpp, K* within 1e-4): one dwell of
-// sample 1 near its resonance, one of the decoupler preset with the membrane on its cage, and
+// is checked against (tests/core/model/test_multi_harmonic_balance.cpp, K* within 1e-4): one dwell
+// of sample 1 near its resonance, one of the decoupler preset with the membrane on its cage, and
 // the paper's Table 3 protocol (174 dwells) on sample 1.
 
 #include "bench_compare.hpp"
-#include "hem/multi_harmonic_balance.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/time_domain.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/model/multi_harmonic_balance.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/model/time_domain.hpp"
 
 namespace {
 

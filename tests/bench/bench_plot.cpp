@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "bench_compare.hpp"
-#include "hem/fixed_points.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
 #include "hem_server/core_json.hpp"
 #include "hem_server/property_plot.hpp"
 #include "hem_server/svg_plot.hpp"

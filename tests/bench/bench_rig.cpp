@@ -3,9 +3,9 @@
 // run on one thread. Wall time: the dwells run on every core of the thread pool.
 
 #include "bench_compare.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/thread_pool.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/thread_pool.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "hem/signal.hpp"
+#include "hem/measurement/signal.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 """The peer of `hem simulate --method time-domain` on the paper's Table 3: a vectorised NumPy RK4.
 
 The paper's model, Eqs. (16)-(17) of Fan & Lu (2007) as docs/model.md and
-core/src/time_domain.cpp write them for a mount without effects (sample 1):
+core/src/model/time_domain.cpp write them for a mount without effects (sample 1):
 
     rho li y2'' = (p2 - p1) - rho li C y2' - rho li (Df xi_d / (2 li)) |y2'| y2'
     p1 = Ku (Ai y2 - Ap y1),  p2 = -Kl Ai y2,  C = 32 mu / (rho di^2)

@@ -1,8 +1,8 @@
-// The decoupler presets' calibration (core/src/presets.cpp kType2Decoupler, kType3Decoupler),
+// The decoupler presets' calibration (core/src/model/presets.cpp kType2Decoupler, kType3Decoupler),
 // run once offline: a Nelder-Mead fit of the membrane's parameters to the numbers the paper
 // prints for its types 2 and 3 (tests/data/fan-lu-2007.json, `measured`), each number computed
 // as tests/support/decoupler_case2.hpp does (the time-domain model at the two Case 2 amplitudes,
-// their mean). Not a test: it takes minutes; tests/core/test_decoupler.cpp checks its result.
+// their mean). Not a test: it takes minutes; tests/core/model/test_decoupler.cpp checks its result.
 //
 //   calibrate_decoupler type2|type3 [--model hb|td] [--start Ad,ld,gap,kd,kc,xi] [--free LIST]
 //                                   [--iterations N] [--search N]
@@ -30,8 +30,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "decoupler_case2.hpp"
-#include "hem/harmonic_balance.hpp"
-#include "hem/presets.hpp"
+#include "hem/model/harmonic_balance.hpp"
+#include "hem/model/presets.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "db_test_data.hpp"
-#include "hem/params.hpp"
+#include "hem/model/params.hpp"
 #include "hem_db/error.hpp"
 #include "hem_test.hpp"
 

@@ -8,7 +8,7 @@
 #include <exception>
 #include <string_view>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::fuzz {
 

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "fuzz_check.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/text.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/text.hpp"
 
 using hem::fuzz::check;
 using hem::fuzz::check_finite;

@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "fuzz_check.hpp"
-#include "hem/params.hpp"
+#include "hem/model/params.hpp"
 #include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
 

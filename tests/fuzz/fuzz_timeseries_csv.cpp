@@ -8,8 +8,8 @@
 #include <string>
 
 #include "fuzz_check.hpp"
-#include "hem/text.hpp"
-#include "hem/timeseries_csv.hpp"
+#include "hem/io/text.hpp"
+#include "hem/io/timeseries_csv.hpp"
 
 using hem::fuzz::check;
 using hem::fuzz::check_finite;

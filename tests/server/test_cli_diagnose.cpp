@@ -4,10 +4,10 @@
 #include <fstream>
 #include <string>
 
-#include "hem/frf_csv.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_test.hpp"
 

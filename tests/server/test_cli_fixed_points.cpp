@@ -4,9 +4,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/presets.hpp"
-#include "hem/units.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/units.hpp"
 #include "hem_test.hpp"
 
 namespace hem {

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "hem/presets.hpp"
-#include "hem/units.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_test.hpp"
 

@@ -3,13 +3,13 @@
 #include <fstream>
 #include <string>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
-#include "hem/timeseries_csv.hpp"
-#include "hem/units.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_test.hpp"
 

@@ -2,9 +2,9 @@
 
 #include <sstream>
 
-#include "hem/presets.hpp"
-#include "hem/time_domain.hpp"
-#include "hem/units.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/model/time_domain.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_test.hpp"
 

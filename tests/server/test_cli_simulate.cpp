@@ -2,9 +2,9 @@
 
 #include <sstream>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/presets.hpp"
-#include "hem/units.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_test.hpp"
 

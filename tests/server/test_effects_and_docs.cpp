@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "hem/effect_catalogue.hpp"
+#include "hem/model/effect_catalogue.hpp"
 #include "hem_server/effect_catalogue_json.hpp"
 #include "hem_server/effects_json.hpp"
 #include "hem_test.hpp"

@@ -9,9 +9,9 @@
 #include <thread>
 #include <vector>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/presets.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
 #include "hem_db/sha256.hpp"
 #include "hem_db/store.hpp"
 #include "hem_server/params_json.hpp"

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
 #include "http_test_server.hpp"
 #include "raw_http_client.hpp"
 #include "request_guard.hpp"

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <sstream>
 
-#include "hem/presets.hpp"
+#include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "http_test_server.hpp"
 

@@ -3,10 +3,10 @@
 
 #include <httplib.h>
 
-#include "hem/equivalent_linear.hpp"
-#include "hem/error.hpp"
-#include "hem/presets.hpp"
-#include "hem/units.hpp"
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 #include "http_test_server.hpp"
 
 namespace hem::server {

@@ -8,7 +8,7 @@
 #include <set>
 #include <thread>
 
-#include "hem/presets.hpp"
+#include "hem/model/presets.hpp"
 #include "http_test_server.hpp"
 
 namespace hem::server {

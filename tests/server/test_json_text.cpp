@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hem/text.hpp"
+#include "hem/io/text.hpp"
 #include "hem_test.hpp"
 
 namespace hem::server {

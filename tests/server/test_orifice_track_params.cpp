@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/timeseries_csv.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "http_test_server.hpp"
 

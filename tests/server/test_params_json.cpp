@@ -2,8 +2,8 @@
 
 #include <limits>
 
-#include "hem/error.hpp"
-#include "hem/presets.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
 #include "hem_test.hpp"
 
 namespace hem::server {

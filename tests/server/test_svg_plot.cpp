@@ -2,12 +2,12 @@
 
 #include "hem_server/svg_plot.hpp"
 
-#include "hem/error.hpp"
-#include "hem/fixed_points.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
-#include "hem/units.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/property_plot.hpp"
 #include "hem_test.hpp"
 

@@ -1,7 +1,7 @@
 // The full diagnosis study (issue "Model diagnosis", README "Diagnosis: rates"): every effect
 // hidden alone at three magnitudes x seeds x presets, null data, pairs of effects, and data made
 // by other forms of the same physics; prints the table of rates. The CI test
-// (tests/core/test_diagnosis.cpp) runs a few of these cases; this runs all of them:
+// (tests/core/diagnosis/test_diagnosis.cpp) runs a few of these cases; this runs all of them:
 //
 //   build/release/tests/diagnosis_study [--seeds 5] [--null-seeds 20] [--jobs 2]
 //                                       [--presets inertia-track-216,orifice-144] [--only pair]

@@ -1,8 +1,9 @@
 #pragma once
 // The study of issue "Model diagnosis": every effect of docs/effects.md hidden in virtual-rig data
 // of the paper's presets at three magnitudes across its realistic range (docs/effects.md), 1 %
-// noise, Table 3's protocol. Shared by the CI test (tests/core/test_diagnosis.cpp, a few cases)
-// and the full study (tests/study/diagnosis_study.cpp, every case and seed, a table of rates).
+// noise, Table 3's protocol. Shared by the CI test (tests/core/diagnosis/test_diagnosis.cpp, a few
+// cases) and the full study (tests/study/diagnosis_study.cpp, every case and seed, a table of
+// rates).
 
 #include <algorithm>
 #include <array>
@@ -10,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "hem/diagnosis.hpp"
-#include "hem/effect_candidates.hpp"
-#include "hem/harmonic_balance.hpp"
-#include "hem/model_fit.hpp"
-#include "hem/presets.hpp"
-#include "hem/rig.hpp"
-#include "hem/signal.hpp"
-#include "hem/units.hpp"
+#include "hem/diagnosis/diagnosis.hpp"
+#include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/identification/model_fit.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/harmonic_balance.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/units.hpp"
 
 namespace hem::study {
 

@@ -5,7 +5,7 @@
 // modulus averaged over the two, on the Case 2 grid (20-200 Hz in 5 Hz steps, where the paper
 // measured) and one step beyond, so that a peak at the grid's end is told from a true one. Shared
 // by the calibration tool (tests/calibration/calibrate_decoupler.cpp) and its test
-// (tests/core/test_decoupler.cpp).
+// (tests/core/model/test_decoupler.cpp).
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "hem/params.hpp"
-#include "hem/time_domain.hpp"
+#include "hem/model/params.hpp"
+#include "hem/model/time_domain.hpp"
 
 namespace hem::test {
 

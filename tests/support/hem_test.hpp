@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 #include <sys/wait.h>
 #include <array>

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::db {
 

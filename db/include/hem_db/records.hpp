@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "hem/measurement.hpp"
-#include "hem/params.hpp"
-#include "hem/presets.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
+#include "hem/model/presets.hpp"
 
 namespace hem::db {
 

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "hem/measurement.hpp"
+#include "hem/measurement/measurement.hpp"
 #include "hem_db/connection.hpp"
 #include "hem_db/records.hpp"
 

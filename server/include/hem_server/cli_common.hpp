@@ -7,9 +7,9 @@
 #include <string_view>
 #include <vector>
 
-#include "hem/csv_reader.hpp"
-#include "hem/measurement.hpp"
-#include "hem/params.hpp"
+#include "hem/io/csv_reader.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
 #include "hem_server/cli_args.hpp"
 
 namespace hem::server {

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hem/diagnosis.hpp"
+#include "hem/diagnosis/diagnosis.hpp"
 
 namespace hem::server {
 

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hem/effect_catalogue.hpp"
+#include "hem/model/effect_catalogue.hpp"
 
 namespace hem::server {
 

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "hem/effects.hpp"
+#include "hem/model/effects.hpp"
 
 namespace hem::server {
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hem/identify.hpp"
+#include "hem/identification/identify.hpp"
 
 namespace hem::server {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "hem/params.hpp"
+#include "hem/model/params.hpp"
 
 namespace hem::server {
 

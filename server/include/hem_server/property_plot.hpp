@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "hem/fixed_points.hpp"
-#include "hem/measurement.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/measurement/measurement.hpp"
 #include "hem_server/svg_plot.hpp"
 
 namespace hem::server {

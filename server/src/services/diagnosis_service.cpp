@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "hem/effect_candidates.hpp"
-#include "hem/error.hpp"
-#include "hem/identify.hpp"
+#include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/diagnosis_json.hpp"
 
 namespace hem::server::services {

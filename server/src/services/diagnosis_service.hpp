@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "hem/diagnosis.hpp"
-#include "hem/measurement.hpp"
-#include "hem/params.hpp"
+#include "hem/diagnosis/diagnosis.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
 
 namespace hem::server::services {
 

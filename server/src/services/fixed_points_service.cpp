@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "hem/units.hpp"
+#include "hem/support/units.hpp"
 #include "hem_server/core_json.hpp"
 
 namespace hem::server::services {

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <span>
 
-#include "hem/fixed_points.hpp"
-#include "hem/measurement.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/measurement/measurement.hpp"
 
 namespace hem::server::services {
 

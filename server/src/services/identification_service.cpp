@@ -2,7 +2,7 @@
 
 #include <span>
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 #include "hem_server/identify_json.hpp"
 #include "services/not_identifiable.hpp"
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "hem/identify.hpp"
-#include "hem/measurement.hpp"
-#include "hem/params.hpp"
+#include "hem/identification/identify.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
 
 namespace hem::server::services {
 

@@ -1,10 +1,10 @@
 #include "services/measured_run.hpp"
 
-#include "hem/error.hpp"
-#include "hem/frf_csv.hpp"
-#include "hem/signal.hpp"
-#include "hem/text.hpp"
-#include "hem/timeseries_csv.hpp"
+#include "hem/io/frf_csv.hpp"
+#include "hem/io/text.hpp"
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::server::services {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "hem/csv_reader.hpp"
-#include "hem/measurement.hpp"
+#include "hem/io/csv_reader.hpp"
+#include "hem/measurement/measurement.hpp"
 
 namespace hem::server::services {
 

@@ -3,7 +3,7 @@
 // the data's limit, not hem's failure. One error for both faces: `hem` exits 2 (it is a
 // NumericalFailure) and the REST API answers 422 not_identifiable.
 
-#include "hem/error.hpp"
+#include "hem/support/error.hpp"
 
 namespace hem::server::services {
 

@@ -2,12 +2,12 @@
 
 #include <cmath>
 
-#include "hem/error.hpp"
-#include "hem/finite_output.hpp"
-#include "hem/harmonic_balance.hpp"
-#include "hem/step_budget.hpp"
-#include "hem/thread_pool.hpp"
-#include "hem/units.hpp"
+#include "hem/model/harmonic_balance.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/finite_output.hpp"
+#include "hem/support/step_budget.hpp"
+#include "hem/support/thread_pool.hpp"
+#include "hem/support/units.hpp"
 
 namespace hem::server::services {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "hem/measurement.hpp"
-#include "hem/params.hpp"
-#include "hem/time_domain.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
+#include "hem/model/time_domain.hpp"
 
 namespace hem::server::services {
 

@@ -1,0 +1,132 @@
+#pragma once
+// Beyond the paper: what the paper's model gets wrong on a mount's measured dynamic stiffness,
+// which physical effect of docs/effects.md causes it, the model extended with that effect, and the
+// gain measured on data held out from the fit.
+//
+//  1. The paper's model is fitted to every point (started from the PIM) with the describing
+//     function's own error taken out: the time-domain model's K* over the harmonic balance's,
+//     at the fitted parameters, multiplies the frequency-domain model (twice, to converge).
+//     What is left is analysed per property, amplitude and band, in numbers and in words.
+//  2. Every effect is fitted as an extension, its parameters together with the base ones.
+//  3. Each model is scored on held-out data: every amplitude and every frequency band (thirds
+//     of the frequencies) left out in turn, fitted on the rest, predicted on it. A cause is
+//     named only when its held-out chi-square falls significantly (against the noise), by
+//     enough to matter (5 % of the RMS), and its BIC falls too; otherwise the cause is "none".
+//     Where the leading effect leaves more than the noise, pairs are tried as well: it with
+//     each other effect, and the next leaders with each other.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hem/identification/model_fit.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
+
+namespace hem {
+
+struct DiagnosisInput {
+  std::vector<FrfPoint> points;         // the mount (several amplitudes)
+  PartialMountParams known;             // geometry and fluid; further keys are held fixed
+  std::vector<FrfPoint> rubber_points;  // the main-rubber-only mount (may be empty)
+};
+
+struct DiagnosisOptions {
+  // Effect ids to try (empty: every effect of docs/effects.md).
+  std::vector<std::string> candidates;
+  // Try pairs: the leading effect with each other one, and any two of the next pair_leaders - 1
+  // that fit all data better than the paper's model (ModelScore::scored), fitted on all data; the
+  // best pair_candidates of them by BIC are scored on the folds.
+  bool pairs = true;
+  int pair_leaders = 3;
+  int pair_candidates = 2;
+  // ... when the best single effect leaves a held-out RMS above this (in sigma).
+  double pair_trigger_heldout_rms = 1.3;
+  // Take the describing function's error out with the time-domain model (as described above).
+  bool describing_function_correction = true;
+  // A candidate is significant when its held-out chi-square is below the baseline's by more
+  // than this many standard deviations of a chi-square of that many residuals (sqrt(2 N)), and
+  // its BIC below the baseline's by more than bic_margin.
+  double heldout_sigmas = 2;
+  double bic_margin = 10;
+  // ... and its held-out RMS below the baseline's by this factor at least: against a baseline
+  // that is grossly wrong a negligible improvement is still significant (a drive-point mass at
+  // a gain of 1.0003 against 138 sigma under a 300 us lag), and must name nothing.
+  double min_heldout_gain = 1.05;
+  // Progress for a caller that shows it: fraction done and the stage, for a person.
+  std::function<void(double fraction, const std::string& stage)> progress;
+  ModelFitOptions fit;
+};
+
+// One model (the paper's, or it extended by one or two effects) fitted and scored.
+struct ModelScore {
+  std::string effect;       // "baseline", an effect id, or "a+b" for a pair
+  MountParams params;       // fitted on all data
+  ModelFitResult fit;       // the all-data fit
+  double heldout_rms = 0;   // RMS of held-out residuals over their uncertainties
+  double heldout_chi2 = 0;  // their sum of squares
+  int heldout_residuals = 0;
+  std::vector<double> fold_chi2;    // held-out chi-square per fold (DiagnosisReport::fold_names)
+  double bic = 0;                   // chi2 + free parameters x ln(residuals), all data
+  double gain = 1;                  // baseline held-out RMS / this one's
+  bool significant = false;         // by the rule of DiagnosisOptions
+  bool scored = true;               // scored on the folds (not when its all-data BIC beats nothing)
+  bool identifiable = true;         // its effect parameters were determined by the data
+  std::optional<double> magnitude;  // the effect's size (single effects)
+  std::string magnitude_name;
+  std::string note;                              // why not identifiable, or other remarks
+  double seconds = 0;                            // time spent on this model
+  std::vector<std::complex<double>> correction;  // describing-function correction used
+};
+
+// What the one-harmonic approximation itself costs at the fitted baseline: time domain vs
+// harmonic balance.
+struct DescribingFunctionCost {
+  double max_rel = 0;  // largest |K_td / K_hb - 1|
+  double rms_rel = 0;
+  double at_frequency_hz = 0, at_amplitude_m = 0;
+};
+
+// One curve of the report's plots: a property of one amplitude, measured and the two models
+// (SI, N/m), with residuals before (baseline) and after (extended) over the uncertainty.
+struct DiagnosisSeries {
+  std::string property;  // "k" or "k2"
+  double amplitude_m = 0;
+  std::vector<double> frequency_hz, measured, baseline, extended, uncertainty;
+};
+
+// A misfit of the baseline in one property, amplitude and band.
+struct Finding {
+  std::string property;  // "k" or "k2"
+  double amplitude_m = 0;
+  double lo_hz = 0, hi_hz = 0;
+  double max_rel = 0;                     // largest (model - measured) / |K*| in the group, signed
+  double rms_normalised = 0;              // RMS of (model - measured) / uncertainty
+  std::optional<double> growth_exponent;  // |residual| ~ f^n where that describes it
+  std::string text;
+};
+
+struct DiagnosisReport {
+  std::string cause;                // an effect id, or "none"
+  std::vector<std::string> causes;  // every effect named (two when a pair wins)
+  std::vector<ModelScore> ranking;  // single effects, best held-out RMS first
+  std::vector<ModelScore> pairs;    // pairs tried, best first
+  ModelScore baseline;
+  ModelScore extended;  // the named model (the baseline when the cause is none)
+  double gain = 1;      // baseline held-out RMS / extended held-out RMS
+  std::vector<Finding> findings;
+  std::vector<std::string> notes;  // blind spots, the Q crossing's drift, and the like
+  DescribingFunctionCost describing_function;
+  std::vector<DiagnosisSeries> series;
+  std::string summary;
+  std::vector<std::string> fold_names;  // what each fold held out
+  double seconds = 0;
+};
+
+// Throws InvalidInput on too few points or a missing geometry key, NotFound when the data have
+// no fixed point Q to start from (one amplitude only).
+DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& options = {});
+
+}  // namespace hem

@@ -1,0 +1,42 @@
+#pragma once
+// Every effect of docs/effects.md as a candidate extension of the paper's model for the diagnosis:
+// how it is added to fitted base parameters (start values, several where the fit has more than
+// one basin), which of its parameters are fitted and how they are scaled, and its size as one
+// number for reports and for tests that hide the effect.
+
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hem/identification/model_fit.hpp"
+#include "hem/model/params.hpp"
+
+namespace hem {
+
+// What a candidate's start values may depend on.
+struct CandidateContext {
+  double largest_amplitude_m = 0;  // of the data
+  double highest_frequency_hz = 0;
+};
+
+struct EffectCandidate {
+  std::string_view id;
+  std::string_view what;  // the physics in a few words, for a report
+  int starts = 1;         // start variants tried on all data (the best is kept)
+  // Adds the effect to `params` (the fitted base model) with the values of start `variant`.
+  std::function<void(MountParams& params, const CandidateContext& context, int variant)> add;
+  // The effect's fitted parameters (the effect must be present in `params`).
+  std::function<std::vector<FreeParameter>(const MountParams& params)> parameters;
+  // The effect's size as one number (the effect must be present), and what it is.
+  std::function<double(const MountParams& params)> magnitude;
+  std::string_view magnitude_name;
+};
+
+// Every candidate, in catalogue order.
+std::span<const EffectCandidate> effect_candidates();
+// Throws InvalidInput naming the valid ids.
+const EffectCandidate& effect_candidate(std::string_view id);
+
+}  // namespace hem

@@ -1,0 +1,404 @@
+#include "hem/identification/model_fit.hpp"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "hem/model/harmonic_balance.hpp"
+#include "hem/model/multi_harmonic_balance.hpp"
+#include "hem/model/time_domain.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/invariant.hpp"
+#include "hem/support/thread_pool.hpp"
+#include "hem/support/units.hpp"
+
+namespace hem {
+namespace {
+
+// The fit's coordinates start at 1 (Ceres' numeric derivative steps relative to |x|):
+// log: p = p0 exp(x - 1); linear: p = typical (x - 1), x >= 1 (clamped inside).
+class Coordinates {
+ public:
+  Coordinates(const MountParams& start, std::span<const FreeParameter> free)
+      : start_(start), free_(free.begin(), free.end()) {
+    for (auto& f : free_) {
+      const double v = f.field(start_);
+      start_values_.push_back(v);
+      if (f.log_scale && !(v > 0)) {
+        throw InvalidInput("fit: start value of " + f.key + " must be positive, got " +
+                           std::to_string(v));
+      }
+      if (!f.log_scale && !(f.typical > 0)) {
+        throw InvalidInput("fit: typical size of " + f.key + " must be positive");
+      }
+    }
+  }
+  std::vector<double> start_x() const {
+    std::vector<double> x;
+    for (std::size_t i = 0; i < free_.size(); ++i) {
+      x.push_back(free_[i].log_scale ? 1.0
+                                     : 1.0 + std::max(0.0, start_values_[i]) / free_[i].typical);
+    }
+    return x;
+  }
+  MountParams params(const double* x) const {
+    MountParams p = start_;
+    for (std::size_t i = 0; i < free_.size(); ++i)
+      free_[i].field(p) = value(i, x[i]);
+    return p;
+  }
+  double value(std::size_t i, double x) const {
+    return free_[i].log_scale ? start_values_[i] * std::exp(x - 1.0)
+                              : free_[i].typical * std::max(0.0, x - 1.0);
+  }
+  double derivative(std::size_t i, double x) const {
+    return free_[i].log_scale ? value(i, x) : free_[i].typical;
+  }
+  const std::vector<FreeParameter>& free() const { return free_; }
+
+ private:
+  MountParams start_;
+  std::vector<FreeParameter> free_;
+  std::vector<double> start_values_;
+};
+
+struct Residuals {
+  const Coordinates* coordinates;
+  const ModelFitData* data;
+  std::vector<std::pair<double, double>> sigmas;  // points then rubber points
+
+  bool operator()(double const* const* parameters, double* out) const {
+    try {
+      const MountParams p = coordinates->params(parameters[0]);
+      const HarmonicBalanceModel model(p);
+      std::size_t r = 0;
+      const auto add = [&](const FrfPoint& point, std::complex<double> k) {
+        const std::complex<double> d = k - point.stiffness_n_per_m;
+        out[2 * r] = d.real() / sigmas[r].first;
+        out[2 * r + 1] = d.imag() / sigmas[r].second;
+        ++r;
+      };
+      for (std::size_t i = 0; i < data->points.size(); ++i) {
+        const auto& point = data->points[i];
+        std::complex<double> k = model.stiffness(point.frequency_hz, point.amplitude_m);
+        if (!data->correction.empty()) k *= data->correction[i];
+        add(point, k);
+      }
+      if (!data->rubber_points.empty()) {
+        const HarmonicBalanceModel rubber(rubber_only(p));
+        for (const auto& point : data->rubber_points)
+          add(point, rubber.stiffness(point.frequency_hz, point.amplitude_m));
+      }
+      // A parameter set where the model breaks down (an amplitude solve that overflows) is
+      // outside the valid range as well.
+      for (std::size_t i = 0; i < 2 * r; ++i)
+        if (!std::isfinite(out[i])) return false;
+      return true;
+    } catch (const Error&) {
+      return false;  // outside the valid range: Ceres shortens the step
+    }
+  }
+};
+
+struct Forwarder {
+  const Residuals* residuals;
+  bool operator()(double const* const* parameters, double* out) const {
+    return (*residuals)(parameters, out);
+  }
+};
+
+}  // namespace
+
+FreeParameter base_parameter(std::string_view key, const MountParams& reference) {
+  // Log-scaled, bounded to six decades either side of the reference: a parameter the data push
+  // towards zero (br, where a lagging force sensor makes k' small) stops at a tiny positive
+  // value instead of underflowing to 0, which no later fit could start from.
+  const auto make = [&](double& (*field)(MountParams&)) {
+    MountParams r = reference;
+    const double v = std::abs(field(r));
+    return FreeParameter{std::string(key),
+                         field,
+                         true,
+                         1,
+                         v > 0 ? std::optional(1e-6 * v) : std::nullopt,
+                         v > 0 ? std::optional(1e6 * v) : std::nullopt};
+  };
+  if (key == "kr_n_per_m") return make([](MountParams& p) -> double& { return p.kr_n_per_m; });
+  if (key == "br_ns_per_m") return make([](MountParams& p) -> double& { return p.br_ns_per_m; });
+  if (key == "Ap_m2") return make([](MountParams& p) -> double& { return p.Ap_m2; });
+  if (key == "Ku_n_per_m5") return make([](MountParams& p) -> double& { return p.Ku_n_per_m5; });
+  if (key == "Df") return make([](MountParams& p) -> double& { return p.Df; });
+  if (key == "li_m") return make([](MountParams& p) -> double& { return p.li_m; });
+  if (key == "Kl_n_per_m5") {
+    return FreeParameter{std::string(key),
+                         [](MountParams& p) -> double& { return p.Kl_n_per_m5; },
+                         false,
+                         0.05 * reference.Ku_n_per_m5,
+                         0.0,
+                         reference.Ku_n_per_m5};
+  }
+  throw InternalError("fit: " + std::string(key) + " is not a base parameter that can be fitted");
+}
+
+std::pair<double, double> point_uncertainties(const FrfPoint& p, double fallback_relative) {
+  const double fallback = fallback_relative * std::abs(p.stiffness_n_per_m);
+  const auto usable = [&](const std::optional<double>& u) {
+    return u && *u > 0 && std::isfinite(*u) ? *u : fallback;
+  };
+  return {usable(p.k_uncertainty_n_per_m), usable(p.k2_uncertainty_n_per_m)};
+}
+
+MountParams rubber_only(const MountParams& params) {
+  MountParams p = params;
+  p.Ap_m2 = 0;
+  Effects kept;
+  kept.rubber_viscoelasticity = params.effects.rubber_viscoelasticity;
+  kept.drive_point_mass = params.effects.drive_point_mass;
+  kept.force_sensor_lag = params.effects.force_sensor_lag;
+  p.effects = kept;
+  return p;
+}
+
+std::vector<std::complex<double>> predict(const MountParams& params,
+                                          std::span<const FrfPoint> points,
+                                          std::span<const std::complex<double>> correction) {
+  const HarmonicBalanceModel model(params);
+  std::vector<std::complex<double>> out;
+  out.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::complex<double> k = model.stiffness(points[i].frequency_hz, points[i].amplitude_m);
+    if (!correction.empty()) k *= correction[i];
+    out.push_back(k);
+  }
+  return out;
+}
+
+namespace {
+
+std::vector<std::complex<double>> time_domain_correction(const MountParams& params,
+                                                         std::span<const FrfPoint> points) {
+  const HarmonicBalanceModel model(params);
+  TimeDomainOptions options;
+  options.harmonics = 1;
+  // Bounded work: a fit may ask for a membrane that rattles on a stiff cage, whose periodic
+  // state takes thousands of periods to settle. Where the time domain does not settle in a few
+  // hundred periods (or throws), that point keeps the harmonic balance as it is (factor 1).
+  options.max_settle_periods = 300;
+  // The membrane's contact sets the time step; past this many steps a period the point keeps
+  // factor 1 as well (the rig's own decoupler presets need about 3000 at 2 Hz).
+  double contact_hz = 0;
+  if (const auto& d = params.effects.decoupler) {
+    contact_hz =
+        std::sqrt((params.Ku_n_per_m5 * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m + d->kc_n_per_m) /
+                  (params.rho_kg_per_m3 * d->ld_m * d->Ad_m2)) /
+        (2 * units::kPi);
+  }
+  // The points are independent: each on a core of its own, into its own slot.
+  std::vector<std::complex<double>> out(points.size(), 1.0);
+  parallel_for(points.size(), [&](std::size_t i) {
+    const auto& p = points[i];
+    if (options.min_steps_per_contact_period * contact_hz / p.frequency_hz > 20000) return;
+    try {
+      const auto td = simulate_dwell(params, p.frequency_hz, p.amplitude_m, options);
+      const auto hb = model.stiffness(p.frequency_hz, p.amplitude_m);
+      if (td.summary.converged && std::isfinite(std::abs(td.stiffness_n_per_m / hb))) {
+        out[i] = td.stiffness_n_per_m / hb;
+      }
+    } catch (const Error&) {
+      // as above: factor 1
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> describing_function_correction(const MountParams& params,
+                                                                 std::span<const FrfPoint> points,
+                                                                 CorrectionMethod method) {
+  // A membrane striking its cage needs harmonics up to the contact's frequency (~2 kHz): the
+  // balance then costs ~6x the shooting (bench_multi_harmonic, 93 ms against 15.5 ms a dwell),
+  // so a decoupler's parameter set keeps the shooting.
+  if (method == CorrectionMethod::time_domain || params.effects.decoupler) {
+    return time_domain_correction(params, points);
+  }
+  const MultiHarmonicBalanceModel model(params);
+  // The points are independent: each on a core of its own, into its own slot.
+  std::vector<std::complex<double>> out(points.size(), 1.0);
+  parallel_for(points.size(), [&](std::size_t i) {
+    const auto& p = points[i];
+    try {
+      const auto s = model.solve(p.frequency_hz, p.amplitude_m);
+      const std::complex<double> ratio = s.stiffness_n_per_m / s.one_harmonic_stiffness_n_per_m;
+      if (s.converged && std::isfinite(ratio.real()) && std::isfinite(ratio.imag())) out[i] = ratio;
+    } catch (const Error&) {
+      // A parameter set where the balance fails (a fit's trial far outside the valid range):
+      // factor 1, as for a dwell the time domain does not settle.
+    }
+  });
+  return out;
+}
+
+ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
+                         std::span<const FreeParameter> free, const ModelFitOptions& options) {
+  // Ceres logs through glog at ERROR level when a start lies where the model is invalid; that
+  // outcome is reported in the result, so the log would only be noise on a server's console.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
+  validate(start);
+  // The correction is made by hem from these points (describing_function_correction).
+  check_invariant(data.correction.empty() || data.correction.size() == data.points.size(),
+                  "fit: one correction per point");
+  const int n = static_cast<int>(free.size());
+  const int m = 2 * static_cast<int>(data.points.size() + data.rubber_points.size());
+  if (n == 0) throw InvalidInput("fit: no free parameter");
+  if (m <= n) {
+    throw InvalidInput("fit: " + std::to_string(m) + " residuals, not more than the " +
+                       std::to_string(n) + " free parameters");
+  }
+  const Coordinates coordinates(start, free);
+  Residuals residuals{&coordinates, &data, {}};
+  for (const auto& p : data.points)
+    residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
+  for (const auto& p : data.rubber_points)
+    residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
+
+  std::vector<double> x = coordinates.start_x();
+  ceres::Problem problem;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<Forwarder, ceres::CENTRAL>(
+      new Forwarder{&residuals});
+  cost->AddParameterBlock(n);
+  cost->SetNumResiduals(m);
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  std::vector<std::pair<double, double>> bounds;  // of the coordinates
+  for (int i = 0; i < n; ++i) {
+    const auto& f = free[static_cast<std::size_t>(i)];
+    MountParams probe = start;
+    const double v0 = f.field(probe);
+    const auto coordinate = [&](double value) {
+      return f.log_scale ? 1.0 + std::log(value / v0) : 1.0 + value / f.typical;
+    };
+    double lo = f.log_scale ? -1e300 : 1.0;
+    double hi = 1e300;
+    if (f.lower && (!f.log_scale || *f.lower > 0)) lo = std::max(lo, coordinate(*f.lower));
+    if (f.upper && (!f.log_scale || *f.upper > 0)) hi = std::max(lo, coordinate(*f.upper));
+    auto& xi = x[static_cast<std::size_t>(i)];
+    xi = std::clamp(xi, lo, hi);  // a start outside the bounds moves to the nearest one
+    if (lo > -1e300) problem.SetParameterLowerBound(x.data(), i, lo);
+    if (hi < 1e300) problem.SetParameterUpperBound(x.data(), i, hi);
+    bounds.emplace_back(lo, hi);
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.parameter_tolerance = options.parameter_tolerance;
+  solver.gradient_tolerance = options.gradient_tolerance;
+  solver.logging_type = ceres::SILENT;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  // The chi-square is that of the point the solver ends on, evaluated again: when the model
+  // cannot be evaluated at the start (a membrane start outside its valid range) Ceres' own
+  // final cost is not the data's and once won a candidate's choice of starts (chi2 ~ 0). A
+  // solve that stops later on a failed Jacobian (a difference step outside the valid range)
+  // keeps its last accepted point, which is a fit.
+  double cost_at_solution = 0;
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_at_solution, nullptr, nullptr,
+                        nullptr) ||
+      !std::isfinite(cost_at_solution)) {
+    throw NumericalFailure("fit: the model cannot be evaluated at the solver's point (" +
+                           summary.message + ")");
+  }
+
+  ModelFitResult result;
+  result.params = coordinates.params(x.data());
+  result.chi2 = 2.0 * cost_at_solution;
+  result.residuals = m;
+  result.reduced_chi2 = result.chi2 / (m - n);
+  result.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
+  result.summary.message = summary.message;
+  result.summary.usable = summary.IsSolutionUsable();
+  result.summary.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.summary.iterations = static_cast<int>(summary.iterations.size());
+  result.summary.initial_cost = summary.initial_cost;
+  result.summary.final_cost = cost_at_solution;
+  result.summary.brief_report = summary.BriefReport();
+
+  // Covariance (J^T J)^-1 of the coordinates from the Jacobian at the solution, by SVD: a
+  // direction the data do not determine (singular value below 1e-9 of the largest) leaves the
+  // covariance undefined, reported as infinite uncertainties instead of a made-up number.
+  ceres::CRSMatrix crs;
+  const bool evaluated = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_at_solution,
+                                          nullptr, nullptr, &crs);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m, n);
+  if (evaluated) {
+    for (int row = 0; row < crs.num_rows; ++row) {
+      for (int k = crs.rows[static_cast<std::size_t>(row)];
+           k < crs.rows[static_cast<std::size_t>(row) + 1]; ++k) {
+        jacobian(row, crs.cols[static_cast<std::size_t>(k)]) =
+            crs.values[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  // A parameter held by its bound (a mass or delay at 0, br pushed to its floor) is not a
+  // direction of the fit: the covariance is that of the others, and its uncertainty undefined
+  // (NaN, null in JSON) rather than a number the data did not give.
+  std::vector<Eigen::Index> inside;
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const double margin = 1e-7 * std::max(1.0, std::abs(x[i]));
+    if (x[i] - bounds[i].first > margin && bounds[i].second - x[i] > margin) {
+      inside.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
+  const auto k_inside = static_cast<Eigen::Index>(inside.size());
+  Eigen::MatrixXd reduced(m, k_inside);
+  for (Eigen::Index j = 0; j < k_inside; ++j)
+    reduced.col(j) = jacobian.col(inside[static_cast<std::size_t>(j)]);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(k_inside, k_inside, 0.0);
+  bool& covariance_ok = result.summary.covariance_ok;
+  covariance_ok = evaluated && reduced.allFinite();
+  if (k_inside > 0 && covariance_ok) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(reduced, Eigen::ComputeThinV);
+    const auto& singular = svd.singularValues();
+    covariance_ok = singular.size() == k_inside && singular[k_inside - 1] > 1e-9 * singular[0];
+    if (covariance_ok) {
+      const Eigen::VectorXd inverse_squares = singular.array().square().inverse();
+      cov = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
+    }
+  }
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    result.keys.push_back(free[i].key);
+    result.values.push_back(coordinates.value(i, x[i]));
+    double u = covariance_ok ? std::numeric_limits<double>::quiet_NaN()
+                             : std::numeric_limits<double>::infinity();
+    const auto at = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(i));
+    if (covariance_ok && at != inside.end()) {
+      const auto k = at - inside.begin();
+      u = std::sqrt(std::max(0.0, cov(k, k))) * std::abs(coordinates.derivative(i, x[i]));
+    }
+    result.uncertainties.push_back(u);
+  }
+  const auto count = free.size();
+  result.correlation.assign(count, std::vector<double>(count, 0.0));
+  for (std::size_t i = 0; i < count; ++i) {
+    result.correlation[i][i] = 1;
+    const auto a = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(i));
+    if (!covariance_ok || a == inside.end()) continue;
+    for (std::size_t j = 0; j < count; ++j) {
+      const auto b = std::find(inside.begin(), inside.end(), static_cast<Eigen::Index>(j));
+      if (b == inside.end() || i == j) continue;
+      const auto ka = a - inside.begin(), kb = b - inside.begin();
+      const double norm = std::sqrt(cov(ka, ka) * cov(kb, kb));
+      result.correlation[i][j] = norm > 0 ? cov(ka, kb) / norm : 0.0;
+    }
+  }
+  return result;
+}
+
+}  // namespace hem

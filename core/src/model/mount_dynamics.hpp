@@ -1,0 +1,118 @@
+#pragma once
+// The fluid side of the time-domain model (time_domain.hpp) at one instant, for any solver of
+// it (internal to hem_core): the chamber pressures, the accelerations of the track's and the
+// decoupler's fluid, from the fluid state and the drive. The time-domain shooting integrates
+// these; the multi-harmonic balance evaluates them on its time grid. One definition, so that
+// both solve exactly the same equations.
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "hem/model/params.hpp"
+#include "hem/support/units.hpp"
+
+namespace hem::detail {
+
+// y2, y2' (track) and xd, xd' (decoupler fluid; 0 without a decoupler).
+struct FluidState {
+  double y2 = 0, y2_rate = 0, xd = 0, xd_rate = 0;
+};
+
+// The decoupler membrane's free oscillation on its cage (contact stiffness kc), in Hz: the
+// model's fastest motion when the decoupler is present (0 without one).
+inline double contact_frequency_hz(const MountParams& p) {
+  const auto& d = p.effects.decoupler;
+  if (!d) return 0;
+  const double Kl =
+      p.Kl_n_per_m5 +
+      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
+  const double free2 = ((p.Ku_n_per_m5 + Kl) * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;
+  return std::sqrt(free2 + d->kc_n_per_m / mass) / (2.0 * units::kPi);
+}
+
+class MountDynamics {
+ public:
+  // `contact_smoothing`: TimeDomainOptions::decoupler_contact_smoothing (a fraction of the gap).
+  MountDynamics(const MountParams& p, double contact_smoothing)
+      : p_(p),
+        Kl_(p.Kl_n_per_m5 + (p.effects.lower_chamber_compliance
+                                 ? p.effects.lower_chamber_compliance->Kl_n_per_m5
+                                 : 0.0)),
+        mass_(p.mr_kg + (p.effects.drive_point_mass ? p.effects.drive_point_mass->mr_kg : 0.0)),
+        laminar_(32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m)),
+        local_(p.Df * p.xi_d / (2.0 * p.li_m)),
+        contact_width_(p.effects.decoupler ? contact_smoothing * p.effects.decoupler->gap_m : 0.0) {
+  }
+
+  // The mass at the top: the paper's mr and the drive_point_mass effect.
+  double mass() const { return mass_; }
+
+  // p1 from the upper chamber's volume change V = Ai y2 + Ad xd - Ap y1 (and its rate), p2 from
+  // the lower chamber's.
+  std::pair<double, double> pressures(const FluidState& x, double y1, double y1_rate) const {
+    const auto& e = p_.effects;
+    const double Ad = e.decoupler ? e.decoupler->Ad_m2 : 0.0;
+    const double fluid = p_.Ai_m2 * x.y2 + Ad * x.xd;
+    const double volume = fluid - p_.Ap_m2 * y1;
+    double p1 = p_.Ku_n_per_m5 * volume;
+    if (e.entrained_air) p1 /= 1.0 + std::abs(volume) / e.entrained_air->V0_m3;
+    if (e.chamber_wall_damping) {
+      const double rate = p_.Ai_m2 * x.y2_rate + Ad * x.xd_rate - p_.Ap_m2 * y1_rate;
+      p1 += e.chamber_wall_damping->cu_pa_s_per_m3 * rate;
+    }
+    return {p1, -Kl_ * fluid};
+  }
+
+  // y2'' (Eq. 16 with the chambers' pressures) and xd'' (0 without a decoupler).
+  std::pair<double, double> accelerations(const FluidState& x, double y1, double y1_rate) const {
+    const auto [p1, p2] = pressures(x, y1, y1_rate);
+    const double dp = p2 - p1;  // drives the fluid from the lower to the upper chamber
+    const double track = dp / (p_.rho_kg_per_m3 * p_.li_m) - track_friction(x.y2_rate) -
+                         local_ * std::abs(x.y2_rate) * x.y2_rate;
+    double decoupler = 0;
+    if (const auto& d = p_.effects.decoupler) {
+      const double u = x.xd_rate;
+      decoupler = (dp - membrane_force(x.xd) / d->Ad_m2 -
+                   0.5 * p_.rho_kg_per_m3 * d->xi * std::abs(u) * u) /
+                  (p_.rho_kg_per_m3 * d->ld_m);
+    }
+    return {track, decoupler};
+  }
+
+ private:
+  // Friction in the track as an acceleration: laminar C v (Eq. 16), or with the
+  // turbulent_track_flow effect the Darcy factor max(64/Re, s 0.3164 Re^-1/4).
+  double track_friction(double v) const {
+    const double laminar = laminar_ * v;
+    const auto& turbulent = p_.effects.turbulent_track_flow;
+    if (!turbulent || v == 0) return laminar;
+    const double reynolds = p_.rho_kg_per_m3 * std::abs(v) * p_.di_m / std::max(p_.mu_pa_s, 1e-300);
+    const double blasius =
+        turbulent->scale * 0.3164 / std::pow(reynolds, 0.25) * std::abs(v) * v / (2.0 * p_.di_m);
+    return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
+  }
+
+  // kd xd inside the gap, plus kc (|xd| - h) sign(xd) beyond it. With a smoothing width w the
+  // contact term is kc w (t^3 - t^4 / 2), t = (|xd| - h) / w, over 0 < t < 1: the force starts
+  // where the membrane touches the cage (not before), its slope rises as smoothstep(t) from 0 to
+  // kc, and it joins kc (|xd| - h - w/2) with equal value, slope and curvature (C2): once
+  // seated, the sharp law with the gap lengthened by w/2.
+  double membrane_force(double xd) const {
+    const auto& d = *p_.effects.decoupler;
+    const double beyond = std::abs(xd) - d.gap_m;
+    if (beyond <= 0) return d.kd_n_per_m * xd;
+    double seated = beyond - 0.5 * contact_width_;
+    if (beyond < contact_width_) {
+      const double t = beyond / contact_width_;
+      seated = contact_width_ * t * t * t * (1.0 - 0.5 * t);
+    }
+    return d.kd_n_per_m * xd + std::copysign(d.kc_n_per_m * seated, xd);
+  }
+
+  const MountParams& p_;
+  double Kl_, mass_, laminar_, local_, contact_width_;
+};
+
+}  // namespace hem::detail

@@ -1,0 +1,224 @@
+// The diagnosis on virtual-rig data (Table 3, 1 % noise) with an effect hidden in it: the cause
+// named, the fitted size of the effect, the gain on held-out data; `none` on data without an
+// effect; the lower chamber's blind spot without the rubber-only mount. The CI share of the
+// study; tests/study/diagnosis_study.cpp runs every effect x magnitude x seed (README table).
+
+#include "hem/diagnosis/diagnosis.hpp"
+
+#include "hem/model/harmonic_balance.hpp"
+#include "hem/support/error.hpp"
+#include "hem_test.hpp"
+#include "hidden_effects.hpp"
+
+namespace hem {
+namespace {
+
+const MountParams& sample1() {
+  static const MountParams p = preset("inertia-track-216").params;
+  return p;
+}
+
+struct Named {
+  std::string id;
+  int level;
+  std::uint64_t seed;
+};
+
+// `after`: the extended model's held-out RMS at most this (1.5 sigma). For a decoupler the
+// extended model is left 5-15 sigma off (README): the rig's membrane seats smoothly, the
+// model's contact is a sharp dead zone, and at 0.4-1 mm the membrane bottoms, where the
+// one-harmonic balance itself is 8.6 % off; the gain is still 50-130.
+[[maybe_unused]] void expect_named(const Named& c, double after = 1.5) {
+  const MountParams truth = study::with_hidden_effect(sample1(), c.id, c.level);
+  const DiagnosisReport r = diagnose(study::rig_input(truth, c.seed, study::needs_rubber(c.id)));
+  std::printf("%s level %d seed %llu: cause %s, gain %.1f, held-out RMS %.2f -> %.2f, %.1f s\n",
+              c.id.c_str(), c.level, static_cast<unsigned long long>(c.seed), r.cause.c_str(),
+              r.gain, r.baseline.heldout_rms, r.extended.heldout_rms, r.seconds);
+  EXPECT_EQ(r.cause, c.id) << r.summary;
+  EXPECT_GE(r.gain, 2.0);
+  // The extended model predicts held-out data to within the noise.
+  EXPECT_LT(r.extended.heldout_rms, after);
+  ASSERT_TRUE(r.extended.magnitude.has_value());
+  const double hidden = study::hidden_magnitude(truth, c.id);
+  EXPECT_NEAR(*r.extended.magnitude / hidden, 1.0, 0.2)
+      << r.extended.magnitude_name << ": fitted " << *r.extended.magnitude << ", hidden " << hidden;
+  // The extended model is a parameter set the models accept as it is.
+  EXPECT_NO_THROW(HarmonicBalanceModel(r.extended.params).stiffness(100, 1e-4));
+  EXPECT_NE(r.summary.find(c.id), std::string::npos);
+}
+
+TEST(Diagnosis, NullDataGivesNone) {
+  const DiagnosisReport r = diagnose(study::rig_input(sample1(), 501, false));
+  std::printf("null: cause %s, held-out RMS %.3f, reduced chi2 %.3f, best gain %.3f, %.1f s\n",
+              r.cause.c_str(), r.baseline.heldout_rms, r.baseline.fit.reduced_chi2,
+              r.ranking.front().gain, r.seconds);
+  EXPECT_EQ(r.cause, "none") << r.summary;
+  EXPECT_TRUE(r.causes.empty());
+  EXPECT_DOUBLE_EQ(r.gain, 1.0);
+  // The paper's model explains the data to within their noise once the describing function's
+  // error (up to 2.2 % near fn at 1 mm) is taken out with the time-domain model.
+  EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.25);
+  EXPECT_NEAR(r.baseline.fit.reduced_chi2, 1.0, 0.25);
+  EXPECT_GT(r.describing_function.max_rel, 0.01);
+  EXPECT_LT(r.describing_function.max_rel, 0.03);
+  EXPECT_TRUE(r.findings.empty());
+  EXPECT_EQ(r.ranking.size(), effect_candidates().size());
+  // Baseline and extended series are the same model; one series per property and amplitude.
+  EXPECT_EQ(r.series.size(), 2u * 6u);
+  for (const auto& s : r.series)
+    EXPECT_EQ(s.baseline, s.extended);
+  EXPECT_NE(r.summary.find("no cause is named"), std::string::npos);
+}
+
+#if !HEM_TESTS_SANITIZED
+TEST(Diagnosis, NamesADrivePointMass) {
+  expect_named({"drive_point_mass", 1, 11});
+}
+TEST(Diagnosis, NamesAForceSensorLag) {
+  expect_named({"force_sensor_lag", 1, 12});
+}
+TEST(Diagnosis, NamesEntrainedAir) {
+  expect_named({"entrained_air", 1, 13});
+}
+TEST(Diagnosis, NamesRubberViscoelasticity) {
+  expect_named({"rubber_viscoelasticity", 1, 14});
+}
+TEST(Diagnosis, NamesTheLowerChamberWithTheRubberOnlyMount) {
+  expect_named({"lower_chamber_compliance", 2, 15});
+}
+TEST(Diagnosis, NamesADecoupler) {
+  expect_named({"decoupler", 1, 16}, 20.0);
+}
+TEST(Diagnosis, FitsALargeLagToItsSize) {
+  // 300 us: the paper's model pushes br to its floor; the lag's fit must not inherit that floor
+  // as a bound (it stopped at 160 us, 9 sigma off, before the start took a typical br).
+  expect_named({"force_sensor_lag", 2, 202});
+}
+TEST(Diagnosis, NamesBothEffectsOfAPairThatAThirdImitates) {
+  // Rubber viscoelasticity and entrained air in the orifice: alone, a force-sensor lag explains
+  // the sum best (39 sigma left), rubber 42, air 66; the pair of the second and third leaders
+  // brings the held-out RMS to the noise.
+  const MountParams orifice = preset("orifice-144").params;
+  const MountParams truth = study::with_hidden_effect(
+      study::with_hidden_effect(orifice, "rubber_viscoelasticity", 1), "entrained_air", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 700, false));
+  std::printf("pair: causes %zu, gain %.1f, held-out RMS %.2f -> %.2f, %.1f s\n", r.causes.size(),
+              r.gain, r.baseline.heldout_rms, r.extended.heldout_rms, r.seconds);
+  ASSERT_EQ(r.causes.size(), 2u) << r.summary;
+  EXPECT_EQ(r.causes[0], "rubber_viscoelasticity");
+  EXPECT_EQ(r.causes[1], "entrained_air");
+  ASSERT_GE(r.ranking.size(), 2u);
+  EXPECT_EQ(r.ranking[0].effect, "rubber_viscoelasticity");
+  EXPECT_EQ(r.ranking[1].effect, "entrained_air");
+  EXPECT_EQ(r.extended.effect, "rubber_viscoelasticity+entrained_air");
+  EXPECT_LT(r.extended.heldout_rms, 1.5);
+  EXPECT_GT(r.gain, 20);
+  // Both hidden sizes come back in the extended model.
+  ASSERT_TRUE(r.extended.params.effects.rubber_viscoelasticity &&
+              r.extended.params.effects.entrained_air);
+  EXPECT_NEAR(study::hidden_magnitude(r.extended.params, "rubber_viscoelasticity") /
+                  study::hidden_magnitude(truth, "rubber_viscoelasticity"),
+              1.0, 0.2);
+  EXPECT_NEAR(study::hidden_magnitude(r.extended.params, "entrained_air") /
+                  study::hidden_magnitude(truth, "entrained_air"),
+              1.0, 0.2);
+}
+#endif
+
+TEST(Diagnosis, FindsWhatTheModelGetsWrongAndWhere) {
+  // A drive-point mass of 0.04 kg: k over-predicted in the high band, growing with f.
+  const MountParams truth = study::with_hidden_effect(sample1(), "drive_point_mass", 1);
+  DiagnosisOptions options;
+  options.candidates = {"drive_point_mass", "force_sensor_lag", "rubber_viscoelasticity"};
+  options.pairs = false;
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 21, false), options);
+  EXPECT_EQ(r.cause, "drive_point_mass");
+  ASSERT_FALSE(r.findings.empty());
+  const Finding& worst = r.findings.front();
+  EXPECT_EQ(worst.property, "k");
+  EXPECT_GT(worst.max_rel, 0.03);  // over-predicted: 0.04 kg x w^2 at 200 Hz is 63 N/mm of ~550
+  EXPECT_GE(worst.lo_hz, 100);
+  ASSERT_TRUE(worst.growth_exponent.has_value());
+  EXPECT_GT(*worst.growth_exponent, 1.5);
+  EXPECT_NE(worst.text.find("over-predicted"), std::string::npos);
+  EXPECT_EQ(r.ranking.size(), 3u);
+  EXPECT_TRUE(r.pairs.empty());
+  // A lag fits these data no better than the paper's model (BIC): it is not scored on the
+  // folds, keeps the baseline's held-out numbers and says why.
+  const auto lag = std::find_if(r.ranking.begin(), r.ranking.end(),
+                                [](const ModelScore& m) { return m.effect == "force_sensor_lag"; });
+  ASSERT_NE(lag, r.ranking.end());
+  EXPECT_FALSE(lag->scored);
+  EXPECT_FALSE(lag->significant);
+  EXPECT_GT(lag->bic, r.baseline.bic - 10);
+  EXPECT_DOUBLE_EQ(lag->heldout_rms, r.baseline.heldout_rms);
+  EXPECT_DOUBLE_EQ(lag->gain, 1.0);
+  EXPECT_NE(lag->note.find("not scored on held-out data"), std::string::npos) << lag->note;
+  EXPECT_TRUE(r.ranking.front().scored);
+
+  // The rule's minimum gain: a mass that brings the held-out RMS down by ~60x is no cause when
+  // 100x is asked.
+  options.candidates = {"drive_point_mass"};
+  options.min_heldout_gain = 100;
+  const DiagnosisReport strict = diagnose(study::rig_input(truth, 21, false), options);
+  EXPECT_EQ(strict.cause, "none");
+  ASSERT_EQ(strict.ranking.size(), 1u);
+  EXPECT_GT(strict.ranking.front().gain, 20);
+  EXPECT_FALSE(strict.ranking.front().significant);
+}
+
+TEST(Diagnosis, TheLowerChamberIsABlindSpotWithoutTheRubberOnlyMount) {
+  const MountParams truth = study::with_hidden_effect(sample1(), "lower_chamber_compliance", 2);
+  DiagnosisOptions options;
+  options.candidates = {"lower_chamber_compliance"};
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 22, false), options);
+  // kr' = kr + Ap^2 Ku Kl/(Ku+Kl), Ku' = Ku + Kl, Ap' = Ap Ku/(Ku+Kl) fit exactly: nothing to
+  // name, and the report says why instead of naming it at random.
+  EXPECT_EQ(r.cause, "none");
+  EXPECT_FALSE(r.ranking.front().identifiable);
+  EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
+  bool said = false;
+  for (const auto& note : r.notes)
+    said = said || note.find("rubber") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST(Diagnosis, RejectsBadInput) {
+  DiagnosisInput input = study::rig_input(sample1(), 23, false);
+  DiagnosisInput few = input;
+  few.points.resize(5);
+  EXPECT_THROW(diagnose(few), InvalidInput);
+  DiagnosisInput one_amplitude = input;
+  std::erase_if(one_amplitude.points,
+                [](const FrfPoint& p) { return std::abs(p.amplitude_m - 1e-3) > 1e-9; });
+  EXPECT_THROW(diagnose(one_amplitude), NotFound);
+  DiagnosisInput no_geometry = input;
+  no_geometry.known.Ai_m2.reset();
+  EXPECT_THROW(diagnose(no_geometry), InvalidInput);
+  DiagnosisOptions unknown;
+  unknown.candidates = {"gremlins"};
+  try {
+    diagnose(input, unknown);
+    ADD_FAILURE() << "an unknown effect was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("gremlins"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("decoupler"), std::string::npos);
+  }
+}
+
+TEST(Diagnosis, ReportsProgressToTheEnd) {
+  DiagnosisOptions options;
+  options.candidates = {"drive_point_mass"};
+  std::vector<double> fractions;
+  options.progress = [&](double f, const std::string& stage) {
+    fractions.push_back(f);
+    EXPECT_FALSE(stage.empty());
+  };
+  (void)diagnose(study::rig_input(sample1(), 24, false), options);
+  ASSERT_GE(fractions.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+}
+
+}  // namespace
+}  // namespace hem
