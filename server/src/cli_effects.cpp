@@ -67,10 +67,10 @@ std::string wrapped(std::string_view text, std::size_t width = 96) {
 }
 
 void print_list(std::ostream& out) {
-  out << std::left << std::setw(26) << "id" << std::setw(13) << "kind"
+  out << std::left << std::setw(26) << "id" << std::setw(17) << "kind"
       << "where it shows\n";
   for (const auto& e : effect_catalogue()) {
-    out << std::setw(26) << e.id << std::setw(13) << to_string(e.kind) << e.summary << '\n';
+    out << std::setw(26) << e.id << std::setw(17) << to_string(e.kind) << e.summary << '\n';
   }
   out << "\nhem effects ID for one effect's physics, parameters, units and ranges.\n";
 }

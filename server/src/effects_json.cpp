@@ -1,10 +1,12 @@
 #include "hem_server/effects_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
 
 #include "hem/io/text.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
 #include "hem_server/json_text.hpp"
 
@@ -63,37 +65,43 @@ Effects effects_from_json(const json& object, std::string_view where_view) {
   for (const auto& [id, value] : object.items()) {
     const std::string here = where + ": effect " + excerpt(id, 60);
     FieldReader r(value, here);
-    if (id == "rubber_viscoelasticity") {
-      RubberViscoelasticity v;
-      int index = 0;
-      for (const auto& element : r.array("elements")) {
-        FieldReader e(element, here + " element " + std::to_string(++index));
-        v.elements.push_back({e.number("k_n_per_m"), e.number("tau_s")});
-        e.finish();
-      }
-      effects.rubber_viscoelasticity = v;
-    } else if (id == "drive_point_mass") {
-      effects.drive_point_mass = DrivePointMass{r.number("mr_kg")};
-    } else if (id == "lower_chamber_compliance") {
-      effects.lower_chamber_compliance = LowerChamberCompliance{r.number("Kl_n_per_m5")};
-    } else if (id == "turbulent_track_flow") {
-      effects.turbulent_track_flow = TurbulentTrackFlow{r.number_or("scale", 1.0)};
-    } else if (id == "chamber_wall_damping") {
-      effects.chamber_wall_damping = ChamberWallDamping{r.number("cu_pa_s_per_m3")};
-    } else if (id == "decoupler") {
-      effects.decoupler =
-          Decoupler{r.number("Ad_m2"),      r.number("ld_m"),       r.number("gap_m"),
-                    r.number("kd_n_per_m"), r.number("kc_n_per_m"), r.number("xi")};
-    } else if (id == "entrained_air") {
-      effects.entrained_air = EntrainedAir{r.number("V0_m3")};
-    } else if (id == "force_sensor_lag") {
-      effects.force_sensor_lag = ForceSensorLag{r.number("tau_s")};
-    } else {
+    const ModelTerm* term = nullptr;
+    for (const auto* t : model_terms()) {
+      if (t->id() == id) term = t;
+    }
+    if (!term) {
       std::string known;
       for (const auto k : effect_ids())
         known += (known.empty() ? "" : ", ") + std::string(k);
       throw InvalidInput(where + ": unknown effect '" + excerpt(id, 60) + "' (known: " + known +
                          ")");
+    }
+    // Plain keys, or a list of elements with the keys of the first element's parameters.
+    std::vector<TermValue> values;
+    const auto parameters = term->info().parameters;
+    const bool listed = std::any_of(parameters.begin(), parameters.end(),
+                                    [](const EffectParameterInfo& p) { return p.element >= 0; });
+    if (listed) {
+      int index = 0;
+      for (const auto& element : r.array("elements")) {
+        FieldReader e(element, here + " element " + std::to_string(index + 1));
+        for (const auto& p : parameters) {
+          if (p.element == 0) values.push_back({p.key, index, e.number(std::string(p.key))});
+        }
+        e.finish();
+        ++index;
+      }
+    } else {
+      // A key left out is the term's to refuse or to default (ModelTerm::assign).
+      for (const auto& p : parameters) {
+        const std::string key(p.key);
+        if (value.contains(key)) values.push_back({p.key, -1, r.number(key)});
+      }
+    }
+    try {
+      term->assign(effects, values);  // a missing key is named before an unknown one
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where + ": " + e.what());
     }
     r.finish();
   }
@@ -107,30 +115,22 @@ Effects effects_from_json(const json& object, std::string_view where_view) {
 
 json effects_to_json(const Effects& e) {
   json out = json::object();
-  if (e.rubber_viscoelasticity) {
-    json elements = json::array();
-    for (const auto& element : e.rubber_viscoelasticity->elements) {
-      elements.push_back({{"k_n_per_m", element.k_n_per_m}, {"tau_s", element.tau_s}});
+  for (const auto* term : model_terms()) {
+    if (!term->present(e)) continue;
+    json entry = json::object();
+    for (const auto& v : term->values(e)) {
+      if (v.element < 0) {
+        entry[std::string(v.key)] = v.value;
+        continue;
+      }
+      auto& elements = entry["elements"];
+      if (elements.is_null()) elements = json::array();
+      while (static_cast<int>(elements.size()) <= v.element)
+        elements.push_back(json::object());
+      elements[static_cast<std::size_t>(v.element)][std::string(v.key)] = v.value;
     }
-    out["rubber_viscoelasticity"] = {{"elements", elements}};
+    out[std::string(term->id())] = entry;
   }
-  if (e.drive_point_mass) out["drive_point_mass"] = {{"mr_kg", e.drive_point_mass->mr_kg}};
-  if (e.lower_chamber_compliance) {
-    out["lower_chamber_compliance"] = {{"Kl_n_per_m5", e.lower_chamber_compliance->Kl_n_per_m5}};
-  }
-  if (e.turbulent_track_flow)
-    out["turbulent_track_flow"] = {{"scale", e.turbulent_track_flow->scale}};
-  if (e.chamber_wall_damping) {
-    out["chamber_wall_damping"] = {{"cu_pa_s_per_m3", e.chamber_wall_damping->cu_pa_s_per_m3}};
-  }
-  if (e.decoupler) {
-    const auto& d = *e.decoupler;
-    out["decoupler"] = {{"Ad_m2", d.Ad_m2},           {"ld_m", d.ld_m},
-                        {"gap_m", d.gap_m},           {"kd_n_per_m", d.kd_n_per_m},
-                        {"kc_n_per_m", d.kc_n_per_m}, {"xi", d.xi}};
-  }
-  if (e.entrained_air) out["entrained_air"] = {{"V0_m3", e.entrained_air->V0_m3}};
-  if (e.force_sensor_lag) out["force_sensor_lag"] = {{"tau_s", e.force_sensor_lag->tau_s}};
   return out;
 }
 

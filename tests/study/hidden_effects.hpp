@@ -17,45 +17,16 @@
 #include "hem/measurement/rig.hpp"
 #include "hem/measurement/signal.hpp"
 #include "hem/model/harmonic_balance.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/units.hpp"
 
 namespace hem::study {
 
-// Magnitude levels 0, 1, 2: low, middle and high end of docs/effects.md's realistic range.
+// Magnitude levels 0, 1, 2: low, middle and high end of docs/effects.md's realistic range, as
+// each term defines it (ModelTerm::add_example).
 inline MountParams with_hidden_effect(MountParams p, const std::string& id, int level) {
-  const auto pick = [level](double a, double b, double c) {
-    return std::array{a, b, c}[static_cast<std::size_t>(level)];
-  };
-  const double pi = units::kPi;
-  if (id == "rubber_viscoelasticity") {
-    // One element, sum k = 0.1-0.4 kr, corner 50 Hz.
-    p.effects.rubber_viscoelasticity =
-        RubberViscoelasticity{{{pick(0.1, 0.25, 0.4) * p.kr_n_per_m, 1 / (2 * pi * 50)}}};
-  } else if (id == "drive_point_mass") {
-    p.effects.drive_point_mass = DrivePointMass{pick(0.01, 0.04, 0.1)};
-  } else if (id == "lower_chamber_compliance") {
-    p.effects.lower_chamber_compliance =
-        LowerChamberCompliance{pick(0.02, 0.05, 0.1) * p.Ku_n_per_m5};
-  } else if (id == "turbulent_track_flow") {
-    p.effects.turbulent_track_flow = TurbulentTrackFlow{pick(0.5, 1.0, 2.0)};
-  } else if (id == "chamber_wall_damping") {
-    // eta_u = w cu / Ku of 0.03-0.2 at 100 Hz.
-    p.effects.chamber_wall_damping =
-        ChamberWallDamping{pick(0.03, 0.1, 0.2) * p.Ku_n_per_m5 / (2 * pi * 100)};
-  } else if (id == "decoupler") {
-    // The type-2 membrane of the presets, gap 0.25-1 mm.
-    Decoupler d = *preset("track-decoupler").params.effects.decoupler;
-    d.gap_m = pick(0.25e-3, 0.5e-3, 1.0e-3);
-    p.effects.decoupler = d;
-  } else if (id == "entrained_air") {
-    // Effective Ku at the largest amplitude (1 mm) 5-25 % below Ku: V0 from the piston's
-    // volume swing and the describing function N(a) ~ 1 - (8 / 3 pi) a.
-    const double softening = pick(0.05, 0.15, 0.25);
-    p.effects.entrained_air = EntrainedAir{p.Ap_m2 * 1e-3 / (softening * 3 * pi / 8)};
-  } else if (id == "force_sensor_lag") {
-    p.effects.force_sensor_lag = ForceSensorLag{pick(20e-6, 100e-6, 300e-6)};
-  }
+  model_term(id).add_example(p, level);
   return p;
 }
 

@@ -8,6 +8,12 @@ import { effectHelpHref, effects, findEffect } from './effects.js';
 import { renderMarkdown } from './markdown.js';
 
 const sig3 = (v) => Number(v.toPrecision(3));
+// What each kind of term is (GET /api/effects, `kind`).
+const kindWords = {
+  physical_effect: 'In the mount',
+  rig_artefact: 'A measurement artefact of the rig',
+  nuisance: 'A nuisance of real data, never named as a cause',
+};
 
 function helpNav(pages, current) {
   return h('nav', { class: 'help-nav', 'aria-label': 'help pages' },
@@ -61,7 +67,7 @@ export async function helpEffectView(id) {
   return h('section', { class: 'view help', 'aria-labelledby': 'help-title', 'data-help-effect': id },
     h('div', { class: 'view-head' }, h('h2', { id: 'help-title', tabindex: '-1' }, `${effect.label} `, h('code', {}, effect.id))),
     helpNav(list, null),
-    h('p', { class: 'muted' }, `${effect.kind === 'measurement' ? 'A measurement artefact' : 'In the mount'}: ${effect.summary}.`),
+    h('p', { class: 'muted' }, `${kindWords[effect.kind] ?? 'In the mount'}: ${effect.summary}.`),
     h('p', {}, effect.text),
     h('dl', { class: 'effect-facts' },
       h('dt', {}, 'law added to the time-domain model'), h('dd', {}, h('code', {}, effect.equation)),

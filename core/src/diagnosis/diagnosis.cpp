@@ -13,6 +13,7 @@
 #include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/identify.hpp"
 #include "hem/identification/pim.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/thread_pool.hpp"
 #include "hem/support/units.hpp"
@@ -122,17 +123,8 @@ struct Problem {
 
 // Every effect present in `from` set in `into` as well (with from's values).
 void add_effects(Effects& into, const Effects& from) {
-  const auto take = [](auto& to, const auto& value) {
-    if (value) to = value;
-  };
-  take(into.rubber_viscoelasticity, from.rubber_viscoelasticity);
-  take(into.drive_point_mass, from.drive_point_mass);
-  take(into.lower_chamber_compliance, from.lower_chamber_compliance);
-  take(into.turbulent_track_flow, from.turbulent_track_flow);
-  take(into.chamber_wall_damping, from.chamber_wall_damping);
-  take(into.decoupler, from.decoupler);
-  take(into.entrained_air, from.entrained_air);
-  take(into.force_sensor_lag, from.force_sensor_lag);
+  for (const auto* term : model_terms())
+    term->copy(from, into);
 }
 
 // Whether a fold's fit determines the base parameters: none of its uncertainties more than 10

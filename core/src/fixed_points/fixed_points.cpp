@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "hem/model/equivalent_linear.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 
@@ -956,12 +957,9 @@ FixedPointReport predicted_fixed_points(const MountParams& params,
 
   // The closed forms hold for the paper's model with the effects that only change its
   // parameters (folded into Kl and mr); frequency-dependent effects move the invariants.
-  bool closed_forms_hold = true;
-  for (const auto id : params.effects.active_ids()) {
-    if (id != "lower_chamber_compliance" && id != "drive_point_mass") closed_forms_hold = false;
-  }
-  const double mr_total =
-      params.mr_kg + (params.effects.drive_point_mass ? params.effects.drive_point_mass->mr_kg : 0);
+  const TermContributions terms = contributions(params.effects);
+  const bool closed_forms_hold = terms.only_paper_parameters();
+  const double mr_total = params.mr_kg + terms.mass_kg;
   const bool p_closed_form = closed_forms_hold && params.br_ns_per_m == 0 && mr_total == 0;
 
   // Curves on a uniform grid; each change of sign refined on the model itself.

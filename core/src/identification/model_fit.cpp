@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "hem/model/harmonic_balance.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/model/multi_harmonic_balance.hpp"
 #include "hem/model/time_domain.hpp"
 #include "hem/support/error.hpp"
@@ -156,10 +157,11 @@ std::pair<double, double> point_uncertainties(const FrfPoint& p, double fallback
 MountParams rubber_only(const MountParams& params) {
   MountParams p = params;
   p.Ap_m2 = 0;
+  // The terms of the rubber itself and of the measurement stay; those of the fluid go.
   Effects kept;
-  kept.rubber_viscoelasticity = params.effects.rubber_viscoelasticity;
-  kept.drive_point_mass = params.effects.drive_point_mass;
-  kept.force_sensor_lag = params.effects.force_sensor_lag;
+  for (const auto* term : model_terms()) {
+    if (term->acts_on_rubber_part()) term->copy(params.effects, kept);
+  }
   p.effects = kept;
   return p;
 }
@@ -192,7 +194,7 @@ std::vector<std::complex<double>> time_domain_correction(const MountParams& para
   // The membrane's contact sets the time step; past this many steps a period the point keeps
   // factor 1 as well (the rig's own decoupler presets need about 3000 at 2 Hz).
   double contact_hz = 0;
-  if (const auto& d = params.effects.decoupler) {
+  if (const auto& d = contributions(params.effects).decoupler) {
     contact_hz =
         std::sqrt((params.Ku_n_per_m5 * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m + d->kc_n_per_m) /
                   (params.rho_kg_per_m3 * d->ld_m * d->Ad_m2)) /
@@ -224,7 +226,7 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
   // A membrane striking its cage needs harmonics up to the contact's frequency (~2 kHz): the
   // balance then costs ~6x the shooting (bench_multi_harmonic, 93 ms against 15.5 ms a dwell),
   // so a decoupler's parameter set keeps the shooting.
-  if (method == CorrectionMethod::time_domain || params.effects.decoupler) {
+  if (method == CorrectionMethod::time_domain || contributions(params.effects).decoupler) {
     return time_domain_correction(params, points);
   }
   const MultiHarmonicBalanceModel model(params);

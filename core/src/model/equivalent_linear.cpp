@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hem/io/frf_csv.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 
@@ -23,30 +24,37 @@ void check_point(double frequency_hz, double amplitude_m) {
   }
 }
 
-// The linear effects that are only a change of the paper's parameters, folded in.
+// The terms that are only a change of the paper's parameters (mr, Kl), folded in and removed.
 MountParams with_linear_effects_folded(const MountParams& params) {
   MountParams p = params;
-  if (const auto& e = p.effects.lower_chamber_compliance) p.Kl_n_per_m5 += e->Kl_n_per_m5;
-  if (const auto& e = p.effects.drive_point_mass) p.mr_kg += e->mr_kg;
-  p.effects.lower_chamber_compliance.reset();
-  p.effects.drive_point_mass.reset();
+  for (const auto* term : model_terms()) {
+    if (!term->present(p.effects)) continue;
+    TermContributions alone;
+    term->contribute(p.effects, alone);
+    if (!alone.only_paper_parameters()) continue;
+    p.Kl_n_per_m5 += alone.lower_compliance_n_per_m5;
+    p.mr_kg += alone.mass_kg;
+    term->remove(p.effects);
+  }
   return p;
 }
 
 // Ku* / Ku = 1 + j w cu / Ku: lossy chamber walls make the bulk stiffness complex.
-std::complex<double> wall_factor(const MountParams& p, double omega) {
-  const auto& wall = p.effects.chamber_wall_damping;
-  return {1.0, wall ? omega * wall->cu_pa_s_per_m3 / p.Ku_n_per_m5 : 0.0};
+std::complex<double> wall_factor(const MountParams& p, const TermContributions& terms,
+                                 double omega) {
+  const double cu = terms.wall_damping_pa_s_per_m3;
+  return {1.0, cu != 0 ? omega * cu / p.Ku_n_per_m5 : 0.0};
 }
 
 MountParams checked_for_equivalent_linear(const MountParams& params) {
   validate(params);
   if (params.effects.has_nonlinear()) {
     std::string ids;
-    for (const auto id : params.effects.active_ids()) {
-      if (id == "turbulent_track_flow" || id == "decoupler" || id == "entrained_air") {
-        ids += (ids.empty() ? "" : ", ") + std::string(id);
-      }
+    for (const auto* term : model_terms()) {
+      if (!term->present(params.effects)) continue;
+      TermContributions alone;
+      term->contribute(params.effects, alone);
+      if (alone.nonlinear()) ids += (ids.empty() ? "" : ", ") + std::string(term->id());
     }
     throw InvalidInput("the equivalent-linear model has no describing function for " + ids +
                        " yet; use the time-domain model");
@@ -90,7 +98,8 @@ double natural_frequency_hz(const MountParams& params) {
 
 EquivalentLinearModel::EquivalentLinearModel(const MountParams& params)
     : params_(checked_for_equivalent_linear(params)),
-      coefficients_(linearised_coefficients(params_)) {}
+      coefficients_(linearised_coefficients(params_)),
+      terms_(contributions(params_.effects)) {}
 
 FluidAmplitudeSolution EquivalentLinearModel::solve_fluid_amplitude(double frequency_hz,
                                                                     double amplitude_m) const {
@@ -98,7 +107,7 @@ FluidAmplitudeSolution EquivalentLinearModel::solve_fluid_amplitude(double frequ
   const auto& k = coefficients_;
   const double omega = units::hz_to_rad_per_s(frequency_hz);
   const double lambda = omega / k.omega_n_rad_per_s;
-  const std::complex<double> wall = wall_factor(params_, omega);
+  const std::complex<double> wall = wall_factor(params_, terms_, omega);
   const double a = 1.0 - lambda * lambda;  // 1 - l^2
   // Laminar part of g (with lossy walls, kappa w cu / Ku more).
   const double c = k.C_per_s * lambda / k.omega_n_rad_per_s + k.kappa * wall.imag();
@@ -146,7 +155,7 @@ std::complex<double> EquivalentLinearModel::fluid_transfer(double frequency_hz,
   const auto& k = coefficients_;
   const double omega = units::hz_to_rad_per_s(frequency_hz);
   const double lambda = omega / k.omega_n_rad_per_s;
-  const std::complex<double> wall = wall_factor(params_, omega);
+  const std::complex<double> wall = wall_factor(params_, terms_, omega);
   const double g = k.C_per_s * lambda / k.omega_n_rad_per_s + k.kappa * wall.imag() +
                    k.D_per_m * fluid_amplitude_m * lambda * lambda;
   return k.E * wall / std::complex<double>(1.0 - lambda * lambda, g);  // (23)
@@ -159,24 +168,35 @@ std::complex<double> EquivalentLinearModel::stiffness_at_fluid_amplitude(
   // Without a mass there is no mass term, also where w^2 overflows (0 * inf would be NaN).
   const double inertia = p.mr_kg > 0 ? p.mr_kg * omega * omega : 0.0;
   std::complex<double> rubber(p.kr_n_per_m - inertia, omega * p.br_ns_per_m);
-  if (const auto& v = p.effects.rubber_viscoelasticity) {
-    for (const auto& element : v->elements) {
-      const std::complex<double> jwt(0, omega * element.tau_s);
-      rubber += element.k_n_per_m * jwt / (1.0 + jwt);  // Maxwell element
-    }
+  for (const auto& element : terms_.maxwell) {
+    const std::complex<double> jwt(0, omega * element.tau_s);
+    rubber += element.k_n_per_m * jwt / (1.0 + jwt);  // Maxwell element
   }
-  const std::complex<double> Ku_star = p.Ku_n_per_m5 * wall_factor(p, omega);
+  const std::complex<double> Ku_star = p.Ku_n_per_m5 * wall_factor(p, terms_, omega);
   std::complex<double> k =
       rubber + p.Ap_m2 * p.Ap_m2 * Ku_star -
       p.Ap_m2 * p.Ai_m2 * Ku_star * fluid_transfer(frequency_hz, fluid_amplitude_m);
-  if (const auto& lag = p.effects.force_sensor_lag) k *= std::polar(1.0, -omega * lag->tau_s);
+  if (terms_.force_delay_s != 0) k *= std::polar(1.0, -omega * terms_.force_delay_s);
   return k;
+}
+
+std::complex<double> EquivalentLinearModel::rubber_amplitude_change(double frequency_hz,
+                                                                    double amplitude_m) const {
+  if (terms_.rubber_amplitude.empty()) return 0.0;
+  const auto scale = terms_.rubber_at(amplitude_m);
+  const double omega = units::hz_to_rad_per_s(frequency_hz);
+  std::complex<double> change((scale.stiffness - 1.0) * params_.kr_n_per_m,
+                              omega * (scale.damping - 1.0) * params_.br_ns_per_m);
+  if (terms_.force_delay_s != 0) change *= std::polar(1.0, -omega * terms_.force_delay_s);
+  return change;
 }
 
 std::complex<double> EquivalentLinearModel::stiffness(double frequency_hz,
                                                       double amplitude_m) const {
-  const std::complex<double> k = stiffness_at_fluid_amplitude(
-      frequency_hz, solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m);
+  const std::complex<double> k =
+      stiffness_at_fluid_amplitude(
+          frequency_hz, solve_fluid_amplitude(frequency_hz, amplitude_m).fluid_amplitude_m) +
+      rubber_amplitude_change(frequency_hz, amplitude_m);
   if (!std::isfinite(k.real()) || !std::isfinite(k.imag())) {
     throw InvalidInput("the model's K* at " + format_number(frequency_hz) + " Hz, " +
                        format_number(units::m_to_mm(amplitude_m)) +

@@ -87,26 +87,26 @@ double contact_gain(const Decoupler& d, double X) {
 
 class Balance {
  public:
-  Balance(const MountParams& p, double frequency_hz, double amplitude_m) : p_(p), Y1_(amplitude_m) {
-    const auto& e = p.effects;
+  Balance(const MountParams& p, const TermContributions& terms, double frequency_hz,
+          double amplitude_m)
+      : p_(p), t_(terms), Y1_(amplitude_m) {
     c_.omega = units::hz_to_rad_per_s(frequency_hz);
-    c_.Kl =
-        p.Kl_n_per_m5 + (e.lower_chamber_compliance ? e.lower_chamber_compliance->Kl_n_per_m5 : 0);
-    c_.mass = p.mr_kg + (e.drive_point_mass ? e.drive_point_mass->mr_kg : 0);
+    c_.Kl = p.Kl_n_per_m5 + t_.lower_compliance_n_per_m5;
+    c_.mass = p.mr_kg + t_.mass_kg;
     c_.laminar = 32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m);
     c_.local = p.Df * p.xi_d / (2.0 * p.li_m);
-    if (const auto& t = e.turbulent_track_flow; t && p.mu_pa_s > 0) {
-      c_.blasius = t->scale * 0.3164 * std::pow(p.rho_kg_per_m3 * p.di_m / p.mu_pa_s, -0.25) /
-                   (2.0 * p.di_m);
+    if (const auto& scale = t_.turbulent_scale; scale && p.mu_pa_s > 0) {
+      c_.blasius =
+          *scale * 0.3164 * std::pow(p.rho_kg_per_m3 * p.di_m / p.mu_pa_s, -0.25) / (2.0 * p.di_m);
       if (c_.blasius > 0) c_.turbulent_onset = std::pow(c_.laminar / c_.blasius, 4.0 / 3.0);
     }
     const double w = c_.omega;
-    c_.rubber = Complex(p.kr_n_per_m - c_.mass * w * w, w * p.br_ns_per_m);
-    if (const auto& v = e.rubber_viscoelasticity) {
-      for (const auto& element : v->elements) {
-        const Complex jwt(0, w * element.tau_s);
-        c_.rubber += element.k_n_per_m * jwt / (1.0 + jwt);
-      }
+    const auto scale = t_.rubber_at(amplitude_m);
+    c_.rubber = Complex(p.kr_n_per_m * scale.stiffness - c_.mass * w * w,
+                        w * p.br_ns_per_m * scale.damping);
+    for (const auto& element : t_.maxwell) {
+      const Complex jwt(0, w * element.tau_s);
+      c_.rubber += element.k_n_per_m * jwt / (1.0 + jwt);
     }
   }
 
@@ -115,19 +115,18 @@ class Balance {
     Complex Y2, Xd, V, P1;
   };
   Linear solve_linear(const std::array<double, 3>& a) const {
-    const auto& e = p_.effects;
     const double w = c_.omega, rho = p_.rho_kg_per_m3;
     double Ku = p_.Ku_n_per_m5;
-    if (e.entrained_air) Ku *= entrained_air_gain(a[2] / e.entrained_air->V0_m3);
-    const Complex Ku_star(Ku,
-                          e.chamber_wall_damping ? w * e.chamber_wall_damping->cu_pa_s_per_m3 : 0);
+    if (t_.air_volume_m3) Ku *= entrained_air_gain(a[2] / *t_.air_volume_m3);
+    const double cu = t_.wall_damping_pa_s_per_m3;
+    const Complex Ku_star(Ku, cu != 0 ? w * cu : 0);
     const Complex bulk = Ku_star + c_.Kl;
     const double friction =
         track_friction_gain(c_, w * a[0]) + c_.local * kQuadraticGain * w * a[0];
     const Complex track = rho * p_.li_m * Complex(-w * w, w * friction) + bulk * p_.Ai_m2;
     const Complex load = Ku_star * p_.Ap_m2 * Y1_;
     Linear s;
-    if (const auto& d = e.decoupler) {
+    if (const auto& d = t_.decoupler) {
       const Complex membrane(
           -rho * d->ld_m * w * w + (d->kd_n_per_m + contact_gain(*d, a[1])) / d->Ad_m2,
           w * 0.5 * rho * d->xi * kQuadraticGain * w * a[1]);
@@ -140,21 +139,20 @@ class Balance {
     } else {
       s.Y2 = load / track;
     }
-    const double Ad = e.decoupler ? e.decoupler->Ad_m2 : 0.0;
+    const double Ad = t_.decoupler ? t_.decoupler->Ad_m2 : 0.0;
     s.V = p_.Ai_m2 * s.Y2 + Ad * s.Xd - p_.Ap_m2 * Y1_;
     s.P1 = Ku_star * s.V;
     return s;
   }
 
   HarmonicBalanceSolution solve() const {
-    const bool decoupler = p_.effects.decoupler.has_value();
-    const bool air = p_.effects.entrained_air.has_value();
+    const bool decoupler = t_.decoupler.has_value();
+    const bool air = t_.air_volume_m3.has_value();
     // Amplitude scales: the static fluid displacement and the piston's volume.
     const double bulk = p_.Ku_n_per_m5 + c_.Kl;
     const double fluid_scale = p_.Ap_m2 * p_.Ku_n_per_m5 / (p_.Ai_m2 * bulk) * Y1_;
     const std::array<double, 3> scale{
-        fluid_scale, decoupler ? p_.Ap_m2 * Y1_ / p_.effects.decoupler->Ad_m2 : 1.0,
-        p_.Ap_m2 * Y1_};
+        fluid_scale, decoupler ? p_.Ap_m2 * Y1_ / t_.decoupler->Ad_m2 : 1.0, p_.Ap_m2 * Y1_};
     std::array<bool, 3> active{true, decoupler, air};
     auto map = [&](const std::array<double, 3>& a) {
       const Linear s = solve_linear(a);
@@ -231,7 +229,7 @@ class Balance {
     }
     const Linear s = solve_linear(a);
     Complex k = c_.rubber - p_.Ap_m2 * s.P1 / Y1_;
-    if (const auto& lag = p_.effects.force_sensor_lag) k *= std::polar(1.0, -c_.omega * lag->tau_s);
+    if (t_.force_delay_s != 0) k *= std::polar(1.0, -c_.omega * t_.force_delay_s);
     out.stiffness_n_per_m = k;
     out.fluid_amplitude_m = s.Y2;
     out.decoupler_amplitude_m = s.Xd;
@@ -240,6 +238,7 @@ class Balance {
 
  private:
   const MountParams& p_;
+  const TermContributions& t_;
   double Y1_;
   Constants c_;
 };
@@ -260,9 +259,10 @@ double entrained_air_gain(double a) {
              0, 0.5 * units::kPi);
 }
 
-HarmonicBalanceModel::HarmonicBalanceModel(const MountParams& params) : params_(params) {
+HarmonicBalanceModel::HarmonicBalanceModel(const MountParams& params)
+    : params_(params), terms_(contributions(params.effects)) {
   validate(params_);
-  if (!params_.effects.has_nonlinear()) linear_.emplace(params_);
+  if (!terms_.nonlinear()) linear_.emplace(params_);
 }
 
 HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double amplitude_m) const {
@@ -278,12 +278,14 @@ HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double 
     const EquivalentLinearModel& linear = *linear_;
     const auto y2 = linear.solve_fluid_amplitude(frequency_hz, amplitude_m);
     HarmonicBalanceSolution out;
-    out.stiffness_n_per_m = linear.stiffness_at_fluid_amplitude(frequency_hz, y2.fluid_amplitude_m);
+    out.stiffness_n_per_m =
+        linear.stiffness_at_fluid_amplitude(frequency_hz, y2.fluid_amplitude_m) +
+        linear.rubber_amplitude_change(frequency_hz, amplitude_m);
     out.fluid_amplitude_m = linear.fluid_transfer(frequency_hz, y2.fluid_amplitude_m) * amplitude_m;
     out.iterations = y2.newton_iterations;
     return out;
   }
-  return Balance(params_, frequency_hz, amplitude_m).solve();
+  return Balance(params_, terms_, frequency_hz, amplitude_m).solve();
 }
 
 std::complex<double> HarmonicBalanceModel::stiffness(double frequency_hz,

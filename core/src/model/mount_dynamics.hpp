@@ -9,6 +9,7 @@
 #include <cmath>
 #include <utility>
 
+#include "hem/model/model_term.hpp"
 #include "hem/model/params.hpp"
 #include "hem/support/units.hpp"
 
@@ -22,11 +23,10 @@ struct FluidState {
 // The decoupler membrane's free oscillation on its cage (contact stiffness kc), in Hz: the
 // model's fastest motion when the decoupler is present (0 without one).
 inline double contact_frequency_hz(const MountParams& p) {
-  const auto& d = p.effects.decoupler;
+  const TermContributions terms = contributions(p.effects);
+  const auto& d = terms.decoupler;
   if (!d) return 0;
-  const double Kl =
-      p.Kl_n_per_m5 +
-      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const double Kl = p.Kl_n_per_m5 + terms.lower_compliance_n_per_m5;
   const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
   const double free2 = ((p.Ku_n_per_m5 + Kl) * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;
   return std::sqrt(free2 + d->kc_n_per_m / mass) / (2.0 * units::kPi);
@@ -37,14 +37,15 @@ class MountDynamics {
   // `contact_smoothing`: TimeDomainOptions::decoupler_contact_smoothing (a fraction of the gap).
   MountDynamics(const MountParams& p, double contact_smoothing)
       : p_(p),
-        Kl_(p.Kl_n_per_m5 + (p.effects.lower_chamber_compliance
-                                 ? p.effects.lower_chamber_compliance->Kl_n_per_m5
-                                 : 0.0)),
-        mass_(p.mr_kg + (p.effects.drive_point_mass ? p.effects.drive_point_mass->mr_kg : 0.0)),
+        terms_(contributions(p.effects)),
+        Kl_(p.Kl_n_per_m5 + terms_.lower_compliance_n_per_m5),
+        mass_(p.mr_kg + terms_.mass_kg),
         laminar_(32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m)),
         local_(p.Df * p.xi_d / (2.0 * p.li_m)),
-        contact_width_(p.effects.decoupler ? contact_smoothing * p.effects.decoupler->gap_m : 0.0) {
-  }
+        contact_width_(terms_.decoupler ? contact_smoothing * terms_.decoupler->gap_m : 0.0) {}
+
+  // Where the terms enter (model_term.hpp).
+  const TermContributions& terms() const { return terms_; }
 
   // The mass at the top: the paper's mr and the drive_point_mass effect.
   double mass() const { return mass_; }
@@ -52,15 +53,14 @@ class MountDynamics {
   // p1 from the upper chamber's volume change V = Ai y2 + Ad xd - Ap y1 (and its rate), p2 from
   // the lower chamber's.
   std::pair<double, double> pressures(const FluidState& x, double y1, double y1_rate) const {
-    const auto& e = p_.effects;
-    const double Ad = e.decoupler ? e.decoupler->Ad_m2 : 0.0;
+    const double Ad = terms_.decoupler ? terms_.decoupler->Ad_m2 : 0.0;
     const double fluid = p_.Ai_m2 * x.y2 + Ad * x.xd;
     const double volume = fluid - p_.Ap_m2 * y1;
     double p1 = p_.Ku_n_per_m5 * volume;
-    if (e.entrained_air) p1 /= 1.0 + std::abs(volume) / e.entrained_air->V0_m3;
-    if (e.chamber_wall_damping) {
+    if (terms_.air_volume_m3) p1 /= 1.0 + std::abs(volume) / *terms_.air_volume_m3;
+    if (const double cu = terms_.wall_damping_pa_s_per_m3; cu != 0) {
       const double rate = p_.Ai_m2 * x.y2_rate + Ad * x.xd_rate - p_.Ap_m2 * y1_rate;
-      p1 += e.chamber_wall_damping->cu_pa_s_per_m3 * rate;
+      p1 += cu * rate;
     }
     return {p1, -Kl_ * fluid};
   }
@@ -72,7 +72,7 @@ class MountDynamics {
     const double track = dp / (p_.rho_kg_per_m3 * p_.li_m) - track_friction(x.y2_rate) -
                          local_ * std::abs(x.y2_rate) * x.y2_rate;
     double decoupler = 0;
-    if (const auto& d = p_.effects.decoupler) {
+    if (const auto& d = terms_.decoupler) {
       const double u = x.xd_rate;
       decoupler = (dp - membrane_force(x.xd) / d->Ad_m2 -
                    0.5 * p_.rho_kg_per_m3 * d->xi * std::abs(u) * u) /
@@ -86,11 +86,11 @@ class MountDynamics {
   // turbulent_track_flow effect the Darcy factor max(64/Re, s 0.3164 Re^-1/4).
   double track_friction(double v) const {
     const double laminar = laminar_ * v;
-    const auto& turbulent = p_.effects.turbulent_track_flow;
+    const auto& turbulent = terms_.turbulent_scale;
     if (!turbulent || v == 0) return laminar;
     const double reynolds = p_.rho_kg_per_m3 * std::abs(v) * p_.di_m / std::max(p_.mu_pa_s, 1e-300);
     const double blasius =
-        turbulent->scale * 0.3164 / std::pow(reynolds, 0.25) * std::abs(v) * v / (2.0 * p_.di_m);
+        *turbulent * 0.3164 / std::pow(reynolds, 0.25) * std::abs(v) * v / (2.0 * p_.di_m);
     return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
   }
 
@@ -100,7 +100,7 @@ class MountDynamics {
   // kc, and it joins kc (|xd| - h - w/2) with equal value, slope and curvature (C2): once
   // seated, the sharp law with the gap lengthened by w/2.
   double membrane_force(double xd) const {
-    const auto& d = *p_.effects.decoupler;
+    const auto& d = *terms_.decoupler;
     const double beyond = std::abs(xd) - d.gap_m;
     if (beyond <= 0) return d.kd_n_per_m * xd;
     double seated = beyond - 0.5 * contact_width_;
@@ -112,6 +112,7 @@ class MountDynamics {
   }
 
   const MountParams& p_;
+  TermContributions terms_;
   double Kl_, mass_, laminar_, local_, contact_width_;
 };
 

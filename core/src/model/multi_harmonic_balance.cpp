@@ -345,15 +345,16 @@ void check_options(const MultiHarmonicBalanceOptions& o) {
 }
 
 // The rubber's force per displacement with the mass at the top: kr + j w br + sum of the
-// Maxwell elements k_i j w tau_i / (1 + j w tau_i) - m w^2 (effects.hpp).
-Complex rubber_stiffness(const MountParams& p, double mass_kg, double omega) {
-  Complex rubber(p.kr_n_per_m - (mass_kg > 0 ? mass_kg * omega * omega : 0.0),
-                 omega * p.br_ns_per_m);
-  if (const auto& v = p.effects.rubber_viscoelasticity) {
-    for (const auto& element : v->elements) {
-      const Complex jwt(0, omega * element.tau_s);
-      rubber += element.k_n_per_m * jwt / (1.0 + jwt);
-    }
+// Maxwell elements k_i j w tau_i / (1 + j w tau_i) - m w^2 (effects.hpp), kr and br at the
+// dwell's amplitude.
+Complex rubber_stiffness(const MountParams& p, const TermContributions& terms, double mass_kg,
+                         double omega, double amplitude_m) {
+  const auto scale = terms.rubber_at(amplitude_m);
+  Complex rubber(p.kr_n_per_m * scale.stiffness - (mass_kg > 0 ? mass_kg * omega * omega : 0.0),
+                 omega * p.br_ns_per_m * scale.damping);
+  for (const auto& element : terms.maxwell) {
+    const Complex jwt(0, omega * element.tau_s);
+    rubber += element.k_n_per_m * jwt / (1.0 + jwt);
   }
   return rubber;
 }
@@ -373,20 +374,18 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
   const MountParams& p = params_;
   const double omega = units::hz_to_rad_per_s(frequency_hz);
   const detail::MountDynamics dynamics(p, options_.decoupler_contact_smoothing);
-  const int states = p.effects.decoupler ? 2 : 1;
+  const TermContributions& terms = dynamics.terms();
+  const int states = terms.decoupler ? 2 : 1;
   // Sizes of the unknowns: the start's amplitudes, or where they vanish (a rubber-only mount)
   // the static fluid displacement and the gap.
-  const double Kl =
-      p.Kl_n_per_m5 +
-      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const double Kl = p.Kl_n_per_m5 + terms.lower_compliance_n_per_m5;
   double track_scale = std::abs(start.fluid_amplitude_m);
   if (!(track_scale > 0))
     track_scale = p.Ap_m2 * p.Ku_n_per_m5 / (p.Ai_m2 * (p.Ku_n_per_m5 + Kl)) * amplitude_m;
   if (!(track_scale > 0)) track_scale = amplitude_m;
   const double decoupler_scale =
-      p.effects.decoupler
-          ? std::max(std::abs(start.decoupler_amplitude_m), p.effects.decoupler->gap_m)
-          : 1.0;
+      terms.decoupler ? std::max(std::abs(start.decoupler_amplitude_m), terms.decoupler->gap_m)
+                      : 1.0;
   const std::array<double, 2> scale{track_scale, decoupler_scale};
 
   int harmonics = options_.first_harmonics;
@@ -399,15 +398,14 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
     u[first_block + 1] = -start.decoupler_amplitude_m.imag();
   }
 
-  const Complex rubber = rubber_stiffness(p, dynamics.mass(), omega);
-  const Complex lag = p.effects.force_sensor_lag
-                          ? std::polar(1.0, -omega * p.effects.force_sensor_lag->tau_s)
-                          : Complex(1.0);
+  const Complex rubber = rubber_stiffness(p, terms, dynamics.mass(), omega, amplitude_m);
+  const Complex lag =
+      terms.force_delay_s != 0 ? std::polar(1.0, -omega * terms.force_delay_s) : Complex(1.0);
   MultiHarmonicBalanceSolution out;
   out.one_harmonic_stiffness_n_per_m = start.stiffness_n_per_m;
   // The grid resolves the membrane's contact like the time domain's RK4 grid does.
   const double points_per_period =
-      p.effects.decoupler
+      terms.decoupler
           ? options_.samples_per_contact_period * detail::contact_frequency_hz(p) / frequency_hz
           : 0.0;
   if (!(points_per_period <= 1 << 20)) {
@@ -421,7 +419,7 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
   // 0.6 mm on track-decoupler: 1e-5 from 15 to 31, yet 1.5e-4 off) and move again as the
   // harmonics reach it: the change test counts from there.
   const double test_from =
-      p.effects.decoupler ? detail::contact_frequency_hz(p) / (4.0 * frequency_hz) : 0.0;
+      terms.decoupler ? detail::contact_frequency_hz(p) / (4.0 * frequency_hz) : 0.0;
   Eigen::VectorXd pressure;
   // The balance at H from the coefficients u (of H as well); its K*.
   const auto balance_at = [&](int h, Eigen::VectorXd& coefficients) {
@@ -487,7 +485,7 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
     const auto h = static_cast<double>(2 * i + 1);
     Complex f = -p.Ap_m2 * HarmonicGrid::phasor(pressure, i);
     if (i == 0) f += rubber * amplitude_m;
-    if (const auto& l = p.effects.force_sensor_lag) f *= std::polar(1.0, -h * omega * l->tau_s);
+    if (terms.force_delay_s != 0) f *= std::polar(1.0, -h * omega * terms.force_delay_s);
     f *= std::polar(1.0, -h * 0.5 * units::kPi);
     out.force_harmonics[static_cast<std::size_t>(2 * i)] = f;
     if (i > 0) distortion += std::norm(f);

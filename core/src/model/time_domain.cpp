@@ -8,6 +8,7 @@
 
 #include "hem/io/frf_csv.hpp"
 #include "hem/model/equivalent_linear.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/step_budget.hpp"
 #include "hem/support/units.hpp"
@@ -40,7 +41,10 @@ class MountSystem {
       sin_[j] = std::sin(phase);
       cos_[j] = std::cos(phase);
     }
-    if (p.effects.rubber_viscoelasticity) maxwell_ = p.effects.rubber_viscoelasticity->elements;
+    maxwell_ = dynamics_.terms().maxwell;
+    const auto scale = dynamics_.terms().rubber_at(amplitude_m);
+    kr_ = p.kr_n_per_m * scale.stiffness;
+    br_ = p.br_ns_per_m * scale.damping;
   }
 
   void derivative(const State& x, State& dxdt, int half_step) const {
@@ -50,7 +54,7 @@ class MountSystem {
     const auto [track, decoupler] = dynamics_.accelerations(fluid(x), y1, y1_rate);
     dxdt[0] = x[1];
     dxdt[1] = track;
-    dxdt[kDecoupler] = p_.effects.decoupler ? x[kDecoupler + 1] : 0.0;
+    dxdt[kDecoupler] = dynamics_.terms().decoupler ? x[kDecoupler + 1] : 0.0;
     dxdt[kDecoupler + 1] = decoupler;
     for (std::size_t i = 0; i < 3; ++i) {
       dxdt[kMaxwell + i] =
@@ -65,7 +69,7 @@ class MountSystem {
     const auto j = static_cast<std::size_t>(2 * step);
     const double y1 = amplitude_ * sin_[j];
     const double y1_rate = amplitude_ * omega_ * cos_[j];
-    double rubber = p_.kr_n_per_m * y1 + p_.br_ns_per_m * y1_rate;
+    double rubber = kr_ * y1 + br_ * y1_rate;
     for (std::size_t i = 0; i < maxwell_.size(); ++i)
       rubber += maxwell_[i].k_n_per_m * x[kMaxwell + i];
     return -dynamics_.mass() * omega_ * omega_ * y1 + rubber -
@@ -77,16 +81,19 @@ class MountSystem {
     s.fill(amplitude_);
     s[0] = fluid_scale_;
     s[1] = omega_ * fluid_scale_;
-    if (const auto& d = p_.effects.decoupler) {
+    if (const auto& d = dynamics_.terms().decoupler) {
       s[kDecoupler] = d->gap_m;
       s[kDecoupler + 1] = omega_ * d->gap_m;
     }
     return s;
   }
 
+  const TermContributions& terms() const { return dynamics_.terms(); }
+
   std::vector<int> active() const {
     std::vector<int> indices{0, 1};
-    if (p_.effects.decoupler) indices.insert(indices.end(), {int(kDecoupler), int(kDecoupler) + 1});
+    if (dynamics_.terms().decoupler)
+      indices.insert(indices.end(), {int(kDecoupler), int(kDecoupler) + 1});
     for (std::size_t i = 0; i < maxwell_.size(); ++i)
       indices.push_back(int(kMaxwell + i));
     return indices;
@@ -100,6 +107,7 @@ class MountSystem {
   const MountParams& p_;
   detail::MountDynamics dynamics_;
   double omega_, amplitude_, fluid_scale_;
+  double kr_ = 0, br_ = 0;  // the rubber's at this dwell's amplitude
   std::vector<MaxwellElement> maxwell_;
   std::vector<double> sin_, cos_;
 };
@@ -117,13 +125,12 @@ struct TimeScales {
 // `fluid_velocity_m_per_s` is the amplitude of y2' that the equivalent-linear solution expects;
 // the quadratic losses decay at a rate proportional to it.
 TimeScales time_scales(const MountParams& p, double fluid_velocity_m_per_s) {
-  const double Kl =
-      p.Kl_n_per_m5 +
-      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const TermContributions terms = contributions(p.effects);
+  const double Kl = p.Kl_n_per_m5 + terms.lower_compliance_n_per_m5;
   const double bulk = p.Ku_n_per_m5 + Kl;
   double track2 = p.Ai_m2 * bulk / (p.rho_kg_per_m3 * p.li_m);
   TimeScales scales;
-  if (const auto& d = p.effects.decoupler) {
+  if (const auto& d = terms.decoupler) {
     const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
     track2 += (bulk * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;  // coupled modes lie below
     scales.contact_hz = detail::contact_frequency_hz(p);
@@ -134,18 +141,16 @@ TimeScales time_scales(const MountParams& p, double fluid_velocity_m_per_s) {
   const double v = std::abs(fluid_velocity_m_per_s);
   double track_decay = 32.0 * p.mu_pa_s / (p.rho_kg_per_m3 * p.di_m * p.di_m) +
                        2.0 * p.Df * p.xi_d / (2.0 * p.li_m) * v;
-  if (const auto& t = p.effects.turbulent_track_flow; t && v > 0) {
+  if (const auto& t = terms.turbulent_scale; t && v > 0) {
     const double reynolds = p.rho_kg_per_m3 * v * p.di_m / std::max(p.mu_pa_s, 1e-300);
-    track_decay += 1.75 * t->scale * 0.3164 / std::pow(reynolds, 0.25) * v / (2.0 * p.di_m);
+    track_decay += 1.75 * *t * 0.3164 / std::pow(reynolds, 0.25) * v / (2.0 * p.di_m);
   }
-  if (const auto& w = p.effects.chamber_wall_damping) {
-    track_decay += w->cu_pa_s_per_m3 * p.Ai_m2 * p.Ai_m2 / (p.rho_kg_per_m3 * p.li_m);
+  if (const double cu = terms.wall_damping_pa_s_per_m3; cu != 0) {
+    track_decay += cu * p.Ai_m2 * p.Ai_m2 / (p.rho_kg_per_m3 * p.li_m);
   }
   scales.decay_per_s = track_decay;
-  if (const auto& r = p.effects.rubber_viscoelasticity) {
-    for (const auto& element : r->elements)
-      scales.decay_per_s = std::max(scales.decay_per_s, 1.0 / element.tau_s);
-  }
+  for (const auto& element : terms.maxwell)
+    scales.decay_per_s = std::max(scales.decay_per_s, 1.0 / element.tau_s);
   return scales;
 }
 
@@ -191,11 +196,10 @@ std::pair<std::complex<double>, std::complex<double>> decoupler_start(const Moun
                                                                       double frequency_hz,
                                                                       double amplitude_m) {
   using Complex = std::complex<double>;
-  const auto& d = *p.effects.decoupler;
+  const TermContributions terms = contributions(p.effects);
+  const auto& d = *terms.decoupler;
   const double w = units::hz_to_rad_per_s(frequency_hz);
-  const double Kl =
-      p.Kl_n_per_m5 +
-      (p.effects.lower_chamber_compliance ? p.effects.lower_chamber_compliance->Kl_n_per_m5 : 0.0);
+  const double Kl = p.Kl_n_per_m5 + terms.lower_compliance_n_per_m5;
   const double rho = p.rho_kg_per_m3;
   const double laminar = 32.0 * p.mu_pa_s / (rho * p.di_m * p.di_m);
   const double local = p.Df * p.xi_d / (2.0 * p.li_m);
@@ -296,10 +300,11 @@ void check_dwell(const MountParams& params, double frequency_hz, double amplitud
 // two, and the recorded periods. Calibrated on the presets (README, "Reliability").
 double typical_periods(const MountParams& params, const TimeDomainOptions& options) {
   if (!options.shooting) return 200.0 + options.recorded_periods;  // marching alone: ~1/damping
+  const TermContributions terms = contributions(params.effects);
   double active = 2;
-  if (params.effects.decoupler) active += 2;
-  if (const auto& r = params.effects.rubber_viscoelasticity) active += double(r->elements.size());
-  const double newton_iterations = params.effects.decoupler ? 8 : 3;
+  if (terms.decoupler) active += 2;
+  active += double(terms.maxwell.size());
+  const double newton_iterations = terms.decoupler ? 8 : 3;
   return 1 + newton_iterations * (active + 1) + 2 + options.recorded_periods;
 }
 
@@ -329,21 +334,20 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
       std::abs(hf) * amplitude_m > 0 ? std::abs(hf) * amplitude_m : amplitude_m;
   const MountSystem system(params, frequency_hz, amplitude_m, steps, fluid_scale,
                            options.decoupler_contact_smoothing);
+  const TermContributions& terms = system.terms();
   MountSystem::State start{};
   start[0] = amplitude_m * hf.imag();
   start[1] = omega * amplitude_m * hf.real();
-  if (params.effects.decoupler) {
+  if (terms.decoupler) {
     const auto [y2, xd] = decoupler_start(params, frequency_hz, amplitude_m);
     start[0] = y2.imag();
     start[1] = omega * y2.real();
     start[MountSystem::kDecoupler] = xd.imag();
     start[MountSystem::kDecoupler + 1] = omega * xd.real();
   }
-  if (const auto& v = params.effects.rubber_viscoelasticity) {
-    for (std::size_t i = 0; i < v->elements.size(); ++i) {
-      const std::complex<double> jwt(0, omega * v->elements[i].tau_s);
-      start[MountSystem::kMaxwell + i] = amplitude_m * (jwt / (1.0 + jwt)).imag();
-    }
+  for (std::size_t i = 0; i < terms.maxwell.size(); ++i) {
+    const std::complex<double> jwt(0, omega * terms.maxwell[i].tau_s);
+    start[MountSystem::kMaxwell + i] = amplitude_m * (jwt / (1.0 + jwt)).imag();
   }
 
   detail::PeriodicOptions periodic;
@@ -355,7 +359,7 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   periodic.harmonics = options.harmonics;
   periodic.keep_signals = options.keep_signals;
   periodic.budget = options.budget;
-  if (params.effects.decoupler) {
+  if (terms.decoupler) {
     // The membrane on its cage: a lightly damped, strongly nonlinear period map. Shoot with a
     // line search and more iterations, march a little and retry if that fails, and accept
     // only a stable orbit.
@@ -370,15 +374,13 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
 
   TimeDomainResult result;
   result.force_harmonics = response.output_harmonics;
-  if (const auto& lag = params.effects.force_sensor_lag) {
+  if (const double tau = terms.force_delay_s; tau != 0) {
     // The force channel reads F(t - tau): harmonic h turns by -h w tau.
     for (std::size_t h = 0; h < result.force_harmonics.size(); ++h) {
-      result.force_harmonics[h] *=
-          std::polar(1.0, -static_cast<double>(h + 1) * omega * lag->tau_s);
+      result.force_harmonics[h] *= std::polar(1.0, -static_cast<double>(h + 1) * omega * tau);
     }
     if (options.keep_signals) {
-      response.output =
-          delayed(response.period_output, response.time_s, 1.0 / frequency_hz, lag->tau_s);
+      response.output = delayed(response.period_output, response.time_s, 1.0 / frequency_hz, tau);
     }
   }
   result.stiffness_n_per_m = result.force_harmonics.front() / response.drive_fundamental;

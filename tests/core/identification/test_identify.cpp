@@ -193,7 +193,7 @@ TEST(GlobalFitUncertainty, CoversTheTruthInTwoThirdsOfSeeds) {
     const auto report = identify(std::span(&s, 1), {});
     const auto& fit = *report.samples.front().global_fit;
     for (const auto parameter : fit.free) {
-      MountParams t = truth;
+      const MountParams& t = truth;
       const double error = std::abs(fit.value(parameter) - [&] {
         switch (parameter) {
           case FitParameter::kr:

@@ -1,7 +1,8 @@
 #pragma once
 // The catalogue of effects as data: what each effect of effects.hpp is, in words a test engineer
 // reads, and each of its parameters with its SI unit, the unit engineers type, and a typical
-// range. One source for `hem effects`, GET /api/effects, the dashboard's forms and help, and
+// range. Each entry is written with its term (core/src/effects/<id>.cpp, model_term.hpp). One
+// source for `hem effects`, GET /api/effects, the dashboard's forms and help, and
 // docs/effects.md (a test checks that page against it), so that none of them can drift.
 
 #include <span>
@@ -9,9 +10,10 @@
 
 namespace hem {
 
-// What an effect is: something in the mount the paper's model leaves out, or something the
-// measurement adds to it.
-enum class EffectKind { mount, measurement };
+// What a term is: a physical effect in the mount that the paper's model leaves out, an artefact
+// the rig adds to the measurement, or a nuisance of real data (part scatter, drift) that the
+// baseline may carry and that is never named as a cause.
+enum class EffectKind { physical_effect, rig_artefact, nuisance };
 
 std::string_view to_string(EffectKind kind);
 
@@ -33,7 +35,7 @@ struct EffectParameterInfo {
 struct EffectInfo {
   std::string_view id;  // the hem-params `effects` key, and a diagnosis's `cause`
   std::string_view label;
-  EffectKind kind = EffectKind::mount;
+  EffectKind kind = EffectKind::physical_effect;
   std::string_view summary;   // one line: where it shows
   std::string_view text;      // one paragraph: the physics added and what it does to K*
   std::string_view equation;  // the law added to the time-domain model, plain text

@@ -9,6 +9,7 @@
 
 #include <complex>
 
+#include "hem/model/model_term.hpp"
 #include "hem/model/params.hpp"
 
 namespace hem {
@@ -52,10 +53,14 @@ class EquivalentLinearModel {
   std::complex<double> stiffness_at_fluid_amplitude(double frequency_hz,
                                                     double fluid_amplitude_m) const;
   std::complex<double> stiffness(double frequency_hz, double amplitude_m) const;
+  // What rubber that softens with amplitude changes in K* at Y1 (0 where no term makes the
+  // rubber depend on it): stiffness() is stiffness_at_fluid_amplitude() plus this.
+  std::complex<double> rubber_amplitude_change(double frequency_hz, double amplitude_m) const;
 
  private:
   MountParams params_;
   LinearisedCoefficients coefficients_;
+  TermContributions terms_;  // of the terms left after folding mr and Kl in
 };
 
 // ---- Closed forms (docs/model.md, Eqs. 25-44) ----

@@ -42,6 +42,7 @@ class HarmonicBalanceModel {
 
  private:
   MountParams params_;
+  TermContributions terms_;
   std::optional<EquivalentLinearModel> linear_;  // when no effect is nonlinear
 };
 
