@@ -4,6 +4,7 @@
 #include "hem/model/effects.hpp"
 
 #include <functional>
+#include <set>
 
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
@@ -195,7 +196,10 @@ TEST(Effects, ValidationNamesEffectAndField) {
   e = {};
   e.entrained_air = EntrainedAir{std::nan("")};
   EXPECT_THROW(validate(e), InvalidInput);
-  EXPECT_EQ(effect_ids().size(), 8u);
+  // Every term's id, each once (a count here would need editing with every new term).
+  const std::set<std::string_view> ids(effect_ids().begin(), effect_ids().end());
+  EXPECT_EQ(ids.size(), effect_ids().size());
+  EXPECT_TRUE(ids.contains("force_sensor_lag"));
 }
 
 }  // namespace
