@@ -14,5 +14,6 @@ const ModelTerm& chamber_wall_damping_term();
 const ModelTerm& decoupler_term();
 const ModelTerm& entrained_air_term();
 const ModelTerm& force_sensor_lag_term();
+const ModelTerm& rubber_amplitude_softening_term();
 
 }  // namespace hem::effects

@@ -85,7 +85,9 @@ TEST(ModelTerms, LargerExamplesAreLargerByTheirCandidatesMeasure) {
   for (const auto* term : model_terms()) {
     SCOPED_TRACE(std::string(term->id()));
     const auto* candidate = term->candidate();
-    ASSERT_NE(candidate, nullptr);
+    // A nuisance is never named as a cause: the diagnosis does not fit it as a candidate.
+    ASSERT_EQ(candidate == nullptr, term->kind() == EffectKind::nuisance);
+    if (!candidate) continue;
     EXPECT_EQ(candidate->id, term->id());
     EXPECT_EQ(effect_candidate(term->id()).id, term->id());
     double previous = 0;
@@ -169,7 +171,7 @@ TEST(ModelTerms, RubberPartKeepsTheTermsOfTheRubberAndTheMeasurement) {
     if (term->acts_on_rubber_part()) kept.insert(term->id());
   }
   EXPECT_EQ(kept, (std::set<std::string_view>{"rubber_viscoelasticity", "drive_point_mass",
-                                              "force_sensor_lag"}));
+                                              "force_sensor_lag", "rubber_amplitude_softening"}));
 }
 
 // The solvers see a mass and a bellow through the contributions alone: the same K* as the paper's

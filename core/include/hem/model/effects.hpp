@@ -62,6 +62,15 @@ struct ForceSensorLag {
   double tau_s = 0;
 };
 
+// A nuisance of real data: filled rubber softens with the amplitude of its strain (the Payne
+// effect) and its loss grows with it. Kraus' form with exponent 1/2: kr and br at the dwell's
+// amplitude Y1 are kr (1 - softening g) and br (1 + damping_rise g), g = Y1 / (Y1 + corner).
+struct RubberAmplitudeSoftening {
+  double softening = 0;
+  double damping_rise = 0;
+  double corner_m = 0;
+};
+
 struct Effects {
   std::optional<RubberViscoelasticity> rubber_viscoelasticity;
   std::optional<DrivePointMass> drive_point_mass;
@@ -71,6 +80,7 @@ struct Effects {
   std::optional<Decoupler> decoupler;
   std::optional<EntrainedAir> entrained_air;
   std::optional<ForceSensorLag> force_sensor_lag;
+  std::optional<RubberAmplitudeSoftening> rubber_amplitude_softening;
 
   bool empty() const { return active_ids().empty(); }
   // Ids of the effects present, in catalogue order.
