@@ -1,0 +1,239 @@
+// The report's text: the baseline's findings, the Q crossing's drift, the series of the plots
+// and the summary.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <optional>
+
+#include "diagnosis_stages.hpp"
+#include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/identification/pim.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
+
+namespace hem::diagnosis_stages {
+
+std::string general(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+std::string fixed(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+namespace {
+
+std::string property_words(const std::string& property) {
+  return property == "k" ? "k (in-phase)" : "k' (out-of-phase)";
+}
+
+std::vector<Finding> findings_of(std::span<const FrfPoint> points,
+                                 std::span<const std::complex<double>> predicted,
+                                 const std::vector<std::pair<double, double>>& bands,
+                                 double fallback) {
+  std::vector<Finding> out;
+  const double f_max =
+      std::accumulate(points.begin(), points.end(), 0.0,
+                      [](double m, const FrfPoint& p) { return std::max(m, p.frequency_hz); });
+  for (const std::string property : {"k", "k2"}) {
+    for (const double a : distinct_amplitudes(points)) {
+      for (const auto& [lo, hi] : bands) {
+        Finding finding;
+        finding.property = property;
+        finding.amplitude_m = a;
+        finding.lo_hz = lo;
+        finding.hi_hz = std::min(hi, f_max);
+        std::vector<double> f, r;
+        double sum2 = 0;
+        int n = 0;
+        double lo_seen = 1e300, hi_seen = 0;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          const auto& p = points[i];
+          if (p.amplitude_m != a || p.frequency_hz < lo || p.frequency_hz >= hi) continue;
+          const auto [sk, sk2] = point_uncertainties(p, fallback);
+          const auto d = predicted[i] - p.stiffness_n_per_m;
+          const double v = property == "k" ? d.real() : d.imag();
+          const double s = property == "k" ? sk : sk2;
+          sum2 += (v / s) * (v / s);
+          ++n;
+          const double rel = v / std::abs(p.stiffness_n_per_m);
+          if (std::abs(rel) > std::abs(finding.max_rel)) finding.max_rel = rel;
+          f.push_back(p.frequency_hz);
+          r.push_back(rel);
+          lo_seen = std::min(lo_seen, p.frequency_hz);
+          hi_seen = std::max(hi_seen, p.frequency_hz);
+        }
+        if (n < 3) continue;
+        finding.lo_hz = lo_seen;
+        finding.hi_hz = hi_seen;
+        finding.rms_normalised = std::sqrt(sum2 / n);
+        if (finding.rms_normalised < 3) continue;
+        // |residual| ~ f^n where every residual has one sign and a power law fits.
+        const bool one_sign =
+            std::all_of(r.begin(), r.end(), [&](double v) { return v * finding.max_rel > 0; });
+        if (one_sign && f.size() >= 4 && hi_seen > 1.5 * lo_seen) {
+          double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+          const double m = static_cast<double>(f.size());
+          for (std::size_t i = 0; i < f.size(); ++i) {
+            const double x = std::log(f[i]), y = std::log(std::abs(r[i]));
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+            syy += y * y;
+          }
+          const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+          const double r2 = (m * sxy - sx * sy) * (m * sxy - sx * sy) /
+                            ((m * sxx - sx * sx) * (m * syy - sy * sy));
+          if (r2 > 0.8 && slope > 0.5) finding.growth_exponent = slope;
+        }
+        finding.text =
+            property_words(property) + " is " + (finding.max_rel > 0 ? "over" : "under") +
+            "-predicted at " + general(units::m_to_mm(a), 3) + " mm in " + fixed(lo_seen, 0) + "-" +
+            fixed(hi_seen, 0) + " Hz by up to " + general(100 * std::abs(finding.max_rel), 2) +
+            " % (" + fixed(finding.rms_normalised, 1) + " sigma RMS)";
+        if (finding.growth_exponent) {
+          finding.text += ", growing like f^" + fixed(*finding.growth_exponent, 1);
+        }
+        out.push_back(std::move(finding));
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Finding& x, const Finding& y) { return x.rms_normalised > y.rms_normalised; });
+  if (out.size() > 6) out.resize(6);
+  return out;
+}
+
+// The Q crossing's drift between amplitude pairs, which the paper's model cannot produce.
+std::optional<std::string> q_drift_note(std::span<const FrfPoint> points) {
+  try {
+    const auto report = find_fixed_points(points);
+    if (report.Q.empty()) return std::nullopt;
+    const auto& q = *std::max_element(
+        report.Q.begin(), report.Q.end(),
+        [](const FixedPoint& a, const FixedPoint& b) { return a.crossings < b.crossings; });
+    if (q.members.size() < 2) return std::nullopt;
+    const auto [lo, hi] = std::minmax_element(
+        q.members.begin(), q.members.end(),
+        [](const Crossing& a, const Crossing& b) { return a.frequency_hz < b.frequency_hz; });
+    const double moved = hi->frequency_hz - lo->frequency_hz;
+    const double u = std::hypot(lo->frequency_uncertainty_hz, hi->frequency_uncertainty_hz);
+    if (moved < 0.3 || moved < 4 * u) return std::nullopt;
+    const auto pair = [](const Crossing& c) {
+      return general(units::m_to_mm(c.amplitude_a_m), 3) + "/" +
+             general(units::m_to_mm(c.amplitude_b_m), 3) + " mm";
+    };
+    return "The Q crossing moves " + fixed(moved, 2) + " Hz, from " + fixed(lo->frequency_hz, 2) +
+           " Hz (" + pair(*lo) + ") to " + fixed(hi->frequency_hz, 2) + " Hz (" + pair(*hi) +
+           "), which the paper's model cannot do: its Q is fixed at fn for every amplitude.";
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+std::vector<DiagnosisSeries> series_of(std::span<const FrfPoint> points,
+                                       std::span<const std::complex<double>> baseline,
+                                       std::span<const std::complex<double>> extended,
+                                       double fallback) {
+  std::vector<DiagnosisSeries> out;
+  for (const std::string property : {"k", "k2"}) {
+    for (const double a : distinct_amplitudes(points)) {
+      DiagnosisSeries s;
+      s.property = property;
+      s.amplitude_m = a;
+      std::vector<std::size_t> idx;
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (points[i].amplitude_m == a) idx.push_back(i);
+      std::sort(idx.begin(), idx.end(), [&](std::size_t x, std::size_t y) {
+        return points[x].frequency_hz < points[y].frequency_hz;
+      });
+      const auto part = [&](std::complex<double> z) {
+        return property == "k" ? z.real() : z.imag();
+      };
+      for (const auto i : idx) {
+        const auto [sk, sk2] = point_uncertainties(points[i], fallback);
+        s.frequency_hz.push_back(points[i].frequency_hz);
+        s.measured.push_back(part(points[i].stiffness_n_per_m));
+        s.baseline.push_back(part(baseline[i]));
+        s.extended.push_back(part(extended[i]));
+        s.uncertainty.push_back(property == "k" ? sk : sk2);
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+std::string magnitude_text(const ModelScore& m) {
+  if (!m.magnitude) return "";
+  return m.magnitude_name + " = " + general(*m.magnitude, 4);
+}
+
+std::string summary_of(const DiagnosisReport& r) {
+  std::string s;
+  const auto& base = r.baseline;
+  if (r.cause == "none") {
+    s = "The paper's model, fitted to all " + std::to_string(base.fit.residuals / 2) +
+        " points, explains the data to within their noise (held-out RMS " +
+        fixed(base.heldout_rms, 2) + " sigma, reduced chi-square " +
+        fixed(base.fit.reduced_chi2, 2) + "). No effect of the catalogue predicts held-out " +
+        "data significantly better";
+    if (!r.ranking.empty()) {
+      s += " (the best, " + r.ranking.front().effect + ", has gain " +
+           fixed(r.ranking.front().gain, 2) + ")";
+    }
+    s += ", so no cause is named.";
+  } else {
+    s = "The paper's model misses the data (held-out RMS " + fixed(base.heldout_rms, 1) + " sigma)";
+    if (!r.findings.empty()) {
+      s += ": " + r.findings.front().text;
+      if (r.findings.size() > 1) s += "; " + r.findings[1].text;
+    }
+    s += ". ";
+    for (const auto& note : r.notes) {
+      if (note.rfind("The Q crossing", 0) == 0) s += note + " ";
+    }
+    const auto& first = effect_candidate(r.causes.front());
+    s += "The cause is " + r.causes.front() + ": " + std::string(first.what);
+    if (r.causes.size() > 1) {
+      s +=
+          "; together with " + r.causes[1] + ": " + std::string(effect_candidate(r.causes[1]).what);
+    }
+    s += ". With it the held-out RMS falls to " + fixed(r.extended.heldout_rms, 2) +
+         " sigma, a gain of " + fixed(r.gain, 1);
+    if (r.extended.magnitude) s += " (fitted " + magnitude_text(r.extended) + ")";
+    s += ".";
+  }
+  s += " The one-harmonic approximation itself differs from the time-domain model by up to " +
+       fixed(100 * r.describing_function.max_rel, 2) + " % (at " +
+       general(r.describing_function.at_frequency_hz, 3) + " Hz, " +
+       general(units::m_to_mm(r.describing_function.at_amplitude_m), 3) +
+       " mm); that part was taken out before the comparison, so it is not mistaken for a cause.";
+  return s;
+}
+
+}  // namespace
+
+void write_report(DiagnosisReport& report, const DiagnosisInput& input,
+                  const DiagnosisOptions& options) {
+  const auto& base = report.baseline;
+  const double fallback = options.fit.fallback_relative_uncertainty;
+  const auto bands = frequency_bands(input.points, 3);
+  const auto base_pred = predict(base.params, input.points, base.correction);
+  const auto ext_pred = predict(report.extended.params, input.points, report.extended.correction);
+  report.findings = findings_of(input.points, base_pred, bands, fallback);
+  if (auto note = q_drift_note(input.points)) report.notes.push_back(*note);
+  for (const auto& m : report.ranking) {
+    if (!m.identifiable && !m.note.empty()) report.notes.push_back(m.effect + ": " + m.note);
+  }
+  report.series = series_of(input.points, base_pred, ext_pred, fallback);
+  report.summary = summary_of(report);
+}
+
+}  // namespace hem::diagnosis_stages
