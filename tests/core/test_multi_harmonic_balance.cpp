@@ -161,9 +161,14 @@ TEST(MultiHarmonicBalance, StopsWhenKStarChangesLessThanTheTolerance) {
 }
 
 // Re-entrant: two threads on one model give the same numbers, bit for bit, as one thread.
+// Under the sanitizers (10x slower: 126 s there, the longest of the sanitizer tests) every
+// fifth of Case 1's dwells, still every amplitude and the whole frequency range.
 TEST(MultiHarmonicBalance, IsTheSameFromTwoThreads) {
   const MultiHarmonicBalanceModel model(preset("track-decoupler").params);
-  const auto dwells = protocol("case1");
+  std::vector<DwellPlan> dwells;
+  const auto case1 = protocol("case1");
+  for (std::size_t i = 0; i < case1.size(); i += HEM_TESTS_SANITIZED ? 5 : 1)
+    dwells.push_back(case1[i]);
   std::vector<std::complex<double>> serial, a(dwells.size()), b(dwells.size());
   for (const auto& d : dwells)
     serial.push_back(model.stiffness(d.frequency_hz, d.amplitude_m));
