@@ -61,7 +61,9 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HEM_SANITIZE)
                COMMAND "${HEM_NODE}" "${CMAKE_SOURCE_DIR}/tests/e2e/run.mjs" --group ${group}
                        --hem "$<TARGET_FILE:hem>" --web "${CMAKE_SOURCE_DIR}/web"
                        --out "${CMAKE_SOURCE_DIR}/build/e2e")
-      set_tests_properties(e2e_${group} PROPERTIES LABELS e2e TIMEOUT 900)
+      # COST: on a fresh clone (no timings of a previous run yet) ctest starts these, the
+      # longest tests, first, instead of ending the run with a minute of one test alone.
+      set_tests_properties(e2e_${group} PROPERTIES LABELS e2e TIMEOUT 900 COST 60)
     endforeach()
   endif()
 endif()
