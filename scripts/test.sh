@@ -1,36 +1,74 @@
 #!/usr/bin/env bash
 # Sets up, builds the release and the AddressSanitizer + UBSan presets, checks formatting, runs
 # the benchmarks briefly (each printed with its baseline; the Table 3 sweep beside its NumPy
-# peer), every test in both builds, and then
-# each libFuzzer target for 10 s (scripts/fuzz.sh; a finding fails the script).
+# peer), every test in both builds, and then each libFuzzer target for 10 s (scripts/fuzz.sh,
+# two at a time; a finding fails the script). Each phase ends with its wall and CPU time.
+#
+# The sanitizer build (clang; the fuzz targets are in its tree) runs in the background at a low
+# priority while the release phases run: they leave much of the two cores idle (single-threaded
+# benchmarks, the browser tests, the tail of ctest), and the build takes what they leave. Its
+# output is build/asan-build.log, printed if it fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-scripts/setup.sh --tests
-cmake --preset asan >/dev/null
-cmake --build --preset asan
+# Runs a phase (a command) and prints "== <name>: <wall> s wall, <cpu> s CPU" after it.
+phase() {
+  local name=$1 TIMEFORMAT="== $1: %R s wall, %U s user + %S s sys CPU"
+  shift
+  echo "== $name"
+  time "$@"
+}
 
-echo "== formatting (.clang-format)"
-find core db server tests -name '*.cpp' -o -name '*.hpp' | sort |
-  xargs clang-format --dry-run --Werror
+phase "setup and the release build" scripts/setup.sh --tests
 
-echo "== benchmarks (release build; Debian's libbenchmark warns it was built as DEBUG, ours is not)"
-for bench in build/release/bench/bench_*; do
-  "$bench" --benchmark_min_time=0.2
-done
-echo "== Table 3 in the time domain end to end vs the NumPy peer (tests/bench/table3_vs_numpy.sh)"
-tests/bench/table3_vs_numpy.sh build/release/hem
+echo "== the sanitizer build (background, log build/asan-build.log)"
+mkdir -p build
+# Its own process group (setsid), so that it ends with the script if a release phase fails.
+setsid bash -c 'TIMEFORMAT="== the sanitizer build: %R s wall, %U s user + %S s sys CPU"
+  time { cmake --preset asan >/dev/null && nice -n 10 cmake --build --preset asan; }' \
+  >build/asan-build.log 2>&1 &
+sanitizer_build=$!
+trap 'kill -- -"$sanitizer_build" 2>/dev/null || true' EXIT
+
+formatting() {
+  find core db server tests -name '*.cpp' -o -name '*.hpp' | sort |
+    xargs clang-format --dry-run --Werror
+}
+phase "formatting (.clang-format)" formatting
+
+# Debian's libbenchmark warns it was built as DEBUG, ours is not. Each runs for its shortest
+# stable time: the suite checks that they run and print their comparisons; the README's
+# numbers come from longer runs on a quiet machine.
+benchmarks() {
+  local bench
+  for bench in build/release/bench/bench_*; do
+    HEM_BENCH_WRK_SECONDS=1 "$bench" --benchmark_min_time=0.05
+  done
+}
+phase "benchmarks (release build)" benchmarks
+phase "Table 3 in the time domain end to end vs the NumPy peer (tests/bench/table3_vs_numpy.sh)" \
+  tests/bench/table3_vs_numpy.sh build/release/hem
 
 total=0
-for preset in release asan; do
-  echo "== tests ($preset)"
+run_tests() {  # preset
+  local log count
   log=$(mktemp)
-  ctest --preset "$preset" -j "$(nproc)" | tee "$log"
+  ctest --preset "$1" -j "$(nproc)" | tee "$log"
   count=$(sed -n 's/.*tests passed, 0 tests failed out of \([0-9]*\).*/\1/p' "$log")
   rm -f "$log"
   total=$((total + ${count:-0}))
-done
+}
+phase "tests (release)" run_tests release
 
-# After the tests, so that a finding does not hide their results; builds the preset fuzz first.
-scripts/fuzz.sh 10
+echo "== waiting for the sanitizer build"
+if ! wait "$sanitizer_build"; then
+  grep -E -B2 -A20 'error|FAILED' build/asan-build.log | head -200 || tail -100 build/asan-build.log
+  echo "the sanitizer build failed; its log: build/asan-build.log"
+  exit 1
+fi
+tail -1 build/asan-build.log
+phase "tests (asan)" run_tests asan
+
+# After the tests, so that a finding does not hide their results; the targets are built.
+phase "fuzz" env HEM_FUZZ_JOBS=2 scripts/fuzz.sh 10
 echo "hem: $total passed, 0 failed"
