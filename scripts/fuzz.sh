@@ -27,8 +27,6 @@ targets=("$@")
 
 jobs=${HEM_FUZZ_JOBS:-1}
 
-# A sanitizer tree from before the preset asan was clang's: CMake cannot switch it in place.
-grep -qs '^CMAKE_CXX_COMPILER:.*clang' build/asan/CMakeCache.txt || rm -rf build/asan
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 

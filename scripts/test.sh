@@ -21,8 +21,6 @@ phase() {
 
 phase "setup and the release build" scripts/setup.sh --tests
 
-# A sanitizer tree from before the preset asan was clang's: CMake cannot switch it in place.
-grep -qs '^CMAKE_CXX_COMPILER:.*clang' build/asan/CMakeCache.txt || rm -rf build/asan
 echo "== the sanitizer build (background, log build/asan-build.log)"
 mkdir -p build
 # Its own process group (setsid), so that it ends with the script if a release phase fails.
