@@ -10,7 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
-option(HEM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; preset asan)" OFF)
+option(HEM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; preset fuzz)" OFF)
 
 # Every target of ours compiles with these; third-party headers come in as system headers.
 # (-Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O3.)

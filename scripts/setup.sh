@@ -20,7 +20,7 @@ packages=(
 )
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(clang-format)           # the suite checks formatting
-  packages+=(clang libclang-rt-14-dev lld)  # clang, its libFuzzer, sanitizers and linker (preset asan)
+  packages+=(clang libclang-rt-14-dev)  # clang's libFuzzer and sanitizers (preset fuzz)
   packages+=(libxml2-utils)          # xmllint: the plot tests parse every SVG as XML
   packages+=(wrk)                    # HTTP load generator of the REST benchmark
   packages+=(python3-numpy)          # the NumPy peer of the Table 3 sweep (Debian's /usr/bin/python3)

@@ -1,9 +1,8 @@
-# libFuzzer targets, in the sanitizer tree (preset `asan`: clang, ASan + UBSan, our libraries
-# instrumented with -fsanitize=fuzzer-no-link, which the test programs there do not mind; the
-# preset `fuzz` builds these targets only). scripts/test.sh runs each briefly, scripts/fuzz.sh
-# at length; seeds in corpus/<target>/, dictionaries beside this file.
+# libFuzzer targets (preset `fuzz`: clang, ASan + UBSan, our libraries instrumented with
+# -fsanitize=fuzzer-no-link). scripts/test.sh runs each briefly, scripts/fuzz.sh at length;
+# seeds in corpus/<target>/, dictionaries beside this file.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "HEM_BUILD_FUZZ needs clang's libFuzzer: configure with the preset asan")
+  message(FATAL_ERROR "HEM_BUILD_FUZZ needs clang's libFuzzer: configure with the preset fuzz")
 endif()
 
 # The REST targets' real server on loopback and their raw socket.
