@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Fuzzes hem with libFuzzer under AddressSanitizer + UBSan: builds the targets of tests/fuzz in
-# the sanitizer tree (preset asan, clang; the preset fuzz is the same tree) and runs every target
-# (or those named) for SECONDS each, HEM_FUZZ_JOBS of them at a time (default 1).
+# Fuzzes hem with libFuzzer under AddressSanitizer + UBSan: builds the preset fuzz (clang) and
+# runs every target of tests/fuzz (or those named) for SECONDS each, HEM_FUZZ_JOBS of them at a
+# time (default 1).
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     SECONDS defaults to 600; scripts/test.sh runs 10,
 #                                             two at a time
@@ -11,10 +11,10 @@
 # sanitizer reports, violated invariants, timeouts and memory blow-ups are saved as
 # build/fuzz/findings/<target>/crash-*, timeout-*, oom-*, leak-*; the script then fails.
 #
-#   reproduce:  build/asan/<target> build/fuzz/findings/<target>/crash-...
-#   minimise:   build/asan/<target> -minimize_crash=1 -runs=100000 crash-...
+#   reproduce:  build/fuzz/<target> build/fuzz/findings/<target>/crash-...
+#   minimise:   build/fuzz/<target> -minimize_crash=1 -runs=100000 crash-...
 #   keep new coverage as seeds (small files only, the corpus stays well under 1 MB):
-#               build/asan/<target> -merge=1 tests/fuzz/corpus/<target> build/fuzz/corpus/<target>
+#               build/fuzz/<target> -merge=1 tests/fuzz/corpus/<target> build/fuzz/corpus/<target>
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -49,7 +49,7 @@ fuzz_one() {
   mkdir -p "$corpus" "$findings"
   # -timeout: a single input taking longer is a finding (the server's timeouts are 10 s);
   # -rss_limit_mb: a blow-up is a finding well before the machine swaps.
-  "build/asan/$target" "$corpus" "tests/fuzz/corpus/$target" \
+  "build/fuzz/$target" "$corpus" "tests/fuzz/corpus/$target" \
     -dict="tests/fuzz/${dictionary[$target]}.dict" -max_total_time="$seconds" -max_len=32768 \
     -timeout=20 -rss_limit_mb=2048 -artifact_prefix="$findings/" -print_final_stats=1 \
     >"$log" 2>&1 || status=$?

@@ -4,10 +4,10 @@
 # peer), every test in both builds, and then each libFuzzer target for 10 s (scripts/fuzz.sh,
 # two at a time; a finding fails the script). Each phase ends with its wall and CPU time.
 #
-# The sanitizer build (clang; the fuzz targets are in its tree) runs in the background at a low
-# priority while the release phases run: they leave much of the two cores idle (single-threaded
-# benchmarks, the browser tests, the tail of ctest), and the build takes what they leave. Its
-# output is build/asan-build.log, printed if it fails.
+# The sanitizer builds (gcc's for the tests, then clang's fuzz targets) run in the background at
+# a low priority while the release phases run: they leave much of the two cores idle
+# (single-threaded benchmarks, the browser tests, the tail of ctest), and the builds take what
+# they leave. Their output is build/asan-build.log, printed if they fail.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,11 +21,12 @@ phase() {
 
 phase "setup and the release build" scripts/setup.sh --tests
 
-echo "== the sanitizer build (background, log build/asan-build.log)"
+echo "== the sanitizer builds (background, log build/asan-build.log)"
 mkdir -p build
 # Its own process group (setsid), so that it ends with the script if a release phase fails.
-setsid bash -c 'TIMEFORMAT="== the sanitizer build: %R s wall, %U s user + %S s sys CPU"
-  time { cmake --preset asan >/dev/null && nice -n 10 cmake --build --preset asan; }' \
+setsid bash -c 'TIMEFORMAT="== the sanitizer builds: %R s wall, %U s user + %S s sys CPU"
+  time { cmake --preset asan >/dev/null && nice -n 10 cmake --build --preset asan &&
+    cmake --preset fuzz >/dev/null && nice -n 10 cmake --build --preset fuzz; }' \
   >build/asan-build.log 2>&1 &
 sanitizer_build=$!
 trap 'kill -- -"$sanitizer_build" 2>/dev/null || true' EXIT
@@ -60,10 +61,10 @@ run_tests() {  # preset
 }
 phase "tests (release)" run_tests release
 
-echo "== waiting for the sanitizer build"
+echo "== waiting for the sanitizer builds"
 if ! wait "$sanitizer_build"; then
   grep -E -B2 -A20 'error|FAILED' build/asan-build.log | head -200 || tail -100 build/asan-build.log
-  echo "the sanitizer build failed; its log: build/asan-build.log"
+  echo "the sanitizer builds failed; their log: build/asan-build.log"
   exit 1
 fi
 tail -1 build/asan-build.log
