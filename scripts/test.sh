@@ -29,7 +29,7 @@ setsid bash -c 'TIMEFORMAT="== the sanitizer builds: %R s wall, %U s user + %S s
     cmake --preset fuzz >/dev/null && nice -n 10 cmake --build --preset fuzz; }' \
   >build/asan-build.log 2>&1 &
 sanitizer_build=$!
-trap 'kill -- -"$sanitizer_build" 2>/dev/null || true' EXIT
+trap 'kill -- -"$sanitizer_build" 2>/dev/null || kill "$sanitizer_build" 2>/dev/null || true' EXIT
 
 formatting() {
   find core db server tests -name '*.cpp' -o -name '*.hpp' | sort |
