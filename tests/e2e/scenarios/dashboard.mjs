@@ -240,7 +240,10 @@ export const scenarios = [
       assert.equal(await page.locator('header nav a[data-view=help]').getAttribute('aria-current'), 'page');
       const pageLinks = page.locator('ul.help-pages a');
       assert.ok(await pageLinks.count() >= 5, 'method, effects, formats, API, model');
-      assert.equal(await page.locator('ul.help-effects li').count(), 8);
+      // One entry per model term the server serves (GET /api/effects), none hand-listed.
+      const served = await page.evaluate(async () => (await (await fetch('/api/effects')).json()).effects.length);
+      assert.ok(served >= 9, `${served} terms served`);
+      assert.equal(await page.locator('ul.help-effects li').count(), served);
       await shot(page, 'dashboard-09-help');
 
       // Each page of docs/ renders from its Markdown: headings, tables, code, no raw markup.
