@@ -101,10 +101,8 @@ void fit_candidate(Problem& problem, const DiagnosisInput& input, const Start& s
     if (!model.identifiable) {
       std::string why =
           "its parameters cannot be told apart from the base parameters with these data";
-      if (id == "lower_chamber_compliance" && input.rubber_points.empty()) {
-        why +=
-            " (Kl trades against kr, Ku and Ap exactly; the main-rubber-only mount resolves "
-            "it: give its data as the rubber sample)";
+      if (!candidate.needs_rubber_part.empty() && input.rubber_points.empty()) {
+        why += " (" + std::string(candidate.needs_rubber_part) + ")";
       }
       model.note = model.note.empty() ? why : why + "; " + model.note;
     }
@@ -144,7 +142,7 @@ std::vector<ModelScore> fit_candidates(Problem& problem, const DiagnosisInput& i
   std::iota(order.begin(), order.end(), std::size_t{0});
   const auto cost_rank = [&](std::size_t c) {
     const auto& candidate = effect_candidate(ids[c]);
-    return std::pair(ids[c] == "decoupler" ? 0 : 1, -candidate.starts);
+    return std::pair(candidate.dear ? 0 : 1, -candidate.starts);
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return cost_rank(a) < cost_rank(b); });

@@ -55,6 +55,7 @@ EffectCandidate make_candidate() {
   c.id = kInfo.id;
   c.what = "a decoupler membrane opens a second fluid path (dip and peak at 100-200 Hz)";
   c.starts = 2;
+  c.dear = true;  // the membrane's contact: 60 % of a hidden mass's diagnosis
   c.add = [](MountParams& p, const CandidateContext&, int variant) {
     // The type-2 membrane of the presets, its fluid length set for a resonance of 120 or 200 Hz.
     Decoupler d = *preset("track-decoupler").params.effects.decoupler;

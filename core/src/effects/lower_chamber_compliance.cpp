@@ -33,6 +33,9 @@ EffectCandidate make_candidate() {
   EffectCandidate c;
   c.id = kInfo.id;
   c.what = "the lower chamber's bellow is not free (it stiffens the fluid path)";
+  c.needs_rubber_part =
+      "Kl trades against kr, Ku and Ap exactly; the main-rubber-only mount resolves it: give its "
+      "data as the rubber sample";
   c.add = [](MountParams& p, const CandidateContext&, int) {
     p.effects.lower_chamber_compliance = LowerChamberCompliance{0.02 * p.Ku_n_per_m5};
   };

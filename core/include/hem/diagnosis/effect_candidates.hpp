@@ -25,6 +25,11 @@ struct EffectCandidate {
   std::string_view id;
   std::string_view what;  // the physics in a few words, for a report
   int starts = 1;         // start variants tried on all data (the best is kept)
+  // Its fits contain a contact (a harmonic balance with many harmonics): fitted first, so that
+  // the cores stay busy to the end (only the order of work).
+  bool dear = false;
+  // Why it cannot be told apart without the main-rubber-only mount's data (empty: it can).
+  std::string_view needs_rubber_part;
   // Adds the effect to `params` (the fitted base model) with the values of start `variant`.
   std::function<void(MountParams& params, const CandidateContext& context, int variant)> add;
   // The effect's fitted parameters (the effect must be present in `params`).
