@@ -11,6 +11,10 @@ option(HEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(HEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(HEM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; preset fuzz)" OFF)
+# Unity builds of the libraries and test programs: a clean build takes a third of the CPU time
+# (their headers' inline code, httplib's and nlohmann's above all, is compiled once per program
+# instead of once per file). OFF while editing one file of a large program over and over.
+option(HEM_UNITY_BUILD "Compile each library and test program in unity batches" ON)
 
 # Every target of ours compiles with these; third-party headers come in as system headers.
 # (-Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O3.)

@@ -50,11 +50,19 @@ target_link_libraries(hem_server PUBLIC hem::core hem::db nlohmann_json::nlohman
                                   PRIVATE PkgConfig::HTTPLIB hem_warnings)
 target_compile_definitions(hem_server PUBLIC HEM_VERSION="${PROJECT_VERSION}"
                            PRIVATE HEM_DEFAULT_WEB_DIR="${CMAKE_SOURCE_DIR}/web")
-# Most of the server's sources read or write JSON: nlohmann's header, parsed once (precompiled)
-# instead of in each of them. Not httplib.h: its <resolv.h> defines _res, which Eigen uses as a
-# name (docs/development.md), and only the HTTP sources need it.
-target_precompile_headers(hem_server PRIVATE <nlohmann/json.hpp> <algorithm> <cmath> <map>
-                          <optional> <sstream> <string> <string_view> <vector>)
+if(HEM_UNITY_BUILD)
+  # One batch: httplib's and nlohmann's inline code compiled once. Eigen at its top: Debian's
+  # httplib.h, through <resolv.h>, defines the macro _res that Eigen uses as a name
+  # (docs/development.md).
+  set_target_properties(hem_server PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0
+                        UNITY_BUILD_CODE_BEFORE_UNITY "#include <Eigen/Dense>")
+else()
+  # Most of the server's sources read or write JSON: nlohmann's header, parsed once
+  # (precompiled) instead of in each of them. Not httplib.h: its <resolv.h> defines _res, which
+  # Eigen uses as a name (docs/development.md), and only the HTTP sources need it.
+  target_precompile_headers(hem_server PRIVATE <nlohmann/json.hpp> <algorithm> <cmath> <map>
+                            <optional> <sstream> <string> <string_view> <vector>)
+endif()
 
 add_executable(hem src/main.cpp)
 target_link_libraries(hem PRIVATE hem::server hem_warnings)

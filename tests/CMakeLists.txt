@@ -16,17 +16,24 @@ target_link_libraries(hem_test_support INTERFACE GTest::gtest GTest::gtest_main 
 
 # One test program per area: tests/<area>/test_*.cpp -> test_<area>, each test case still its
 # own ctest test (and process). One program, not one per file, so that the heavy headers are
-# compiled once per area (precompiled) and the sanitizer build links three programs, not forty:
-# the two builds were most of CI's time. Eigen comes first: Debian's httplib.h, through
+# compiled once per area (a unity batch, or precompiled) and the sanitizer build links three
+# programs, not forty: the two builds were most of CI's time. Eigen comes first: Debian's httplib.h, through
 # <resolv.h>, defines the macro _res that Eigen uses as a name (docs/architecture.md).
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 function(hem_add_tests area)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/test_*.cpp")
   add_executable(test_${area} ${sources})
   target_link_libraries(test_${area} PRIVATE ${ARGN} hem_test_support hem_warnings)
-  target_precompile_headers(test_${area} PRIVATE <Eigen/Dense> <gtest/gtest.h>
-                            <nlohmann/json.hpp> <algorithm> <cmath> <complex> <filesystem>
-                            <map> <optional> <string> <vector>)
+  if(HEM_UNITY_BUILD)
+    # One batch per program (CMakeLists.txt, HEM_UNITY_BUILD), Eigen at its top.
+    set_target_properties(test_${area} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0
+                          UNITY_BUILD_CODE_BEFORE_UNITY "#include <Eigen/Dense>")
+  else()
+    # File by file: the heavy headers parsed once (precompiled), Eigen first.
+    target_precompile_headers(test_${area} PRIVATE <Eigen/Dense> <gtest/gtest.h>
+                              <nlohmann/json.hpp> <algorithm> <cmath> <complex> <filesystem>
+                              <map> <optional> <string> <vector>)
+  endif()
   add_dependencies(test_${area} hem)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${area}")
 endfunction()
@@ -37,7 +44,9 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 hem_add_tests(core hem::core)
 hem_add_tests(server hem::server PkgConfig::HTTPLIB)
 hem_add_tests(db hem::db)
-target_precompile_headers(test_server PRIVATE <httplib.h>)
+if(NOT HEM_UNITY_BUILD)
+  target_precompile_headers(test_server PRIVATE <httplib.h>)
+endif()
 # The hardening tests check the server's request guard (server/src) directly.
 target_include_directories(test_server PRIVATE "${CMAKE_SOURCE_DIR}/server/src")
 

@@ -20,8 +20,8 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
   std::vector<long long> track_ids;
   bool global_fit = true;
   if (!req.body.empty()) {
-    const nlohmann::json json = json_body(req);
-    JsonObjectReader body(json, "request body");
+    const nlohmann::json request_json = json_body(req);
+    JsonObjectReader body(request_json, "request body");
     rubber_id = body.optional_integer("rubber_sample_id");
     if (const auto one = body.optional_integer("track_sample_id")) track_ids.push_back(*one);
     if (const auto several = body.optional_number_list("track_sample_ids")) {

@@ -38,8 +38,8 @@ MountParams params_from_body(JsonObjectReader& body) {
 }
 
 void simulate(const httplib::Request& req, httplib::Response& res) {
-  const nlohmann::json json = json_body(req);
-  JsonObjectReader body(json, "request body");
+  const nlohmann::json request_json = json_body(req);
+  JsonObjectReader body(request_json, "request body");
   const MountParams params = params_from_body(body);
   const auto amplitudes_mm = body.number_list("amplitudes_mm");
   std::vector<double> frequencies;

@@ -77,8 +77,8 @@ nlohmann::json store_rig_run(ApiContext& context, const RigRequest& request, con
 }
 
 void rig(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
-  const nlohmann::json json = json_body(req);
-  JsonObjectReader body(json, "request body");
+  const nlohmann::json request_json = json_body(req);
+  JsonObjectReader body(request_json, "request body");
   RigRequest request;
   const auto* params = body.raw("params");
   const auto preset_name = body.optional_string("preset");

@@ -42,11 +42,11 @@ std::string iso_time(db::Timestamp t) {
 namespace {
 
 nlohmann::json geometry_json(const PartialMountParams& geometry) {
-  nlohmann::json json = nlohmann::json::object();
+  nlohmann::json out = nlohmann::json::object();
   for (const auto key : params_keys()) {
-    if (const auto& v = field_by_key(geometry, key)) json[std::string(key)] = *v;
+    if (const auto& v = field_by_key(geometry, key)) out[std::string(key)] = *v;
   }
-  return json;
+  return out;
 }
 
 // Splits a sample body into its own fields and hem-params fields (flat, or under "geometry").
@@ -117,15 +117,15 @@ std::string plot_body(db::Store& store, long long id, Property property, bool lo
 }  // namespace
 
 nlohmann::json sample_json(const db::Sample& s) {
-  nlohmann::json json = {{"id", s.id},
-                         {"name", s.name},
-                         {"kind", to_string(s.kind)},
-                         {"notes", s.notes},
-                         {"geometry", geometry_json(s.geometry)},
-                         {"created_at", iso_time(s.created_at)},
-                         {"updated_at", iso_time(s.updated_at)}};
-  if (!s.effects_json.empty()) json["effects"] = nlohmann::json::parse(s.effects_json);
-  return json;
+  nlohmann::json out = {{"id", s.id},
+                        {"name", s.name},
+                        {"kind", to_string(s.kind)},
+                        {"notes", s.notes},
+                        {"geometry", geometry_json(s.geometry)},
+                        {"created_at", iso_time(s.created_at)},
+                        {"updated_at", iso_time(s.updated_at)}};
+  if (!s.effects_json.empty()) out["effects"] = nlohmann::json::parse(s.effects_json);
+  return out;
 }
 
 nlohmann::json run_summary_json(const db::RunSummary& r) {
@@ -219,12 +219,12 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
              [&context](const httplib::Request& req, httplib::Response& res) {
                auto store = context.stores.lease();
                const db::Sample sample = store->sample(path_id(req));
-               nlohmann::json json = sample_json(sample);
+               nlohmann::json out = sample_json(sample);
                nlohmann::json runs = nlohmann::json::array();
                for (const auto& run : store->runs_of_sample(sample.id))
                  runs.push_back(run_summary_json(run));
-               json["runs"] = runs;
-               send_json(res, json);
+               out["runs"] = runs;
+               send_json(res, out);
              });
   routes.add(Method::patch, "/api/samples/{id}", sample_id,
              {.summary = "change name, kind, notes, geometry (null clears a key)",
@@ -316,9 +316,9 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
                  }
                  dwells.push_back(std::move(entry));
                }
-               nlohmann::json json = run_summary_json(run.summary);
-               json["dwells"] = dwells;
-               send_json(res, json);
+               nlohmann::json out = run_summary_json(run.summary);
+               out["dwells"] = dwells;
+               send_json(res, out);
              });
 
   // The FRF points and the plots are the dashboard's heaviest reads: served from

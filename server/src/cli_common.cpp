@@ -102,4 +102,11 @@ std::vector<FrfPoint> read_frf_points(const std::string& path, const CsvReaderOp
   }
 }
 
+std::vector<FrfPoint> read_nonempty_frf_points(const std::string& path, std::ostream& err,
+                                               std::string_view command) {
+  auto points = read_frf_points(path, {}, err, command);
+  if (points.empty()) throw InvalidInput(path + ": no data points");
+  return points;
+}
+
 }  // namespace hem::server

@@ -24,7 +24,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 7> kOptions{{
+constexpr std::array<OptionSpec, 7> kDiagnoseOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
@@ -36,7 +36,7 @@ constexpr std::array<OptionSpec, 7> kOptions{{
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kDiagnoseUsage =
     "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv] [--json]\n"
     "Fits the paper's model to DATA.csv, shows what it gets wrong (per property, amplitude and\n"
     "band, against the noise), fits every effect as an extension (`hem effects` lists them,\n"
@@ -44,13 +44,6 @@ constexpr std::string_view kUsage =
     "the cause only when its gain is significant (otherwise `none`). The extended model is a\n"
     "hem-params file `hem simulate` accepts. The method, its rates and limits: "
     "docs/diagnosis.md.\n";
-
-// The service averages repeated dwells.
-std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
-  auto points = read_frf_points(path, {}, err, "diagnose");
-  if (points.empty()) throw InvalidInput(path + ": no data points");
-  return points;
-}
 
 std::vector<std::string> split_ids(const std::string& list) {
   std::vector<std::string> ids;
@@ -69,9 +62,9 @@ std::vector<std::string> split_ids(const std::string& list) {
 }  // namespace
 
 int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kDiagnoseOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kDiagnoseUsage << options_help(kDiagnoseOptions);
     return kExitOk;
   }
   if (args.positional().size() != 1) {
@@ -80,8 +73,9 @@ int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::o
   services::DiagnosisRequest request;
   request.name = args.positional().front();
   request.known = load_params_file(args.required("geometry")).params;
-  request.points = read_points(args.positional().front(), err);
-  if (const auto path = args.value("rubber")) request.rubber_points = read_points(*path, err);
+  request.points = read_nonempty_frf_points(args.positional().front(), err, "diagnose");
+  if (const auto path = args.value("rubber"))
+    request.rubber_points = read_nonempty_frf_points(*path, err, "diagnose");
   if (const auto list = args.value("candidates")) request.candidates = split_ids(*list);
   request.pairs = !args.has("no-pairs");
 

@@ -17,13 +17,13 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 3> kOptions{{
+constexpr std::array<OptionSpec, 3> kEffectsOptions{{
     {"json", false, "print the catalogue (or the one effect) as JSON, as GET /api/effects"},
     {"markdown", false, "print the catalogue as the Markdown of docs/effects.md"},
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kEffectsUsage =
     "usage: hem effects [ID] [--json | --markdown]\n"
     "Lists the effects that the paper's model leaves out, by the ids that hem-params files\n"
     "(`\"effects\": {ID: {...}}`), the virtual rig and a diagnosis's cause use. With ID: the\n"
@@ -119,9 +119,9 @@ void print_markdown(std::ostream& out) {
 }  // namespace
 
 int effects_command(std::span<const std::string> raw, std::ostream& out, std::ostream&) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kEffectsOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kEffectsUsage << options_help(kEffectsOptions);
     return kExitOk;
   }
   if (args.positional().size() > 1) throw InvalidInput("give at most one effect id");

@@ -28,7 +28,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 6> kOptions{{
+constexpr std::array<OptionSpec, 6> kFixedPointsOptions{{
     {"json", false, "print JSON (docs/formats.md) instead of a table"},
     kParamsOption,
     kPresetOption,
@@ -37,7 +37,7 @@ constexpr std::array<OptionSpec, 6> kOptions{{
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kFixedPointsUsage =
     "usage: hem fixed-points DATA.csv [--json] [--params P.json | --preset NAME]\n"
     "DATA.csv: hem-frf v1, or hem-timeseries v1 (each dwell reduced to K* first); - for stdin.\n"
     "Finds every crossing of the curves of two amplitudes for K, k, k', phi and b and clusters\n"
@@ -86,9 +86,9 @@ void print_table(std::ostream& out, const FixedPointReport& report, std::string_
 }  // namespace
 
 int fixed_points_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kFixedPointsOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kFixedPointsUsage << options_help(kFixedPointsOptions);
     return kExitOk;
   }
   if (args.positional().size() != 1) {
@@ -133,14 +133,14 @@ int fixed_points_command(std::span<const std::string> raw, std::ostream& out, st
   }
 
   if (args.has("json")) {
-    nlohmann::json json = found.json;
-    json["source"] = path;
+    nlohmann::json report_json = found.json;
+    report_json["source"] = path;
     if (source) {
-      json["predicted"] = predicted ? services::fixed_points_json(*predicted)
-                                    : nlohmann::json{{"message", predicted_error}};
-      json["predicted"]["params_source"] = source->name;
+      report_json["predicted"] = predicted ? services::fixed_points_json(*predicted)
+                                           : nlohmann::json{{"message", predicted_error}};
+      report_json["predicted"]["params_source"] = source->name;
     }
-    out << json.dump(2) << '\n';
+    out << report_json.dump(2) << '\n';
     return kExitOk;
   }
   print_table(out, report, "fixed points of " + path + ":");

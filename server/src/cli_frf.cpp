@@ -19,13 +19,13 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 3> kOptions{{
+constexpr std::array<OptionSpec, 3> kFrfOptions{{
     {"max-bytes", true, "refuse inputs larger than this many bytes (default 4 GiB)"},
     {"harmonics", true, "harmonics fitted with the fundamental (default 10)"},
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kFrfUsage =
     "usage: hem frf DATA.csv > frf.csv      (DATA.csv: hem-timeseries v1; - for stdin)\n"
     "Reduces each dwell to K* = F1/Y1 over whole periods, with standard uncertainties of k and\n"
     "k', the force's THD and quality flags, and prints hem-frf v1 CSV.\n";
@@ -33,9 +33,9 @@ constexpr std::string_view kUsage =
 }  // namespace
 
 int frf_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kFrfOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kFrfUsage << options_help(kFrfOptions);
     return kExitOk;
   }
   if (args.positional().size() != 1) throw InvalidInput("give one DATA.csv (see hem frf --help)");

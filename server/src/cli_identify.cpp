@@ -33,7 +33,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 8> kOptions{{
+constexpr std::array<OptionSpec, 8> kIdentifyOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
@@ -51,7 +51,7 @@ constexpr std::array<OptionSpec, 8> kOptions{{
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kIdentifyUsage =
     "usage: hem identify DATA.csv --geometry G.json [--rubber RUBBER.csv]\n"
     "                    [--track T1.csv,T2.csv --track-geometry G1.json,G2.json] [--json]\n"
     "Identifies fn, Ku, Ap, kr, br, Df (and an orifice's equivalent length) by the paper's PIM\n"
@@ -60,13 +60,6 @@ constexpr std::string_view kUsage =
     "hem-timeseries v1. With Ku_n_per_m5 and Ap_m2 in G.json the sample is an orifice and li_m\n"
     "(if given) its physical length; with --track, Ku and Ap come from the identified track\n"
     "mounts (their average). Without --rubber, kr and br come from G.json or are fitted.\n";
-
-// FRF points of a hem-frf or hem-timeseries file (the service averages repeated dwells).
-std::vector<FrfPoint> read_points(const std::string& path, std::ostream& err) {
-  auto points = read_frf_points(path, {}, err, "identify");
-  if (points.empty()) throw InvalidInput(path + ": no data points");
-  return points;
-}
 
 void print_summary(std::ostream& out, const json& j) {
   const auto& u = j["uncertainty"];
@@ -117,9 +110,9 @@ std::vector<std::string> split_list(const std::string& text) {
 }  // namespace
 
 int identify_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kIdentifyOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kIdentifyUsage << options_help(kIdentifyOptions);
     return kExitOk;
   }
   if (args.positional().size() != 1) {
@@ -131,8 +124,9 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   services::IdentificationRequest request;
   request.name = data_path;
   request.known = load_params_file(geometry_path).params;
-  request.points = read_points(data_path, err);
-  if (const auto path = args.value("rubber")) request.rubber_points = read_points(*path, err);
+  request.points = read_nonempty_frf_points(data_path, err, "identify");
+  if (const auto path = args.value("rubber"))
+    request.rubber_points = read_nonempty_frf_points(*path, err, "identify");
   request.global_fit = !args.has("no-fit");
   request.describing_function_correction = !args.has("no-time-domain");
   // --track A.csv,B.csv with --track-geometry GA.json,GB.json: one geometry per track file.
@@ -145,8 +139,8 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
                          std::to_string(geometries.size()) + " geometries)");
     }
     for (std::size_t i = 0; i < files.size(); ++i) {
-      request.tracks.push_back(
-          {files[i], read_points(files[i], err), load_params_file(geometries[i]).params});
+      request.tracks.push_back({files[i], read_nonempty_frf_points(files[i], err, "identify"),
+                                load_params_file(geometries[i]).params});
     }
   } else if (args.has("track-geometry")) {
     throw InvalidInput("--track-geometry needs --track (the track mounts' data)");

@@ -17,7 +17,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 11> kOptions{{
+constexpr std::array<OptionSpec, 11> kRigOptions{{
     kParamsOption,
     kPresetOption,
     {"protocol", true, "paper-table3 (default), case1, case2, or custom (with the grid below)"},
@@ -31,7 +31,7 @@ constexpr std::array<OptionSpec, 11> kOptions{{
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kRigUsage =
     "usage: hem rig (--params P.json | --preset NAME) [--protocol paper-table3|case1|case2]\n"
     "               [--noise REL] [--scatter REL] [--seed N] > run.csv\n"
     "Runs the paper's sine-dwell protocol on the time-domain model (settled, then 32 periods x\n"
@@ -48,9 +48,9 @@ std::uint64_t parse_seed(const std::string& text) {
 }  // namespace
 
 int rig_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kRigOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kRigUsage << options_help(kRigOptions);
     return kExitOk;
   }
   if (!args.positional().empty()) {

@@ -19,7 +19,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 9> kOptions{{
+constexpr std::array<OptionSpec, 9> kServeOptions{{
     {"port", true, "TCP port (default 8080; 0 picks a free one and prints it)"},
     {"host", true, "address to listen on (default 127.0.0.1; others need HEM_API_TOKEN)"},
     {"db", true, "SQLite file (default data/hem.sqlite, created with demo data)"},
@@ -34,7 +34,7 @@ constexpr std::array<OptionSpec, 9> kOptions{{
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kServeUsage =
     "usage: hem serve [--port N] [--host ADDR] [--db PATH] [--web DIR] [--allowed-host NAMES]\n"
     "Serves the dashboard, its Help (docs/ beside the web folder) and the REST API\n"
     "(docs/api.md). Writes need\n"
@@ -93,9 +93,9 @@ void require_writable_database(const std::filesystem::path& database) {
 }  // namespace
 
 int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kServeOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kServeUsage << options_help(kServeOptions);
     return kExitOk;
   }
   ServerOptions options;

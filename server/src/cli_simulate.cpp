@@ -21,7 +21,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 9> kOptions{{
+constexpr std::array<OptionSpec, 9> kSimulateOptions{{
     kParamsOption,
     kPresetOption,
     {"amplitude-mm", true, "excitation amplitude(s) in mm: A or A,B,C"},
@@ -34,7 +34,7 @@ constexpr std::array<OptionSpec, 9> kOptions{{
     {"help", false, "this text"},
 }};
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kSimulateUsage =
     "usage: hem simulate (--params P.json | --preset NAME) --amplitude-mm A[,A...]\n"
     "                    --freq-hz LO:HI:STEP [--method equivalent-linear|time-domain]\n"
     "Prints the model's dynamic stiffness as hem-frf v1 CSV on stdout.\n";
@@ -42,9 +42,9 @@ constexpr std::string_view kUsage =
 }  // namespace
 
 int simulate_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
-  const Arguments args(raw, kOptions);
+  const Arguments args(raw, kSimulateOptions);
   if (args.has("help")) {
-    out << kUsage << options_help(kOptions);
+    out << kSimulateUsage << options_help(kSimulateOptions);
     return kExitOk;
   }
   if (!args.positional().empty()) {

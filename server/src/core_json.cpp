@@ -9,7 +9,7 @@ namespace hem::server {
 
 nlohmann::json frf_point_to_json(const FrfPoint& point) {
   const auto p = dynamic_properties(point.stiffness_n_per_m, point.frequency_hz);
-  nlohmann::json json = {
+  nlohmann::json out = {
       {"amplitude_mm", units::m_to_mm(point.amplitude_m)},
       {"frequency_hz", point.frequency_hz},
       {"k_n_per_mm", units::n_per_m_to_n_per_mm(p.inphase_n_per_m)},
@@ -19,17 +19,17 @@ nlohmann::json frf_point_to_json(const FrfPoint& point) {
       {"damping_ns_per_mm", units::ns_per_m_to_ns_per_mm(p.damping_ns_per_m)},
   };
   if (point.k_uncertainty_n_per_m) {
-    json["k_uncertainty_n_per_mm"] = units::n_per_m_to_n_per_mm(*point.k_uncertainty_n_per_m);
+    out["k_uncertainty_n_per_mm"] = units::n_per_m_to_n_per_mm(*point.k_uncertainty_n_per_m);
   }
   if (point.k2_uncertainty_n_per_m) {
-    json["k2_uncertainty_n_per_mm"] = units::n_per_m_to_n_per_mm(*point.k2_uncertainty_n_per_m);
+    out["k2_uncertainty_n_per_mm"] = units::n_per_m_to_n_per_mm(*point.k2_uncertainty_n_per_m);
   }
-  if (point.thd) json["thd"] = *point.thd;
-  if (point.n_periods) json["n_periods"] = *point.n_periods;
-  if (!point.flags.empty()) json["flags"] = point.flags;
+  if (point.thd) out["thd"] = *point.thd;
+  if (point.n_periods) out["n_periods"] = *point.n_periods;
+  if (!point.flags.empty()) out["flags"] = point.flags;
   for (const auto& [key, value] : point.extra)
-    json[key] = value;
-  return json;
+    out[key] = value;
+  return out;
 }
 
 nlohmann::json frf_points_to_json(std::span<const FrfPoint> points) {
@@ -51,7 +51,7 @@ double to_display_units(Property property, double value_in_si) {
 }
 
 nlohmann::json fixed_points_to_json(const FixedPointReport& report) {
-  nlohmann::json json = nlohmann::json::object();
+  nlohmann::json out = nlohmann::json::object();
   for (const Property property : kProperties) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& fp : report.of(property)) {
@@ -66,14 +66,14 @@ nlohmann::json fixed_points_to_json(const FixedPointReport& report) {
                       {"value_uncertainty",
                        finite_or_null(to_display_units(property, fp.value_uncertainty))}});
     }
-    json[std::string(1, fixed_point_label(property))] = list;
+    out[std::string(1, fixed_point_label(property))] = list;
   }
   nlohmann::json amplitudes = nlohmann::json::array();
   for (const double a : report.amplitudes_m)
     amplitudes.push_back(units::m_to_mm(a));
-  json["amplitudes_mm"] = amplitudes;
-  json["message"] = report.message;
-  return json;
+  out["amplitudes_mm"] = amplitudes;
+  out["message"] = report.message;
+  return out;
 }
 
 }  // namespace hem::server

@@ -20,11 +20,11 @@ std::string single_quoted(std::string_view text) {
 
 }  // namespace
 
-ParamsDocument params_from_json(const nlohmann::json& json, std::string_view source) {
+ParamsDocument params_from_json(const nlohmann::json& document_json, std::string_view source) {
   const std::string where(source);
-  if (!json.is_object()) throw InvalidInput(where + ": hem-params must be a JSON object");
+  if (!document_json.is_object()) throw InvalidInput(where + ": hem-params must be a JSON object");
   ParamsDocument document;
-  for (const auto& [key, value] : json.items()) {
+  for (const auto& [key, value] : document_json.items()) {
     if (key == "format") {
       if (!value.is_string() || value.get<std::string>() != kFormat) {
         throw InvalidInput(where + ": format must be \"" + std::string(kFormat) + "\", got " +
@@ -70,13 +70,13 @@ ParamsDocument load_params_file(const std::filesystem::path& path) {
 }
 
 nlohmann::json params_to_json(const MountParams& params) {
-  nlohmann::json json = {{"format", kFormat}};
+  nlohmann::json document_json = {{"format", kFormat}};
   const PartialMountParams partial = to_partial(params);
   for (const auto key : params_keys()) {
-    json[std::string(key)] = *field_by_key(partial, key);
+    document_json[std::string(key)] = *field_by_key(partial, key);
   }
-  if (!params.effects.empty()) json["effects"] = effects_to_json(params.effects);
-  return json;
+  if (!params.effects.empty()) document_json["effects"] = effects_to_json(params.effects);
+  return document_json;
 }
 
 }  // namespace hem::server

@@ -58,6 +58,11 @@ inline server::ServerOptions options_at(const std::filesystem::path& database) {
   return o;
 }
 
+// options_at on the test's scratch directory's hem.sqlite.
+inline server::ServerOptions scratch_options() {
+  return options_at(scratch_dir() / "hem.sqlite");
+}
+
 inline nlohmann::json json_of(const httplib::Result& r) {
   if (!r) throw std::runtime_error("no response");
   return nlohmann::json::parse(r->body);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "cli_test.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
@@ -17,19 +18,9 @@
 namespace hem::server {
 namespace {
 
+using test::params_file;
 using test::run_hem;
-
-std::string params_file(const nlohmann::json& j, const std::string& name = "P.json") {
-  const auto path = test::test_dir() / name;
-  test::write_file(path, j.dump());
-  return path.string();
-}
-
-nlohmann::json sample1_with(const std::string& key, double value) {
-  nlohmann::json j = params_to_json(preset("sample1").params);
-  j[key] = value;
-  return j;
-}
+using test::sample1_with;
 
 // Exit 2, nothing on stdout, `needle` in the message.
 void expect_refused(const std::string& args, const std::string& needle) {

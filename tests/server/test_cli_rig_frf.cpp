@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "cli_test.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/model/time_domain.hpp"
 #include "hem/support/units.hpp"
@@ -11,17 +12,8 @@
 namespace hem::server {
 namespace {
 
+using test::expect_usage_error;
 using test::run_hem;
-
-std::vector<std::map<std::string, double>> parse_csv(const std::string& text) {
-  return test::parse_csv_text(text);
-}
-
-void expect_usage_error(const std::string& args, const std::string& needle) {
-  const auto r = run_hem(args);
-  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
-}
 
 TEST(CliRigFrf, RigThenFrfGivesTheModelsStiffness) {
   const auto dir = test::scratch_dir();
@@ -34,7 +26,7 @@ TEST(CliRigFrf, RigThenFrfGivesTheModelsStiffness) {
   test::write_file(dir / "run.csv", rig.out);
   const auto frf = run_hem("frf " + (dir / "run.csv").string());
   ASSERT_EQ(frf.exit_code, 0) << frf.err;
-  const auto rows = parse_csv(frf.out);
+  const auto rows = test::parse_csv_text(frf.out);
   ASSERT_EQ(rows.size(), 6u);
   for (const auto& row : rows) {
     const double f = row.at("frequency_hz");
@@ -61,7 +53,7 @@ TEST(CliRigFrf, SeedsReproduceAndNoiseShowsInTheUncertainty) {
   EXPECT_EQ(first.out, second.out);
   EXPECT_NE(first.out, other.out);
   test::write_file(dir / "run.csv", first.out);
-  const auto rows = parse_csv(run_hem("frf " + (dir / "run.csv").string()).out);
+  const auto rows = test::parse_csv_text(run_hem("frf " + (dir / "run.csv").string()).out);
   ASSERT_EQ(rows.size(), 3u);
   for (const auto& row : rows) {
     // 1 % noise on 1024 samples: about 1 % / sqrt(512) of |K*| on k and on k'.
@@ -80,7 +72,7 @@ TEST(CliRigFrf, RigWithEffectsFromTheParamsFile) {
                            " --protocol custom --amplitude-mm 0.05 --freq-hz 150 --noise 0");
   ASSERT_EQ(rig.exit_code, 0) << rig.err;
   test::write_file(dir / "run.csv", rig.out);
-  const auto rows = parse_csv(run_hem("frf " + (dir / "run.csv").string()).out);
+  const auto rows = test::parse_csv_text(run_hem("frf " + (dir / "run.csv").string()).out);
   ASSERT_EQ(rows.size(), 1u);
   const auto plain = simulate_dwell(preset("sample1").params, 150, units::mm_to_m(0.05));
   const double w = units::hz_to_rad_per_s(150);

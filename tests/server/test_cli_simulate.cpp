@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "cli_test.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/units.hpp"
@@ -11,29 +12,10 @@
 namespace hem::server {
 namespace {
 
+using test::expect_usage_error;
+using test::params_file;
 using test::run_hem;
-
-std::vector<std::map<std::string, double>> parse_csv(const std::string& text) {
-  return test::parse_csv_text(text);
-}
-
-std::string params_file(const nlohmann::json& j, const std::string& name = "P.json") {
-  const auto path = test::test_dir() / name;
-  test::write_file(path, j.dump());
-  return path.string();
-}
-
-nlohmann::json sample1_json() {
-  return params_to_json(preset("sample1").params);
-}
-
-// The command fails with exit 2 and a message containing `needle`.
-void expect_usage_error(const std::string& args, const std::string& needle) {
-  const auto r = run_hem(args);
-  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
+using test::sample1_json;
 
 TEST(CliSimulate, EquivalentLinearFromParamsFile) {
   test::scratch_dir();
@@ -41,7 +23,7 @@ TEST(CliSimulate, EquivalentLinearFromParamsFile) {
                          " --amplitude-mm 0.4,1.0 --freq-hz 2:50:2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("# hem-frf v1\n", 0), 0u);
-  const auto rows = parse_csv(r.out);
+  const auto rows = test::parse_csv_text(r.out);
   ASSERT_EQ(rows.size(), 50u);
   const EquivalentLinearModel model(preset("sample1").params);
   for (const auto& row : rows) {
@@ -57,7 +39,7 @@ TEST(CliSimulate, PresetAndTimeDomain) {
   const auto r =
       run_hem("simulate --preset sample1 --amplitude-mm 1 --freq-hz 16 --method time-domain");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto rows = parse_csv(r.out);
+  const auto rows = test::parse_csv_text(r.out);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_NEAR(rows[0].at("k_n_per_mm"), 518.5887642, 5e-4);  // the independent reference
   EXPECT_NEAR(rows[0].at("describing_function_error_rel"), 0.0149, 0.0015);
@@ -169,8 +151,8 @@ TEST(CliSimulate, EffectsFromTheParamsFile) {
   const auto without =
       run_hem("simulate --preset sample1 --amplitude-mm 0.1 --freq-hz 100:200:100");
   ASSERT_EQ(with_mass.exit_code, 0) << with_mass.err;
-  const auto a = parse_csv(with_mass.out);
-  const auto b = parse_csv(without.out);
+  const auto a = test::parse_csv_text(with_mass.out);
+  const auto b = test::parse_csv_text(without.out);
   ASSERT_EQ(a.size(), 2u);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double w = 2 * units::kPi * a[i].at("frequency_hz");
@@ -186,12 +168,12 @@ TEST(CliSimulate, EffectsFromTheParamsFile) {
   const auto td = run_hem("simulate --params " + file +
                           " --amplitude-mm 1 --freq-hz 10,16,40 --method time-domain");
   ASSERT_EQ(td.exit_code, 0) << td.err;
-  const auto f_rows = parse_csv(fd.out);
-  const auto t_rows = parse_csv(td.out);
+  const auto f_rows = test::parse_csv_text(fd.out);
+  const auto t_rows = test::parse_csv_text(td.out);
   ASSERT_EQ(f_rows.size(), 3u);
   ASSERT_EQ(t_rows.size(), 3u);
-  const auto no_air =
-      parse_csv(run_hem("simulate --preset sample1 --amplitude-mm 1 --freq-hz 10,16,40").out);
+  const auto no_air = test::parse_csv_text(
+      run_hem("simulate --preset sample1 --amplitude-mm 1 --freq-hz 10,16,40").out);
   for (std::size_t i = 0; i < 3; ++i) {
     const std::complex<double> f(f_rows[i].at("k_n_per_mm"), f_rows[i].at("k2_n_per_mm"));
     const std::complex<double> t(t_rows[i].at("k_n_per_mm"), t_rows[i].at("k2_n_per_mm"));

@@ -24,13 +24,6 @@ using test::TestServer;
 
 using Clock = std::chrono::steady_clock;
 
-ServerOptions options() {
-  ServerOptions o;
-  o.database = test::scratch_dir() / "hem.sqlite";
-  o.seed_demo_data = false;
-  return o;
-}
-
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -38,7 +31,7 @@ double seconds_since(Clock::time_point start) {
 // With httplib's backlog of 5, a burst of connections overflowed the accept queue and the
 // kernel dropped handshakes that the clients repeated a second later.
 TEST(HttpConnections, ManyClientsConnectingAtOnceAreServedWithoutRetries) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   constexpr int kClients = 64;
   std::mutex mutex;
   std::condition_variable start;
@@ -75,7 +68,7 @@ TEST(HttpConnections, ManyClientsConnectingAtOnceAreServedWithoutRetries) {
 // httplib serves a connection on one worker for its life, idle keep-alive time included (5 s):
 // with the old 8 workers, eight idle browser connections made the next client wait 5 s.
 TEST(HttpConnections, IdleKeepAliveConnectionsDoNotKeepANewClientWaiting) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   constexpr int kIdle = 16;  // two browsers' worth (six connections a host each) and more
   std::vector<std::unique_ptr<httplib::Client>> idle;
   for (int i = 0; i < kIdle; ++i) {
@@ -97,7 +90,7 @@ TEST(HttpConnections, IdleKeepAliveConnectionsDoNotKeepANewClientWaiting) {
 
 // One connection for many requests: httplib's default closed it after every fifth.
 TEST(HttpConnections, AKeepAliveClientKeepsItsConnectionFor100Requests) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   httplib::Client c("127.0.0.1", server.port());
   c.set_keep_alive(true);
   int connections = 0;
@@ -113,7 +106,7 @@ TEST(HttpConnections, AKeepAliveClientKeepsItsConnectionFor100Requests) {
 }
 
 TEST(HttpConnections, AnswersAreNotCompressedEvenWhenTheClientOffersIt) {
-  ServerOptions o = options();
+  ServerOptions o = test::scratch_options();
   TestServer server(o);
   auto c = server.client();
   const auto rig = c.Post("/api/rig",

@@ -25,10 +25,6 @@ using test::json_of;
 using test::RawHttpClient;
 using test::TestServer;
 
-ServerOptions options() {
-  return test::options_at(test::scratch_dir() / "hem.sqlite");
-}
-
 std::string get(std::string_view target, std::string_view extra_headers = "") {
   std::string request = "GET ";
   request.append(target).append(" HTTP/1.1\r\nHost: 127.0.0.1\r\n");
@@ -72,7 +68,7 @@ void expect_alive(const TestServer& server) {
 }
 
 TEST(HttpHardening, IllFormedUtf8InAPathIsA400AndTheServerLives) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   // Each of these aborted the process (the error message could not be serialised) or was 500.
   for (const char* target :
        {"/api/x%FF", "/%c0%ae%c0%ae/etc/passwd", "/api/samples/%ED%A0%80", "/index%FE.html"}) {
@@ -88,7 +84,7 @@ TEST(HttpHardening, IllFormedUtf8InAPathIsA400AndTheServerLives) {
 }
 
 TEST(HttpHardening, IllFormedUtf8InAQueryOrUploadIsRefusedAndNothingIsStored) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   const long long id = create_sample(server);
   const std::string runs = "/api/samples/" + std::to_string(id) + "/runs";
   {
@@ -117,7 +113,7 @@ TEST(HttpHardening, IllFormedUtf8InAQueryOrUploadIsRefusedAndNothingIsStored) {
 }
 
 TEST(HttpHardening, IllFormedOrDeepJsonBodiesAre400) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   auto c = server.client();
   const auto latin1 = c.Post("/api/samples", "{\"name\": \"M\xFCller\"}", "application/json");
   EXPECT_EQ(latin1->status, 400);
@@ -132,7 +128,7 @@ TEST(HttpHardening, IllFormedOrDeepJsonBodiesAre400) {
 }
 
 TEST(HttpHardening, PipelinedRequestsAreAllAnswered) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   RawHttpClient raw(server.port());
   std::string ten;
   for (int i = 0; i < 10; ++i)
@@ -146,7 +142,7 @@ TEST(HttpHardening, PipelinedRequestsAreAllAnswered) {
 }
 
 TEST(HttpHardening, BadFramingIsRefusedAtOnceAndTheConnectionClosed) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   struct Case {
     std::string head;
     int status;
@@ -174,7 +170,7 @@ TEST(HttpHardening, BadFramingIsRefusedAtOnceAndTheConnectionClosed) {
 }
 
 TEST(HttpHardening, SlowHeadersHoldNoWorkerAndTimeOut) {
-  ServerOptions o = options();
+  ServerOptions o = test::scratch_options();
   o.threads = 4;  // fewer workers than slow clients, by far
   o.head_timeout_s = 2;
   TestServer server(o);
@@ -212,7 +208,7 @@ TEST(HttpHardening, SlowHeadersHoldNoWorkerAndTimeOut) {
 // worker here all the time (a normal request took 0.4-1.5 s before).
 TEST(HttpHardening, DribbledHeadsHoldNoWorkerBetweenBytes) {
   constexpr int kDribblers = 20;
-  ServerOptions o = options();
+  ServerOptions o = test::scratch_options();
   o.threads = 1;
   TestServer server(o);
   std::vector<std::unique_ptr<RawHttpClient>> dribblers;
@@ -243,7 +239,7 @@ TEST(HttpHardening, DribbledHeadsHoldNoWorkerBetweenBytes) {
 }
 
 TEST(HttpHardening, ConnectionsPerClientAreCapped) {
-  ServerOptions o = options();
+  ServerOptions o = test::scratch_options();
   o.max_connections_per_client = 4;
   TestServer server(o);
   std::vector<std::unique_ptr<RawHttpClient>> held;
@@ -269,7 +265,7 @@ TEST(HttpHardening, ConnectionsPerClientAreCapped) {
 }
 
 TEST(HttpHardening, AHeadTooLargeIs431) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   RawHttpClient raw(server.port());
   std::string head = "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n";
   for (int i = 0; i < 2000; ++i)
@@ -281,7 +277,7 @@ TEST(HttpHardening, AHeadTooLargeIs431) {
 }
 
 TEST(HttpHardening, TheHostMustNameThisServer) {
-  ServerOptions o = options();
+  ServerOptions o = test::scratch_options();
   o.allowed_hosts = {"hem.lab.example"};
   TestServer server(o);
   const auto status_for = [&](std::string_view host) {
@@ -303,7 +299,7 @@ TEST(HttpHardening, TheHostMustNameThisServer) {
 }
 
 TEST(HttpHardening, WritesNeedAContentTypeNoWebPageCanSendUnasked) {
-  TestServer server(options());
+  TestServer server(test::scratch_options());
   const long long id = create_sample(server);
   const std::string identify = "/api/samples/" + std::to_string(id) + "/identify";
   for (const char* type : {"text/plain", "application/x-www-form-urlencoded",
@@ -333,7 +329,7 @@ TEST(HttpHardening, TokenComparisonIsConstantTimeAndExact) {
   EXPECT_FALSE(http::constant_time_equal("Bearer ab", "Bearer abc"));
   EXPECT_FALSE(http::constant_time_equal("Bearer abcd", "Bearer abc"));
   EXPECT_FALSE(http::constant_time_equal("", "Bearer abc"));
-  ServerOptions o = options();
+  ServerOptions o = test::scratch_options();
   o.api_token = "s3cret";
   TestServer server(o);
   auto c = server.client();
@@ -345,7 +341,7 @@ TEST(HttpHardening, TokenComparisonIsConstantTimeAndExact) {
 }
 
 TEST(HttpHardening, ASecondServerCannotTakeAPortInUse) {
-  TestServer first(options());
+  TestServer first(test::scratch_options());
   ServerOptions o = test::options_at(test::test_dir() / "second.sqlite");
   o.port = first.port();
   o.web_root = std::filesystem::path(HEM_SOURCE_DIR) / "web";

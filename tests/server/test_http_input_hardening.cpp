@@ -8,6 +8,7 @@
 #include <chrono>
 #include <sstream>
 
+#include "cli_test.hpp"
 #include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "http_test_server.hpp"
@@ -18,6 +19,7 @@ namespace {
 using nlohmann::json;
 using test::json_of;
 using test::options_at;
+using test::sample1_with;
 using test::TestServer;
 
 // The error's status, code and message.
@@ -30,12 +32,6 @@ ApiError error_of(const httplib::Result& r) {
   if (!r) return {-1, "no response", ""};
   const json body = json::parse(r->body);
   return {r->status, body["error"]["code"], body["error"]["message"]};
-}
-
-json sample1_with(const std::string& key, double value) {
-  json j = params_to_json(preset("sample1").params);
-  j[key] = value;
-  return j;
 }
 
 TEST(HttpHardening, GeometryOutsideItsRangeIsNotStored) {

@@ -19,9 +19,9 @@ using test::options_at;
 using test::TestServer;
 
 void expect_api_error_shape(const std::string& body) {
-  const auto json = nlohmann::json::parse(body);
-  EXPECT_TRUE(json["error"]["code"].is_string()) << body;
-  EXPECT_TRUE(json["error"]["message"].is_string()) << body;
+  const auto parsed = nlohmann::json::parse(body);
+  EXPECT_TRUE(parsed["error"]["code"].is_string()) << body;
+  EXPECT_TRUE(parsed["error"]["message"].is_string()) << body;
 }
 
 long long create_sample(httplib::Client& c, const std::string& name) {

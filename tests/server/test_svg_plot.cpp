@@ -74,9 +74,9 @@ TEST(SvgPlot, PropertyPlotsOfRigData) {
     if (!fixed.of(property).empty()) {
       EXPECT_NE(svg.find(">" + label + "</text>"), std::string::npos) << label;
     }
-    const auto json = property_plot_json(input);
-    EXPECT_EQ(json["series"].size(), 4u);
-    EXPECT_EQ(json["series"][0]["points"].size(), 25u);
+    const auto plot = property_plot_json(input);
+    EXPECT_EQ(plot["series"].size(), 4u);
+    EXPECT_EQ(plot["series"][0]["points"].size(), 25u);
   }
   ASSERT_FALSE(fixed.Q.empty());
 }

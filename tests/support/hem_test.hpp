@@ -4,17 +4,21 @@
 
 #include <gtest/gtest.h>
 
+#include "hem/model/presets.hpp"
 #include "hem/support/error.hpp"
 
 #include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +27,28 @@ namespace hem::test {
 
 // The golden data live in the repository (tests/data/README.md says where each comes from), so
 // that a clone tests itself with nothing beside it.
+// The paper's sample 1 (preset inertia-track-216), the parameters most tests start from.
+inline const MountParams& sample1() {
+  return preset("sample1").params;
+}
+
+// `count` doubles of every magnitude and awkward digits: the `specials` first, then random bits
+// kept finite and in a range that survives a factor of 1000 either way (mm as m and back).
+inline std::vector<double> awkward_doubles(std::size_t count, std::uint64_t seed,
+                                           std::vector<double> specials) {
+  std::mt19937_64 random(seed);
+  std::vector<double> values = std::move(specials);
+  while (values.size() < count) {
+    const std::uint64_t bits = random();
+    double value = 0;
+    std::memcpy(&value, &bits, sizeof value);
+    if (std::isfinite(value) && std::abs(value) < 1e300 && std::abs(value) > 1e-300) {
+      values.push_back(value);
+    }
+  }
+  return values;
+}
+
 inline std::filesystem::path data_dir() {
   return std::filesystem::path(HEM_SOURCE_DIR) / "tests" / "data";
 }

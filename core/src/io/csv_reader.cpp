@@ -44,15 +44,6 @@ std::string location(std::size_t line, std::size_t column_index, std::string_vie
   return text;
 }
 
-// A field quoted in a message: long text is cut (on a character boundary) so that the message
-// stays readable. Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
-std::string quoted(std::string_view text) {
-  constexpr std::size_t kMaxShown = 40;
-  std::string result(1, '\'');
-  result.append(excerpt(text, kMaxShown)).push_back('\'');
-  return result;
-}
-
 enum class ParseResult { ok, not_a_number, not_finite, out_of_range };
 
 ParseResult parse_plain(std::string_view text, double& value) {

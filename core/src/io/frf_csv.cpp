@@ -13,10 +13,6 @@
 namespace hem {
 namespace {
 
-// SI value = display value × 10^exponent. The readers and writers shift the decimal text by
-// these exponents (exact) instead of multiplying by the factors of units.hpp (rounding).
-constexpr int kMmToM = -3;         // mm -> m
-constexpr int kNPerMmToNPerM = 3;  // N/mm -> N/m, and N·s/mm -> N·s/m
 static_assert(units::mm_to_m(1.0) == 1e-3 && units::n_per_mm_to_n_per_m(1.0) == 1e3 &&
               units::ns_per_mm_to_ns_per_m(1.0) == 1e3);
 
@@ -27,15 +23,6 @@ double required(const std::optional<double>& value, const FrfPoint& point, const
                        column);
   }
   return *value;
-}
-
-// 'text', cut to a readable length, built by appending: GCC 12 warns falsely (-Wrestrict) on
-// "'" + std::string.
-std::string quoted(std::string_view text) {
-  constexpr std::size_t kMaxShown = 40;
-  std::string result(1, '\'');
-  result.append(excerpt(text, kMaxShown)).push_back('\'');
-  return result;
 }
 
 }  // namespace

@@ -83,4 +83,12 @@ void require_utf8(std::string_view text, std::string_view what) {
                      std::to_string(*offset) + "; save it as UTF-8)");
 }
 
+// Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
+std::string quoted(std::string_view text) {
+  constexpr std::size_t kMaxShown = 40;
+  std::string result(1, '\'');
+  result.append(excerpt(text, kMaxShown)).push_back('\'');
+  return result;
+}
+
 }  // namespace hem

@@ -13,9 +13,6 @@
 namespace hem {
 namespace {
 
-// SI value = display value × 10^kMmToM. The decimal text is shifted (exact) instead of
-// multiplying by units::mm_to_m (a second rounding), so that write -> read gives the same double.
-constexpr int kMmToM = -3;
 static_assert(units::mm_to_m(1.0) == 1e-3);
 
 constexpr std::string_view kColumns = "amplitude_mm,frequency_hz,time_s,displacement_mm,force_n";

@@ -85,10 +85,10 @@ double contact_gain(const Decoupler& d, double X) {
   return d.kc_n_per_m * (1.0 - 2.0 / units::kPi * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
 }
 
-class Balance {
+class OneHarmonicBalance {
  public:
-  Balance(const MountParams& p, const TermContributions& terms, double frequency_hz,
-          double amplitude_m)
+  OneHarmonicBalance(const MountParams& p, const TermContributions& terms, double frequency_hz,
+                     double amplitude_m)
       : p_(p), t_(terms), Y1_(amplitude_m) {
     c_.omega = units::hz_to_rad_per_s(frequency_hz);
     c_.Kl = p.Kl_n_per_m5 + t_.lower_compliance_n_per_m5;
@@ -285,7 +285,7 @@ HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double 
     out.iterations = y2.newton_iterations;
     return out;
   }
-  return Balance(params_, terms_, frequency_hz, amplitude_m).solve();
+  return OneHarmonicBalance(params_, terms_, frequency_hz, amplitude_m).solve();
 }
 
 std::complex<double> HarmonicBalanceModel::stiffness(double frequency_hz,

@@ -138,10 +138,10 @@ struct HarmonicGrid {
 // a decoupler, of xd, one block of 2 count each. Residual of state s, scaled by its size:
 //   R_s = ((k w)^2 u_s + P a_s(t)) / scale_s,
 // the harmonics of x'' - a(x, x', t) with x'' = -(k w)^2 x.
-class Balance {
+class TruncatedBalance {
  public:
-  Balance(const detail::MountDynamics& dynamics, const HarmonicGrid& grid, double omega,
-          double amplitude_m, std::array<double, 2> scale, int states)
+  TruncatedBalance(const detail::MountDynamics& dynamics, const HarmonicGrid& grid, double omega,
+                   double amplitude_m, std::array<double, 2> scale, int states)
       : dynamics_(dynamics),
         grid_(grid),
         omega_(omega),
@@ -424,7 +424,7 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
   // The balance at H from the coefficients u (of H as well); its K*.
   const auto balance_at = [&](int h, Eigen::VectorXd& coefficients) {
     const HarmonicGrid grid(h, options_.samples_per_harmonic, min_points, omega);
-    const Balance balance(dynamics, grid, omega, amplitude_m, scale, states);
+    const TruncatedBalance balance(dynamics, grid, omega, amplitude_m, scale, states);
     out.newton_iterations += balance.newton(coefficients, options_.max_newton_iterations);
     pressure = balance.upper_pressure(coefficients);
     const Complex k = (rubber - p.Ap_m2 * HarmonicGrid::phasor(pressure, 0) / amplitude_m) * lag;

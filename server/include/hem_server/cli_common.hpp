@@ -41,4 +41,9 @@ double max_steps_option(const Arguments& args);
 std::vector<FrfPoint> read_frf_points(const std::string& path, const CsvReaderOptions& csv,
                                       std::ostream& err, std::string_view command);
 
+// read_frf_points with the default CSV options, refusing a file without data points: what the
+// identification and the diagnosis read (the service averages repeated dwells).
+std::vector<FrfPoint> read_nonempty_frf_points(const std::string& path, std::ostream& err,
+                                               std::string_view command);
+
 }  // namespace hem::server

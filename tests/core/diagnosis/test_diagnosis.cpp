@@ -13,10 +13,7 @@
 namespace hem {
 namespace {
 
-const MountParams& sample1() {
-  static const MountParams p = preset("inertia-track-216").params;
-  return p;
-}
+using test::sample1;
 
 struct Named {
   std::string id;

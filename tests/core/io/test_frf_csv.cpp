@@ -20,20 +20,20 @@ using hem::FrfPoint;
 using hem::test::contains;
 using hem::test::invalid_input_message;
 
-hem::FrfCsv read_text(const std::string& text, const hem::FrfCsvReadOptions& options = {}) {
+hem::FrfCsv read_frf_text(const std::string& text, const hem::FrfCsvReadOptions& options = {}) {
   std::istringstream in(text);
   return hem::read_frf_csv(in, options);
 }
 
-constexpr const char* kHeader = "# hem-frf v1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n";
+const std::string kFrfHeader = "# hem-frf v1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n";
 
 // A valid file whose line 4 is `row` (line 3 is a good row).
-std::string with_bad_row(const std::string& row) {
-  return std::string(kHeader) + "1,10,200,30\n" + row + "\n1,30,220,50\n";
+std::string frf_with_bad_row(const std::string& row) {
+  return std::string(kFrfHeader) + "1,10,200,30\n" + row + "\n1,30,220,50\n";
 }
 
 TEST(FrfCsv, ReadsInPhaseAndQuadratureStiffness) {
-  const auto file = read_text(
+  const auto file = read_frf_text(
       "# hem-frf v1\n# sample: S1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n"
       "1,10,217.84,30.5\r\n0.5,12.5,-12,0\r\n");
   EXPECT_EQ(hem::find_metadata(file.header.metadata, "sample"), "S1");
@@ -49,7 +49,7 @@ TEST(FrfCsv, ReadsInPhaseAndQuadratureStiffness) {
 }
 
 TEST(FrfCsv, ReadsModulusAndLossAngle) {
-  const auto file = read_text(
+  const auto file = read_frf_text(
       "# hem-frf v1\nloss_angle_deg,frequency_hz,modulus_n_per_mm,amplitude_mm,comment\n"
       "30,10,200,1,a\n90,15,100,1,b\n");
   ASSERT_EQ(file.points.size(), 2u);
@@ -62,7 +62,7 @@ TEST(FrfCsv, ReadsModulusAndLossAngle) {
 }
 
 TEST(FrfCsv, PrefersInPhaseAndQuadratureWhenBothFormsAreGiven) {
-  const auto file = read_text(
+  const auto file = read_frf_text(
       "amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,modulus_n_per_mm,loss_angle_deg\n"
       "1,10,0.1,0.2,999,45\n");
   ASSERT_EQ(file.points.size(), 1u);
@@ -70,7 +70,7 @@ TEST(FrfCsv, PrefersInPhaseAndQuadratureWhenBothFormsAreGiven) {
 }
 
 TEST(FrfCsv, ReadsOptionalQualityColumnsAndRequestedExtras) {
-  const auto file = read_text(
+  const auto file = read_frf_text(
       "# hem-frf v1\n"
       "n_periods,thd,amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,k_uncertainty_n_per_mm,"
       "k2_uncertainty_n_per_mm,temperature_c\n"
@@ -87,55 +87,61 @@ TEST(FrfCsv, ReadsOptionalQualityColumnsAndRequestedExtras) {
 }
 
 TEST(FrfCsv, RequestedExtraColumnMustBeThere) {
-  const auto message = invalid_input_message(
-      [] { read_text(std::string(kHeader) + "1,10,1,1\n", {.csv = {}, .extra_columns = {"x"}}); });
+  const auto message = invalid_input_message([] {
+    read_frf_text(std::string(kFrfHeader) + "1,10,1,1\n", {.csv = {}, .extra_columns = {"x"}});
+  });
   EXPECT_TRUE(contains(message, "line 2 (header row): missing column 'x'"));
 }
 
 TEST(FrfCsv, MissingAmplitudeColumn) {
   const auto message = invalid_input_message(
-      [] { read_text("# hem-frf v1\nfrequency_hz,k_n_per_mm,k2_n_per_mm\n"); });
+      [] { read_frf_text("# hem-frf v1\nfrequency_hz,k_n_per_mm,k2_n_per_mm\n"); });
   EXPECT_TRUE(contains(message, "line 2 (header row): missing column 'amplitude_mm'"));
 }
 
 TEST(FrfCsv, MissingQuadratureColumnNamesBothForms) {
-  const auto message = invalid_input_message(
-      [] { read_text("# hem-frf v1\n# a: b\namplitude_mm,frequency_hz,k_n_per_mm\n1,10,2\n"); });
+  const auto message = invalid_input_message([] {
+    read_frf_text("# hem-frf v1\n# a: b\namplitude_mm,frequency_hz,k_n_per_mm\n1,10,2\n");
+  });
   EXPECT_TRUE(contains(message, "line 3 (header row): missing column 'k2_n_per_mm'"));
   EXPECT_TRUE(contains(message, "modulus_n_per_mm and loss_angle_deg"));
   const auto polar = invalid_input_message(
-      [] { read_text("amplitude_mm,frequency_hz,modulus_n_per_mm\n1,10,2\n"); });
+      [] { read_frf_text("amplitude_mm,frequency_hz,modulus_n_per_mm\n1,10,2\n"); });
   EXPECT_TRUE(contains(polar, "line 1 (header row): missing column 'loss_angle_deg'"));
 }
 
 TEST(FrfCsv, TextInANumber) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("1,20,2x0,30")); });
+  const auto message =
+      invalid_input_message([] { read_frf_text(frf_with_bad_row("1,20,2x0,30")); });
   EXPECT_TRUE(contains(message, "line 4, column 3 (k_n_per_mm): '2x0' is not a number"));
 }
 
 TEST(FrfCsv, NanIsAnError) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("1,20,200,nan")); });
+  const auto message =
+      invalid_input_message([] { read_frf_text(frf_with_bad_row("1,20,200,nan")); });
   EXPECT_TRUE(contains(message, "line 4, column 4 (k2_n_per_mm): 'nan' is not a finite number"));
 }
 
 TEST(FrfCsv, InfinityIsAnError) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("1,inf,200,30")); });
+  const auto message =
+      invalid_input_message([] { read_frf_text(frf_with_bad_row("1,inf,200,30")); });
   EXPECT_TRUE(contains(message, "line 4, column 2 (frequency_hz): 'inf' is not a finite number"));
 }
 
 TEST(FrfCsv, ZeroFrequencyIsAnError) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("1,0,200,30")); });
+  const auto message = invalid_input_message([] { read_frf_text(frf_with_bad_row("1,0,200,30")); });
   EXPECT_TRUE(contains(message, "line 4, column 2 (frequency_hz): '0' is not greater than zero"));
 }
 
 TEST(FrfCsv, NegativeAmplitudeIsAnError) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("-1,20,200,30")); });
+  const auto message =
+      invalid_input_message([] { read_frf_text(frf_with_bad_row("-1,20,200,30")); });
   EXPECT_TRUE(contains(message, "line 4, column 1 (amplitude_mm): '-1' is not greater than zero"));
 }
 
 TEST(FrfCsv, FewerThanTwoPeriodsIsAnError) {
   const auto message = invalid_input_message([] {
-    read_text(
+    read_frf_text(
         "amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,n_periods\n1,10,1,1,2\n"
         "1,20,1,1,1.5\n");
   });
@@ -144,19 +150,19 @@ TEST(FrfCsv, FewerThanTwoPeriodsIsAnError) {
 
 TEST(FrfCsv, NegativeThdUncertaintyOrModulusIsAnError) {
   EXPECT_TRUE(contains(invalid_input_message([] {
-                         read_text(
+                         read_frf_text(
                              "amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,thd\n"
                              "1,10,1,1,-0.1\n");
                        }),
                        "line 2, column 5 (thd): '-0.1' is negative"));
   EXPECT_TRUE(contains(invalid_input_message([] {
-                         read_text(
+                         read_frf_text(
                              "k_uncertainty_n_per_mm,amplitude_mm,frequency_hz,k_n_per_mm,"
                              "k2_n_per_mm\n-2,1,10,1,1\n");
                        }),
                        "line 2, column 1 (k_uncertainty_n_per_mm): '-2' is negative"));
   EXPECT_TRUE(contains(invalid_input_message([] {
-                         read_text(
+                         read_frf_text(
                              "amplitude_mm,frequency_hz,modulus_n_per_mm,loss_angle_deg\n"
                              "1,10,-5,3\n");
                        }),
@@ -164,18 +170,18 @@ TEST(FrfCsv, NegativeThdUncertaintyOrModulusIsAnError) {
 }
 
 TEST(FrfCsv, TruncatedLine) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("1,20")); });
+  const auto message = invalid_input_message([] { read_frf_text(frf_with_bad_row("1,20")); });
   EXPECT_TRUE(contains(message, "line 4, column 3 (k_n_per_mm): missing value"));
 }
 
 TEST(FrfCsv, BlankAndHugeNumbersNameLineAndColumn) {
   const std::string header = "# hem-frf v1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n";
-  EXPECT_TRUE(contains(invalid_input_message([&] { read_text(header + "\t,10,200,30\n"); }),
+  EXPECT_TRUE(contains(invalid_input_message([&] { read_frf_text(header + "\t,10,200,30\n"); }),
                        "line 3, column 1 (amplitude_mm): empty field, expected a number"));
-  EXPECT_TRUE(contains(invalid_input_message([&] { read_text(header + "1,10,1e400,30\n"); }),
+  EXPECT_TRUE(contains(invalid_input_message([&] { read_frf_text(header + "1,10,1e400,30\n"); }),
                        "line 3, column 3 (k_n_per_mm): '1e400' is out of the range of a double"));
   // 1e306 N/mm is finite, 1e309 N/m is not: the range is that of the SI value.
-  EXPECT_TRUE(contains(invalid_input_message([&] { read_text(header + "1,10,200,1e306\n"); }),
+  EXPECT_TRUE(contains(invalid_input_message([&] { read_frf_text(header + "1,10,200,1e306\n"); }),
                        "line 3, column 4 (k2_n_per_mm): '1e306' is out of the range of a double"));
 }
 
@@ -183,35 +189,37 @@ TEST(FrfCsv, FileCutWithinTheLastRowNamesItsLine) {
   const std::string text =
       "amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n1,10,200,30\n1,20,210,35\n";
   for (const std::size_t cut : {text.size() - 11, text.size() - 9, text.size() - 4}) {
-    EXPECT_TRUE(
-        contains(invalid_input_message([&] { read_text(text.substr(0, cut)); }), "line 3, column "))
+    EXPECT_TRUE(contains(invalid_input_message([&] { read_frf_text(text.substr(0, cut)); }),
+                         "line 3, column "))
         << text.substr(0, cut);
   }
 }
 
 TEST(FrfCsv, InvalidUtf8InAnIgnoredColumnIsRefused) {
   const auto message = invalid_input_message([] {
-    read_text("amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,note\n1,10,200,30,\xE9t\xE9\n");
+    read_frf_text("amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm,note\n1,10,200,30,\xE9t\xE9\n");
   });
   EXPECT_TRUE(contains(message, "line 2 is not valid UTF-8 (byte 0xE9 at offset 12"));
 }
 
 TEST(FrfCsv, ExtraField) {
-  const auto message = invalid_input_message([] { read_text(with_bad_row("1,20,1,2,3")); });
+  const auto message = invalid_input_message([] { read_frf_text(frf_with_bad_row("1,20,1,2,3")); });
   EXPECT_TRUE(contains(message, "line 4, column 5 (no column): extra field '3'"));
 }
 
 TEST(FrfCsv, EmptyFile) {
-  const auto message = invalid_input_message([] { read_text(""); });
+  const auto message = invalid_input_message([] { read_frf_text(""); });
   EXPECT_TRUE(contains(message, "line 1, column 1 (): the input is empty"));
 }
 
 TEST(FrfCsv, SizeLimit) {
-  const std::string text = with_bad_row("1,20,210,40");  // 98 bytes; line 5 starts after byte 86
-  EXPECT_EQ(read_text(text, {.csv = {.max_bytes = text.size()}, .extra_columns = {}}).points.size(),
-            3u);
+  const std::string text =
+      frf_with_bad_row("1,20,210,40");  // 98 bytes; line 5 starts after byte 86
+  EXPECT_EQ(
+      read_frf_text(text, {.csv = {.max_bytes = text.size()}, .extra_columns = {}}).points.size(),
+      3u);
   const auto message = invalid_input_message(
-      [&] { read_text(text, {.csv = {.max_bytes = 88}, .extra_columns = {}}); });
+      [&] { read_frf_text(text, {.csv = {.max_bytes = 88}, .extra_columns = {}}); });
   EXPECT_TRUE(contains(message,
                        "line 5, column 2 (frequency_hz): the input is larger than the "
                        "limit of 88 bytes"));
@@ -230,24 +238,14 @@ TEST(FormatNumberScaled, ShiftsTheShortestDigits) {
   EXPECT_EQ(hem::format_number_scaled(std::nan(""), -3), "nan");
 }
 
-// Doubles of every magnitude and awkward digits: random bits, kept finite and in a range that
-// survives a factor of 1000 either way.
-std::vector<double> awkward_doubles(std::size_t count, std::uint64_t seed) {
-  std::mt19937_64 random(seed);
-  std::vector<double> values = {0.1 + 0.2, 217840.12345678912, 1e-7, 2.2250738585072014e-308};
-  while (values.size() < count) {
-    const std::uint64_t bits = random();
-    double value = 0;
-    std::memcpy(&value, &bits, sizeof value);
-    if (std::isfinite(value) && std::abs(value) < 1e300 && std::abs(value) > 1e-300) {
-      values.push_back(value);
-    }
-  }
-  return values;
+// Doubles of every magnitude and awkward digits.
+std::vector<double> awkward_frf_doubles(std::size_t count, std::uint64_t seed) {
+  return hem::test::awkward_doubles(count, seed,
+                                    {0.1 + 0.2, 217840.12345678912, 1e-7, 2.2250738585072014e-308});
 }
 
 TEST(FrfCsv, WriteThenReadRoundTripsExactly) {
-  const auto values = awkward_doubles(4000, 11);
+  const auto values = awkward_frf_doubles(4000, 11);
   std::vector<FrfPoint> points;
   for (std::size_t i = 0; i + 3 < values.size(); i += 4) {
     FrfPoint point;
@@ -269,7 +267,7 @@ TEST(FrfCsv, WriteThenReadRoundTripsExactly) {
                       .thd_column = true,
                       .n_periods_column = true,
                       .extra_columns = {"temperature_c"}});
-  const auto file = read_text(out.str(), {.csv = {}, .extra_columns = {"temperature_c"}});
+  const auto file = read_frf_text(out.str(), {.csv = {}, .extra_columns = {"temperature_c"}});
   EXPECT_EQ(hem::detect_csv_format(file.header), hem::CsvFormat::frf);
   EXPECT_EQ(file.header.metadata, (hem::CsvMetadata{{"sample", "S1"}}));
   ASSERT_EQ(file.points.size(), points.size());

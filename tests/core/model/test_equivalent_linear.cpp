@@ -16,9 +16,7 @@ namespace {
 using test::near_rel;
 using units::mm_to_m;
 
-const MountParams& sample1() {
-  return preset("sample1").params;
-}
+using test::sample1;
 
 double crossing(const std::function<double(double)>& g, double lo, double hi) {
   return test::bisect(g, lo, hi);

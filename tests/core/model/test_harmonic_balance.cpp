@@ -18,9 +18,7 @@ namespace {
 
 using units::mm_to_m;
 
-MountParams sample1() {
-  return preset("sample1").params;
-}
+using test::sample1;
 
 double relative_difference(std::complex<double> a, std::complex<double> b) {
   return std::abs(a - b) / std::abs(b);

@@ -22,9 +22,7 @@
 namespace hem {
 namespace {
 
-const MountParams& sample1() {
-  return preset("inertia-track-216").params;
-}
+using test::sample1;
 
 TEST(ModelTerms, AreTheCatalogueInItsOrderWithUniqueIds) {
   const auto terms = model_terms();

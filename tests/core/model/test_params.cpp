@@ -10,9 +10,7 @@
 namespace hem {
 namespace {
 
-MountParams sample1() {
-  return preset("sample1").params;
-}
+using test::sample1;
 
 std::string validation_message(const MountParams& p) {
   try {

@@ -15,9 +15,7 @@ namespace {
 using test::near_rel;
 using units::mm_to_m;
 
-const MountParams& sample1() {
-  return preset("sample1").params;
-}
+using test::sample1;
 
 // The reference (v2) is an independent RK4 calculation of Eqs. 16-17 whose fundamental is taken
 // over 32 whole periods, as hem takes it. (Its first version summed the sample at t = 32 T as

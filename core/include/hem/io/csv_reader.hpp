@@ -16,6 +16,12 @@
 
 namespace hem {
 
+// SI value = display value × 10^exponent. The readers and writers shift the decimal text by
+// these exponents (exact) instead of multiplying by the factors of units.hpp (a second
+// rounding), so that write -> read gives the same double.
+inline constexpr int kMmToM = -3;         // mm -> m
+inline constexpr int kNPerMmToNPerM = 3;  // N/mm -> N/m, and N·s/mm -> N·s/m
+
 // `# key: value` comment lines in file order (the same type FrfCsvOptions writes).
 using CsvMetadata = std::vector<std::pair<std::string, std::string>>;
 

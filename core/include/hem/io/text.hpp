@@ -26,6 +26,9 @@ std::string to_valid_utf8(std::string_view text);
 // UTF-8: what an error message may quote of a user's input.
 std::string excerpt(std::string_view text, std::size_t max_bytes = 80);
 
+// 'text' cut to 40 bytes (excerpt): how a CSV field appears in a message.
+std::string quoted(std::string_view text);
+
 // Throws InvalidInput("<what> is not valid UTF-8 (byte 0xE4 at offset 12)") unless `text` is.
 void require_utf8(std::string_view text, std::string_view what);
 
