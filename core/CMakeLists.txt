@@ -16,7 +16,8 @@ target_compile_definitions(hem_core PUBLIC EIGEN_MPL2_ONLY)
 # templates, the FFT) stay on their own, so that they compile on the other core meanwhile, and so
 # do the model terms, whose files each define the same few private names.
 if(HEM_UNITY_BUILD)
-  set_target_properties(hem_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  # Two batches of the rest, one for each core (the sanitizer build takes 100 s over one).
+  set_target_properties(hem_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
   file(GLOB HEM_CORE_TERM_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/effects/*.cpp")
   set_source_files_properties(src/model/time_domain.cpp src/fixed_points/local_fits.cpp
                               src/identification/model_fit.cpp src/measurement/signal.cpp
