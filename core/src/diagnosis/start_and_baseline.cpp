@@ -42,9 +42,18 @@ Start start_from_paper_method(const DiagnosisInput& input) {
     // decoupler's dip and peak): start from the band below it instead; the fit does the rest.
     identify_options.high_band_lo_hz = 30;
     identify_options.high_band_hi_hz = 90;
-    identified = identify(std::span(&sample, 1), input.rubber_points, identify_options);
     start.note = std::string("The paper's method failed on these data (") + e.what() +
-                 "); the fit started from k_inf as the 30-90 Hz mean instead.";
+                 "); the fit started from k_inf as the 30-90 Hz mean instead";
+    try {
+      identified = identify(std::span(&sample, 1), input.rubber_points, identify_options);
+    } catch (const NumericalFailure& df) {
+      // Eq. (47) has no Df where k' at fn holds more loss than the track's (a decoupler's
+      // membrane): the fit starts from a typical Df and finds its own (Df stays free).
+      sample.known.Df = 1;
+      identified = identify(std::span(&sample, 1), input.rubber_points, identify_options);
+      start.note += std::string(", and from Df = 1 (") + df.what() + ")";
+    }
+    start.note += ".";
   }
   const auto& sample_id = identified->samples.front();
   start.params = sample_id.best;

@@ -212,9 +212,19 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
   p.Ap_m2 = pim.Ap_m2.value;
 
   // Step 5 (Eq. 47): Df from k' at fn over the amplitudes.
+  // A Df the caller knows is taken as it is: Eq. (47) is not solved (where k' at fn holds more
+  // than the track's loss, a decoupler's, it has no solution).
   const auto losses = losses_at(sample.points, out.fq_hz, options.df_max_grid_step_rel);
-  pim.Df = local_loss_coefficient(p, out.fq_hz, losses);
-  p.Df = known.Df.value_or(pim.Df.Df);
+  const auto df_of = [&](const MountParams& at) {
+    if (known.Df) {
+      LocalLossFit given;
+      given.Df = *known.Df;
+      return given;
+    }
+    return local_loss_coefficient(at, out.fq_hz, losses);
+  };
+  pim.Df = df_of(p);
+  p.Df = pim.Df.Df;
   pim.params = p;
 
   // The PIM corrected: Ap such that the model's band mean is the measured k_inf, then Df again
@@ -222,16 +232,16 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
   CorrectedPimResult& corrected = out.pim_corrected;
   const auto correct = [&](MountParams c) {
     corrected.Ap_m2 = pim.Ap_m2;
-    corrected.Df = local_loss_coefficient(c, out.fq_hz, losses);
-    if (!known.Df) c.Df = corrected.Df.Df;
+    corrected.Df = df_of(c);
+    c.Df = corrected.Df.Df;
     if (route == IdentificationRoute::inertia_track && !known.Ap_m2) {
       for (int pass = 0; pass < 3; ++pass) {
         const auto fix = piston_area_matching_band_mean(c, band->k_inf.value, band->amplitude_m,
                                                         band->frequencies_hz);
         if (pass == 0) corrected.k_inf_bias_n_per_m = fix.bias_n_per_m;
         c.Ap_m2 = fix.Ap_m2;
-        corrected.Df = local_loss_coefficient(c, out.fq_hz, losses);
-        if (!known.Df) c.Df = corrected.Df.Df;
+        corrected.Df = df_of(c);
+        c.Df = corrected.Df.Df;
       }
       corrected.Ap_m2 = {c.Ap_m2, pim.Ap_m2.uncertainty * c.Ap_m2 / pim.Ap_m2.value};
     }

@@ -269,6 +269,36 @@ TEST(Identify, RubberDataWithAFluidResonanceIsRefused) {
       "fluid resonance"));
 }
 
+// The decoupler's membrane adds loss at fn: Eq. (47) then has no Df (it asks for a negative
+// one) and says so; a Df the caller knows is taken as it is instead of solving it.
+TEST(Identify, AKnownDfIsTakenWhereEquation47HasNone) {
+  const MountParams& p = preset("track-decoupler").params;
+  RigOptions options;
+  options.noise_rel = 0.01;
+  options.scatter_rel = 0.02;
+  options.seed = 3;  // demo sample 3
+  IdentificationSample s{"decoupler",
+                         estimate_frf(run_rig(p, protocol("paper-table3"), options).dwells),
+                         geometry(p, true)};
+  options.seed = 7;  // demo sample 7, the rubber part the dashboard offers first
+  const auto rubber =
+      estimate_frf(run_rig(preset("rubber").params, protocol("paper-table3"), options).dwells);
+  IdentifyOptions low_band;  // the decoupler's dip and peak fill the paper's 50-200 Hz
+  low_band.high_band_lo_hz = 30;
+  low_band.high_band_hi_hz = 90;
+  low_band.global_fit = false;
+  try {
+    (void)identify(std::span(&s, 1), rubber, low_band);
+    ADD_FAILURE() << "Eq. (47) gave a Df";
+  } catch (const NumericalFailure& e) {
+    EXPECT_TRUE(test::contains(e.what(), "no local loss to fit")) << e.what();
+  }
+  s.known.Df = 1.5;
+  const auto report = identify(std::span(&s, 1), rubber, low_band);
+  EXPECT_DOUBLE_EQ(report.samples.front().pim.Df.Df, 1.5);
+  EXPECT_DOUBLE_EQ(report.samples.front().best.Df, 1.5);
+}
+
 TEST(Identify, AverageRepeatedPoints) {
   FrfPoint a;
   a.amplitude_m = 1e-3;
