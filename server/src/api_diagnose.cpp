@@ -45,6 +45,7 @@ void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::
     rubber_id = body.optional_integer("rubber_sample_id");
     request.candidates = string_list(body.raw("candidates"), "candidates");
     request.pairs = body.optional_boolean("pairs").value_or(true);
+    request.part_scatter = body.optional_number("part_scatter");
     body.finish();
   }
   // Read and check everything now, so that a bad request is answered at once, not in the job.
@@ -155,17 +156,19 @@ void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Resp
 
 void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
   const std::vector<PathParameter> sample_id{integer_parameter("id")};
-  routes.add(Method::post, "/api/samples/{id}/diagnose", sample_id,
-             {.summary = "start a diagnosis: what the model gets wrong, its cause, the gain (as "
-                         "hem diagnose --json); body may name rubber_sample_id, candidates "
-                         "(effect ids), pairs (boolean); answers 202 {job} with Location "
-                         "/api/jobs/{job id}; 503 when the queue is full",
-              .success = "{job}",
-              .success_status = 202,
-              .request_body = "{rubber_sample_id, candidates, pairs}"},
-             [&context](const httplib::Request& req, httplib::Response& res) {
-               start_diagnosis(context, req, res);
-             });
+  routes.add(
+      Method::post, "/api/samples/{id}/diagnose", sample_id,
+      {.summary = "start a diagnosis: what the model gets wrong, its cause, the gain (as "
+                  "hem diagnose --json); body may name rubber_sample_id, part_scatter "
+                  "(the rubber part's part-to-part scatter, a fraction, default 0.03), "
+                  "candidates (effect ids), pairs (boolean); answers 202 {job} with Location "
+                  "/api/jobs/{job id}; 503 when the queue is full",
+       .success = "{job}",
+       .success_status = 202,
+       .request_body = "{rubber_sample_id, part_scatter, candidates, pairs}"},
+      [&context](const httplib::Request& req, httplib::Response& res) {
+        start_diagnosis(context, req, res);
+      });
   routes.add(Method::get, "/api/jobs/{id}", {matching("id", "[A-Za-z0-9]+", "j1")},
              {.summary = "a job: status (queued, running, done, failed), progress 0-1, stage; "
                          "when done diagnosis_id and result (the diagnosis); when failed error",

@@ -24,11 +24,14 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 7> kDiagnoseOptions{{
+constexpr std::array<OptionSpec, 8> kDiagnoseOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
     {"rubber", true, "data of the main-rubber-only mount (kr, br and what only it resolves)"},
+    {"part-scatter", true,
+     "part-to-part scatter of kr, br between the rubber part and the mount's rubber, a "
+     "fraction (default 0.03; 0: the same rubber, as the paper assumes)"},
     {"candidates", true, "comma-separated effect ids to try (default: every effect)"},
     {"extended-params", true, "write the extended model as a hem-params file here"},
     {"json", false, "print the report as JSON (the default output is the summary)"},
@@ -37,7 +40,8 @@ constexpr std::array<OptionSpec, 7> kDiagnoseOptions{{
 }};
 
 constexpr std::string_view kDiagnoseUsage =
-    "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv] [--json]\n"
+    "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv [--part-scatter REL]]\n"
+    "                    [--json]\n"
     "Fits the paper's model to DATA.csv, shows what it gets wrong (per property, amplitude and\n"
     "band, against the noise), fits every effect as an extension (`hem effects` lists them,\n"
     "docs/effects.md explains them), scores each on held-out amplitudes and bands, and names\n"
@@ -78,6 +82,9 @@ int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::o
     request.rubber_points = read_nonempty_frf_points(*path, err, "diagnose");
   if (const auto list = args.value("candidates")) request.candidates = split_ids(*list);
   request.pairs = !args.has("no-pairs");
+  if (const auto scatter = args.value("part-scatter")) {
+    request.part_scatter = parse_number(*scatter, "--part-scatter");
+  }
 
   const services::PreparedDiagnosis prepared = services::prepare_diagnosis(std::move(request));
   const services::DiagnosisOutcome outcome = services::run_diagnosis(prepared);

@@ -34,6 +34,13 @@ json model_json(const ModelScore& m, bool with_params) {
                              {"uncertainty", number_or_null(m.fit.uncertainties[i])}};
   }
   j["fitted"] = fitted;
+  if (const auto& part = m.fit.rubber_part) {
+    j["rubber_part"] = {{"part_scatter", part->scatter},
+                        {"kr_ratio", part->kr_ratio},
+                        {"kr_ratio_uncertainty", number_or_null(part->kr_ratio_uncertainty)},
+                        {"br_ratio", part->br_ratio},
+                        {"br_ratio_uncertainty", number_or_null(part->br_ratio_uncertainty)}};
+  }
   if (m.magnitude) j["magnitude"] = {{"name", m.magnitude_name}, {"value", *m.magnitude}};
   if (!m.note.empty()) j["note"] = m.note;
   json folds = json::array();

@@ -100,6 +100,12 @@ TEST(CliDiagnose, BadInputIsAClearError) {
   r = run_hem("diagnose " + f.data + " --geometry " + bad);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("Ai_m2"), std::string::npos) << r.err;
+  for (const char* scatter : {"-0.1", "3", "lots"}) {
+    r = run_hem("diagnose " + f.data + " --geometry " + f.geometry + " --part-scatter " + scatter);
+    EXPECT_EQ(r.exit_code, 2) << scatter;
+    EXPECT_NE(r.err.find("scatter"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
 }
 
 }  // namespace

@@ -125,6 +125,12 @@ TEST(HttpDiagnose, BadRequestsAreAnsweredAtOnceAndStoreNothing) {
   EXPECT_EQ(c.Post(path, R"({"hurry": true})", "application/json")->status, 400);
   EXPECT_EQ(c.Post(path, "{not json", "application/json")->status, 400);
   EXPECT_EQ(c.Post(path, R"({"rubber_sample_id": 999})", "application/json")->status, 404);
+  for (const char* body :
+       {R"({"part_scatter": -0.01})", R"({"part_scatter": 0.9})", R"({"part_scatter": "3 %"})"}) {
+    r = c.Post(path, body, "application/json");
+    EXPECT_EQ(r->status, 400) << body;
+    EXPECT_NE(r->body.find("part_scatter"), std::string::npos) << r->body;
+  }
   // A sample without dwells.
   const auto empty = c.Post("/api/samples",
                             R"({"name": "empty", "kind": "inertia_track", "Ai_m2": 1e-4,

@@ -73,9 +73,13 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
 std::vector<FreeParameter> base_free_parameters(const PartialMountParams& known,
                                                 const MountParams& start, bool orifice);
 
-// Whether `a` predicts held-out data significantly better than `b`: by chi-square, BIC and the
-// minimum gain of the options.
+// Whether `a` explains the data significantly better than `b`: its BIC lower by the margin, and
+// either its held-out chi-square and RMS lower (the minimum gain of the options) or, no worse
+// on held-out points, the tension with the rubber part lower (rubber_part_tension_chi2).
 bool better_than(const ModelScore& a, const ModelScore& b, const DiagnosisOptions& options);
+
+// RubberPartComparison::tension_chi2 of the model's all-data fit (0 without a rubber part).
+double rubber_part_tension(const ModelScore& model);
 
 // Whether the effect's own parameters were determined by the data: the covariance of the
 // parameters inside their bounds exists, and one of the effect's parameters at least is inside

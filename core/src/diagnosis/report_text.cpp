@@ -205,8 +205,16 @@ std::string summary_of(const DiagnosisReport& r) {
       s +=
           "; together with " + r.causes[1] + ": " + std::string(effect_candidate(r.causes[1]).what);
     }
-    s += ". With it the held-out RMS falls to " + fixed(r.extended.heldout_rms, 2) +
-         " sigma, a gain of " + fixed(r.gain, 1);
+    if (r.gain >= 1.05) {
+      s += ". With it the held-out RMS falls to " + fixed(r.extended.heldout_rms, 2) +
+           " sigma, a gain of " + fixed(r.gain, 1);
+    } else {
+      // Named on the rubber part's evidence (better_than): say so, not a gain of 1.0.
+      s += ". The evidence is the rubber part: without the effect this mount's rubber must be " +
+           fixed(std::sqrt(rubber_part_tension(base)), 1) + " sigma of the part-to-part " +
+           "scatter away from the rubber part's, with it " +
+           fixed(std::sqrt(rubber_part_tension(r.extended)), 1) + " sigma";
+    }
     if (r.extended.magnitude) s += " (fitted " + magnitude_text(r.extended) + ")";
     s += ".";
   }
@@ -220,6 +228,49 @@ std::string summary_of(const DiagnosisReport& r) {
 
 }  // namespace
 
+namespace {
+
+// "kr of this mount is 1.9 % above the rubber part's, br 4.2 % below: within the 3 %
+// part-to-part scatter" (or "outside it: kr by 2.4 sigma").
+std::optional<std::string> rubber_part_note(const ModelScore& base, double tension_limit) {
+  if (!base.fit.rubber_part) return std::nullopt;
+  const auto& part = *base.fit.rubber_part;
+  const auto difference = [](double ratio) {
+    const double percent = 100 * (ratio - 1);
+    return fixed(std::abs(percent), 1) + " % " + (percent >= 0 ? "above" : "below");
+  };
+  const double kr_sigmas = std::abs(std::log(part.kr_ratio)) / part.scatter;
+  const double br_sigmas = std::abs(std::log(part.br_ratio)) / part.scatter;
+  std::string note = "kr of this mount is " + difference(part.kr_ratio) +
+                     " the rubber part's, br " + difference(part.br_ratio) + ": ";
+  const std::string scatter = general(100 * part.scatter, 3) + " % part-to-part scatter";
+  if (std::max(kr_sigmas, br_sigmas) <= 2) {
+    note += "within the " + scatter + ".";
+  } else {
+    note +=
+        "outside the " + scatter + " (" +
+        (kr_sigmas >= br_sigmas ? "kr by " + fixed(kr_sigmas, 1) : "br by " + fixed(br_sigmas, 1)) +
+        " sigma): the rubber part may not be this mount's rubber.";
+  }
+  // The detection limit this sets for what only the rubber part shows.
+  std::string seen_by_part;
+  for (const auto& c : effect_candidates()) {
+    if (!c.needs_rubber_part.empty()) {
+      seen_by_part += (seen_by_part.empty() ? "" : ", ") + std::string(c.id);
+    }
+  }
+  if (!seen_by_part.empty()) {
+    note += " What only the rubber part shows (" + seen_by_part +
+            ") is named when it accounts for kr more than " +
+            fixed(100 * (std::exp(std::sqrt(tension_limit) * part.scatter) - 1), 1) +
+            " % away from the rubber part's (" + fixed(std::sqrt(tension_limit), 1) +
+            " sigma of the scatter).";
+  }
+  return note;
+}
+
+}  // namespace
+
 void write_report(DiagnosisReport& report, const DiagnosisInput& input,
                   const DiagnosisOptions& options) {
   const auto& base = report.baseline;
@@ -229,6 +280,9 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
   const auto ext_pred = predict(report.extended.params, input.points, report.extended.correction);
   report.findings = findings_of(input.points, base_pred, bands, fallback);
   if (auto note = q_drift_note(input.points)) report.notes.push_back(*note);
+  if (auto note = rubber_part_note(base, options.rubber_part_tension_chi2)) {
+    report.notes.push_back(*note);
+  }
   for (const auto& m : report.ranking) {
     if (!m.identifiable && !m.note.empty()) report.notes.push_back(m.effect + ": " + m.note);
   }

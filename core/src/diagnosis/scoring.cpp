@@ -215,10 +215,20 @@ std::vector<FreeParameter> base_free_parameters(const PartialMountParams& known,
   return free;
 }
 
+double rubber_part_tension(const ModelScore& model) {
+  return model.fit.rubber_part ? model.fit.rubber_part->tension_chi2 : 0.0;
+}
+
 bool better_than(const ModelScore& a, const ModelScore& b, const DiagnosisOptions& options) {
   const double threshold = options.heldout_sigmas * std::sqrt(2.0 * b.heldout_residuals);
-  return b.heldout_chi2 - a.heldout_chi2 > threshold && b.bic - a.bic > options.bic_margin &&
-         a.heldout_rms * options.min_heldout_gain < b.heldout_rms;
+  if (!(b.bic - a.bic > options.bic_margin)) return false;
+  const bool on_heldout_points = b.heldout_chi2 - a.heldout_chi2 > threshold &&
+                                 a.heldout_rms * options.min_heldout_gain < b.heldout_rms;
+  // The rubber part's evidence, for what the mount's points alone cannot tell apart.
+  const bool on_rubber_part =
+      rubber_part_tension(b) - rubber_part_tension(a) > options.rubber_part_tension_chi2 &&
+      a.heldout_chi2 - b.heldout_chi2 < threshold;
+  return on_heldout_points || on_rubber_part;
 }
 
 bool effect_parameters_identified(const ModelScore& model, std::size_t base_count) {

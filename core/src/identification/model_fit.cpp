@@ -72,6 +72,10 @@ struct Residuals {
   const Coordinates* coordinates;
   const ModelFitData* data;
   std::vector<std::pair<double, double>> sigmas;  // points then rubber points
+  // With a part-to-part prior: the rubber part's log ratios u, v to the mount's kr, br are the
+  // coordinates after the free parameters (at 1 + u, 1 + v), and two residuals u/s, v/s end
+  // the vector.
+  double part_scatter = 0;
 
   bool operator()(double const* const* parameters, double* out) const {
     try {
@@ -91,9 +95,20 @@ struct Residuals {
         add(point, k);
       }
       if (!data->rubber_points.empty()) {
-        const HarmonicBalanceModel rubber(rubber_only(p));
+        MountParams part = rubber_only(p);
+        const double* ratios = parameters[0] + coordinates->free().size();
+        if (part_scatter > 0) {
+          part.kr_n_per_m *= std::exp(ratios[0] - 1.0);
+          part.br_ns_per_m *= std::exp(ratios[1] - 1.0);
+        }
+        const HarmonicBalanceModel rubber(part);
         for (const auto& point : data->rubber_points)
           add(point, rubber.stiffness(point.frequency_hz, point.amplitude_m));
+        if (part_scatter > 0) {
+          out[2 * r] = (ratios[0] - 1.0) / part_scatter;
+          out[2 * r + 1] = (ratios[1] - 1.0) / part_scatter;
+          ++r;
+        }
       }
       // A parameter set where the model breaks down (an amplitude solve that overflows) is
       // outside the valid range as well.
@@ -256,6 +271,11 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   // The correction is made by hem from these points (describing_function_correction).
   check_invariant(data.correction.empty() || data.correction.size() == data.points.size(),
                   "fit: one correction per point");
+  if (!(options.rubber_part_scatter >= 0) || !std::isfinite(options.rubber_part_scatter)) {
+    throw InvalidInput("fit: the rubber part's part-to-part scatter must be finite and >= 0, got " +
+                       std::to_string(options.rubber_part_scatter));
+  }
+  const bool prior = options.rubber_part_scatter > 0 && !data.rubber_points.empty();
   const int n = static_cast<int>(free.size());
   const int m = 2 * static_cast<int>(data.points.size() + data.rubber_points.size());
   if (n == 0) throw InvalidInput("fit: no free parameter");
@@ -269,13 +289,19 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
     residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
   for (const auto& p : data.rubber_points)
     residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
+  if (prior) residuals.part_scatter = options.rubber_part_scatter;
+  // The coordinates: the free parameters, then with the prior the part's two log ratios (at 1:
+  // the part's kr and br are the mount's), each with a residual of its own.
+  const int n_all = n + (prior ? 2 : 0);
+  const int m_all = m + (prior ? 2 : 0);
 
   std::vector<double> x = coordinates.start_x();
+  if (prior) x.insert(x.end(), {1.0, 1.0});
   ceres::Problem problem;
   auto* cost = new ceres::DynamicNumericDiffCostFunction<Forwarder, ceres::CENTRAL>(
       new Forwarder{&residuals});
-  cost->AddParameterBlock(n);
-  cost->SetNumResiduals(m);
+  cost->AddParameterBlock(n_all);
+  cost->SetNumResiduals(m_all);
   problem.AddResidualBlock(cost, nullptr, x.data());
   std::vector<std::pair<double, double>> bounds;  // of the coordinates
   for (int i = 0; i < n; ++i) {
@@ -321,8 +347,8 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   ModelFitResult result;
   result.params = coordinates.params(x.data());
   result.chi2 = 2.0 * cost_at_solution;
-  result.residuals = m;
-  result.reduced_chi2 = result.chi2 / (m - n);
+  result.residuals = m_all;
+  result.reduced_chi2 = result.chi2 / (m_all - n_all);
   result.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
   result.summary.message = summary.message;
   result.summary.usable = summary.IsSolutionUsable();
@@ -338,7 +364,7 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
   ceres::CRSMatrix crs;
   const bool evaluated = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_at_solution,
                                           nullptr, nullptr, &crs);
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m, n);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m_all, n_all);
   if (evaluated) {
     for (int row = 0; row < crs.num_rows; ++row) {
       for (int k = crs.rows[static_cast<std::size_t>(row)];
@@ -358,8 +384,10 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
       inside.push_back(static_cast<Eigen::Index>(i));
     }
   }
+  for (int i = n; i < n_all; ++i)
+    inside.push_back(i);  // the part's ratios have no bounds
   const auto k_inside = static_cast<Eigen::Index>(inside.size());
-  Eigen::MatrixXd reduced(m, k_inside);
+  Eigen::MatrixXd reduced(m_all, k_inside);
   for (Eigen::Index j = 0; j < k_inside; ++j)
     reduced.col(j) = jacobian.col(inside[static_cast<std::size_t>(j)]);
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(k_inside, k_inside, 0.0);
@@ -385,6 +413,24 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
       u = std::sqrt(std::max(0.0, cov(k, k))) * std::abs(coordinates.derivative(i, x[i]));
     }
     result.uncertainties.push_back(u);
+  }
+  if (prior) {
+    // The mount's over the part's: exp(-u), its uncertainty by the derivative, exp(-u) du.
+    RubberPartComparison part;
+    part.scatter = options.rubber_part_scatter;
+    // The two ratios are the last coordinates, and the last two of the covariance.
+    const auto ratio = [&](int which, double& value, double& uncertainty) {
+      value = std::exp(-(x[static_cast<std::size_t>(n + which)] - 1.0));
+      const Eigen::Index k = k_inside - 2 + which;
+      uncertainty = covariance_ok ? value * std::sqrt(std::max(0.0, cov(k, k)))
+                                  : std::numeric_limits<double>::quiet_NaN();
+    };
+    ratio(0, part.kr_ratio, part.kr_ratio_uncertainty);
+    ratio(1, part.br_ratio, part.br_ratio_uncertainty);
+    const double u = x[static_cast<std::size_t>(n)] - 1.0,
+                 v = x[static_cast<std::size_t>(n) + 1] - 1.0;
+    part.tension_chi2 = (u * u + v * v) / (part.scatter * part.scatter);
+    result.rubber_part = part;
   }
   const auto count = free.size();
   result.correlation.assign(count, std::vector<double>(count, 0.0));

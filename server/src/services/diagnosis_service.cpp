@@ -26,6 +26,13 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
     (void)effect_candidate(candidate);  // an unknown id is the caller's mistake
   prepared.options.candidates = std::move(request.candidates);
   prepared.options.pairs = request.pairs;
+  if (const auto scatter = request.part_scatter) {
+    if (!(*scatter >= 0 && *scatter <= 0.5)) {
+      throw InvalidInput(request.name + ": part_scatter must be between 0 and 0.5 (a fraction: " +
+                         "0.03 is 3 %), got " + std::to_string(*scatter));
+    }
+    prepared.options.fit.rubber_part_scatter = *scatter;
+  }
   return prepared;
 }
 

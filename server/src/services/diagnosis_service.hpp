@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct DiagnosisRequest {
   std::vector<FrfPoint> rubber_points;  // the main-rubber-only mount's, or empty
   std::vector<std::string> candidates;  // effect ids (empty: all)
   bool pairs = true;
+  // The rubber part's part-to-part scatter (relative, 1 sigma; 0: its kr and br are the
+  // mount's); unset: kDefaultRubberPartScatter.
+  std::optional<double> part_scatter;
 };
 
 struct PreparedDiagnosis {

@@ -80,8 +80,42 @@ TEST(Diagnosis, NamesEntrainedAir) {
 TEST(Diagnosis, NamesRubberViscoelasticity) {
   expect_named({"rubber_viscoelasticity", 1, 14});
 }
+// The lower chamber trades exactly against kr, Ku and Ap on the mount's points; only the
+// rubber part tells it apart, by the tension between the two rubbers' kr (better_than).
+[[maybe_unused]] void expect_named_by_the_rubber_part(int level, double scatter) {
+  const MountParams truth = study::with_hidden_effect(sample1(), "lower_chamber_compliance", level);
+  DiagnosisOptions options;
+  options.fit.rubber_part_scatter = scatter;
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 15, true), options);
+  std::printf("Kl level %d, scatter %.2f: cause %s, tension %.1f -> %.1f sigma\n", level, scatter,
+              r.cause.c_str(), std::sqrt(r.baseline.fit.rubber_part->tension_chi2),
+              std::sqrt(r.extended.fit.rubber_part->tension_chi2));
+  ASSERT_EQ(r.cause, "lower_chamber_compliance") << r.summary;
+  EXPECT_GT(r.baseline.fit.rubber_part->tension_chi2, options.rubber_part_tension_chi2);
+  EXPECT_LT(r.extended.fit.rubber_part->tension_chi2, 1.0);
+  EXPECT_NEAR(r.extended.heldout_rms, r.baseline.heldout_rms, 0.05);
+  ASSERT_TRUE(r.extended.magnitude.has_value());
+  EXPECT_NEAR(*r.extended.magnitude / study::hidden_magnitude(truth, "lower_chamber_compliance"),
+              1.0, 0.2);
+  EXPECT_TRUE(test::contains(r.summary, "The evidence is the rubber part")) << r.summary;
+}
 TEST(Diagnosis, NamesTheLowerChamberWithTheRubberOnlyMount) {
-  expect_named({"lower_chamber_compliance", 2, 15});
+  // Kl = 0.1 Ku: kr 4.4 times the default 3 % part-to-part scatter off the rubber part's.
+  expect_named_by_the_rubber_part(2, kDefaultRubberPartScatter);
+}
+TEST(Diagnosis, TheLowerChambersLimitFollowsThePartToPartScatter) {
+  // Kl = 0.05 Ku is within 3.4 sigma of the default scatter: not named...
+  const MountParams truth = study::with_hidden_effect(sample1(), "lower_chamber_compliance", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 15, true));
+  std::printf("Kl level 1, scatter 0.03: cause %s, tension %.1f sigma\n", r.cause.c_str(),
+              std::sqrt(r.baseline.fit.rubber_part->tension_chi2));
+  EXPECT_EQ(r.cause, "none") << r.summary;
+  bool limit_stated = false;
+  for (const auto& note : r.notes)
+    limit_stated = limit_stated || test::contains(note, "What only the rubber part shows");
+  EXPECT_TRUE(limit_stated);
+  // ... but named where the lab knows its parts to 1 %.
+  expect_named_by_the_rubber_part(1, 0.01);
 }
 TEST(Diagnosis, NamesADecoupler) {
   expect_named({"decoupler", 1, 16}, 20.0);

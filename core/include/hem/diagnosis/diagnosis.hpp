@@ -55,9 +55,21 @@ struct DiagnosisOptions {
   // that is grossly wrong a negligible improvement is still significant (a drive-point mass at
   // a gain of 1.0003 against 138 sigma under a 300 us lag), and must name nothing.
   double min_heldout_gain = 1.05;
+  // An effect the held-out points cannot see (a lower-chamber compliance trades exactly
+  // against kr, Ku and Ap) shows only as tension between the mount's rubber and the rubber
+  // part (RubberPartComparison::tension_chi2). It is significant when it lowers that tension by
+  // more than this (the chi-square of two degrees of freedom at 99.73 %, "3 sigma"), predicts
+  // held-out data no worse than the noise allows, and lowers the BIC by bic_margin.
+  double rubber_part_tension_chi2 = 11.8;
   // Progress for a caller that shows it: fraction done and the stage, for a person.
   std::function<void(double fraction, const std::string& stage)> progress;
-  ModelFitOptions fit;
+  // The fits' options; the rubber part's kr and br are tied to the mount's by the default
+  // part-to-part scatter (kDefaultRubberPartScatter), not set equal to them.
+  ModelFitOptions fit = [] {
+    ModelFitOptions defaults;
+    defaults.rubber_part_scatter = kDefaultRubberPartScatter;
+    return defaults;
+  }();
 };
 
 // One model (the paper's, or it extended by one or two effects) fitted and scored.

@@ -42,10 +42,15 @@ struct ModelFitData {
   // K*_time-domain / K*_harmonic-balance per point (empty: 1 everywhere).
   std::span<const std::complex<double>> correction;
   // The main-rubber-only mount measured on the same rig (may be empty): modelled by the same
-  // parameters with no fluid (Ap = 0) and only the effects of the rubber and of the rig
-  // (rubber_viscoelasticity, drive_point_mass, force_sensor_lag).
+  // parameters with no fluid (Ap = 0) and only the terms that act on the rubber part
+  // (ModelTerm::acts_on_rubber_part: the rubber's and the rig's). Its kr and br are the
+  // mount's, or tied to them by the part-to-part scatter (ModelFitOptions).
   std::span<const FrfPoint> rubber_points;
 };
+
+// The part-to-part scatter hem assumes between a rubber-only part and the mount's own rubber
+// when none is given (docs/diagnosis.md says where it comes from).
+inline constexpr double kDefaultRubberPartScatter = 0.03;
 
 struct ModelFitOptions {
   double fallback_relative_uncertainty = 0.01;  // for points without uncertainties
@@ -55,6 +60,23 @@ struct ModelFitOptions {
   double function_tolerance = 1e-10;
   double parameter_tolerance = 1e-9;
   double gradient_tolerance = 1e-12;
+  // The rubber-only mount is another part: its kr and br differ from the mount's rubber by
+  // part-to-part scatter of this relative standard deviation. 0: they are the mount's (the
+  // paper's assumption); > 0: the part's kr and br are two more fitted parameters, kr exp(u)
+  // and br exp(v), with the prior u, v ~ N(0, scatter^2) as two more residuals.
+  double rubber_part_scatter = 0;
+};
+
+// The rubber part's kr and br against the mount's, from a fit with a part-to-part scatter.
+struct RubberPartComparison {
+  double scatter = 0;  // the prior's relative standard deviation
+  // The mount's over the rubber part's (1.019: the mount's kr is 1.9 % above the part's), and
+  // their standard uncertainties (NaN where the covariance is undefined).
+  double kr_ratio = 1, kr_ratio_uncertainty = 0;
+  double br_ratio = 1, br_ratio_uncertainty = 0;
+  // The prior's share of the chi-square, (u^2 + v^2) / scatter^2: how far the fit had to pull
+  // the two rubbers apart, in the scatter's units (a chi-square of two degrees of freedom).
+  double tension_chi2 = 0;
 };
 
 struct ModelFitResult {
@@ -66,8 +88,10 @@ struct ModelFitResult {
   // Correlation of the free parameters (keys order); 0 off the diagonal for one held by its
   // bound or when the covariance is undefined.
   std::vector<std::vector<double>> correlation;
-  double chi2 = 0;
-  int residuals = 0;  // 2 x (points + rubber points)
+  // Present when the fit had rubber points and a part-to-part scatter.
+  std::optional<RubberPartComparison> rubber_part;
+  double chi2 = 0;    // with the part-to-part prior's two terms, when it has one
+  int residuals = 0;  // 2 x (points + rubber points), + 2 with the part-to-part prior
   double reduced_chi2 = 0;
   FitSummary summary;
 };
