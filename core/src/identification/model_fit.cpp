@@ -5,9 +5,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include "hem/model/harmonic_balance.hpp"
 #include "hem/model/model_term.hpp"
@@ -76,6 +78,9 @@ struct Residuals {
   // coordinates after the free parameters (at 1 + u, 1 + v), and two residuals u/s, v/s end
   // the vector.
   double part_scatter = 0;
+  // Each point's amplitudes at the previous evaluation: the next one starts its Newton there
+  // (a fit's evaluations are steps apart). One fit evaluates on one thread, in order.
+  mutable std::vector<std::optional<std::array<double, 3>>> previous_amplitudes;
 
   bool operator()(double const* const* parameters, double* out) const {
     try {
@@ -88,9 +93,14 @@ struct Residuals {
         out[2 * r + 1] = d.imag() / sigmas[r].second;
         ++r;
       };
+      previous_amplitudes.resize(data->points.size());
       for (std::size_t i = 0; i < data->points.size(); ++i) {
         const auto& point = data->points[i];
-        std::complex<double> k = model.stiffness(point.frequency_hz, point.amplitude_m);
+        auto& previous = previous_amplitudes[i];
+        const auto solution =
+            model.solve(point.frequency_hz, point.amplitude_m, previous ? &*previous : nullptr);
+        previous = solution.amplitudes;
+        std::complex<double> k = solution.stiffness_n_per_m;
         if (!data->correction.empty()) k *= data->correction[i];
         add(point, k);
       }
@@ -284,7 +294,7 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
                        std::to_string(n) + " free parameters");
   }
   const Coordinates coordinates(start, free);
-  Residuals residuals{&coordinates, &data, {}};
+  Residuals residuals{&coordinates, &data, {}, 0, {}};
   for (const auto& p : data.points)
     residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
   for (const auto& p : data.rubber_points)

@@ -145,7 +145,7 @@ class OneHarmonicBalance {
     return s;
   }
 
-  HarmonicBalanceSolution solve() const {
+  HarmonicBalanceSolution solve(const std::array<double, 3>* start) const {
     const bool decoupler = t_.decoupler.has_value();
     const bool air = t_.air_volume_m3.has_value();
     // Amplitude scales: the static fluid displacement and the piston's volume.
@@ -219,14 +219,23 @@ class OneHarmonicBalance {
       }
       return x;
     };
-    std::array<double, 3> a = relaxed(4, 0.5);
-    if (!newton(a)) {
-      a = relaxed(120, 0.25);
+    std::array<double, 3> a{};
+    bool converged = false;
+    if (start != nullptr) {
+      a = *start;
+      converged = newton(a);
+    }
+    if (!converged) {
+      a = relaxed(4, 0.5);
       if (!newton(a)) {
-        throw NumericalFailure("harmonic balance: the amplitudes did not converge (residual " +
-                               std::to_string(residual(a).norm()) + ")");
+        a = relaxed(120, 0.25);
+        if (!newton(a)) {
+          throw NumericalFailure("harmonic balance: the amplitudes did not converge (residual " +
+                                 std::to_string(residual(a).norm()) + ")");
+        }
       }
     }
+    out.amplitudes = a;
     const Linear s = solve_linear(a);
     Complex k = c_.rubber - p_.Ap_m2 * s.P1 / Y1_;
     if (t_.force_delay_s != 0) k *= std::polar(1.0, -c_.omega * t_.force_delay_s);
@@ -265,7 +274,8 @@ HarmonicBalanceModel::HarmonicBalanceModel(const MountParams& params)
   if (!terms_.nonlinear()) linear_.emplace(params_);
 }
 
-HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double amplitude_m) const {
+HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double amplitude_m,
+                                                    const std::array<double, 3>* start) const {
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
     throw InvalidInput("frequency must be positive and finite, got " +
                        std::to_string(frequency_hz) + " Hz");
@@ -285,7 +295,7 @@ HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double 
     out.iterations = y2.newton_iterations;
     return out;
   }
-  return OneHarmonicBalance(params_, terms_, frequency_hz, amplitude_m).solve();
+  return OneHarmonicBalance(params_, terms_, frequency_hz, amplitude_m).solve(start);
 }
 
 std::complex<double> HarmonicBalanceModel::stiffness(double frequency_hz,

@@ -192,6 +192,38 @@ TEST(HarmonicBalance, DecouplerWithinTheDescribingFunctionErrorOfTheTimeDomain) 
   EXPECT_LT(large, 0.10);
 }
 
+// A fit's next evaluation starts Newton from the previous amplitudes (model_fit.cpp): the same
+// K* to Newton's tolerance in fewer steps, on the decoupler's contact and on Table 3.
+TEST(HarmonicBalance, AStartAtNearbyParametersGivesTheSameAnswerInFewerSteps) {
+  MountParams p = preset("track-decoupler").params;
+  const HarmonicBalanceModel before(p);
+  p.kr_n_per_m *= 1.001;
+  p.effects.decoupler->gap_m *= 1.001;
+  const HarmonicBalanceModel after(p);
+  int cold_steps = 0, warm_steps = 0, points = 0;
+  for (const double a : {0.05e-3, 0.1e-3, 0.4e-3, 1e-3}) {
+    for (double f = 2; f <= 200; f *= 1.25) {
+      const auto previous = before.solve(f, a);
+      const auto cold = after.solve(f, a);
+      const auto warm = after.solve(f, a, &previous.amplitudes);
+      EXPECT_LT(std::abs(warm.stiffness_n_per_m - cold.stiffness_n_per_m),
+                1e-10 * std::abs(cold.stiffness_n_per_m))
+          << f << " Hz, " << a << " m";
+      cold_steps += cold.iterations;
+      warm_steps += warm.iterations;
+      ++points;
+    }
+  }
+  std::printf("Newton steps over %d points: %d from a start, %d afresh\n", points, warm_steps,
+              cold_steps);
+  EXPECT_LT(warm_steps, cold_steps / 2);
+  // A start from which Newton cannot converge falls back to the fresh solve.
+  const std::array<double, 3> nonsense{1e3, 1e3, 0};
+  EXPECT_LT(
+      std::abs(after.stiffness(14, 0.8e-3) - after.solve(14, 0.8e-3, &nonsense).stiffness_n_per_m),
+      1e-10 * std::abs(after.stiffness(14, 0.8e-3)));
+}
+
 TEST(HarmonicBalance, RejectsBadPoints) {
   const HarmonicBalanceModel model(sample1());
   EXPECT_THROW(model.stiffness(0, 1e-3), InvalidInput);

@@ -13,6 +13,7 @@
 // the equivalent-linear model refuses, at the same level of approximation. What the
 // one-harmonic approximation itself misses, the time-domain model shows (diagnosis.hpp).
 
+#include <array>
 #include <complex>
 #include <optional>
 
@@ -26,6 +27,9 @@ struct HarmonicBalanceSolution {
   std::complex<double> fluid_amplitude_m;      // Y2 (track), complex, y2 = Re(Y2 e^{jwt})
   std::complex<double> decoupler_amplitude_m;  // Xd, 0 without a decoupler
   int iterations = 0;                          // Newton steps on the amplitudes
+  // The solved amplitudes (track |Y2|, membrane |Xd|, volume |V|; 0 where a term is absent):
+  // a start for the next solve at nearby parameters (HarmonicBalanceModel::solve).
+  std::array<double, 3> amplitudes{};
 };
 
 class HarmonicBalanceModel {
@@ -38,7 +42,11 @@ class HarmonicBalanceModel {
   // K* at frequency f (Hz) and excitation amplitude Y1 (m). Throws NumericalFailure when the
   // amplitudes do not converge (not seen on the presets' ranges).
   std::complex<double> stiffness(double frequency_hz, double amplitude_m) const;
-  HarmonicBalanceSolution solve(double frequency_hz, double amplitude_m) const;
+  // `start`: the amplitudes of a solve at nearby parameters (a fit's previous evaluation), from
+  // which Newton starts; where it does not converge from there, the solve starts afresh. The
+  // answer is the same to Newton's tolerance (1e-13 of the amplitudes), found in fewer steps.
+  HarmonicBalanceSolution solve(double frequency_hz, double amplitude_m,
+                                const std::array<double, 3>* start = nullptr) const;
 
  private:
   MountParams params_;
