@@ -179,7 +179,9 @@ std::string summary_of(const DiagnosisReport& r) {
   std::string s;
   const auto& base = r.baseline;
   if (r.cause == "none") {
-    s = "The paper's model, fitted to all " + std::to_string(base.fit.residuals / 2) +
+    // Two residuals a point (the part-to-part prior's two are not points).
+    const int points = (base.fit.residuals - (base.fit.rubber_part ? 2 : 0)) / 2;
+    s = "The paper's model, fitted to all " + std::to_string(points) +
         " points, explains the data to within their noise (held-out RMS " +
         fixed(base.heldout_rms, 2) + " sigma, reduced chi-square " +
         fixed(base.fit.reduced_chi2, 2) + "). No effect of the catalogue predicts held-out " +

@@ -1,7 +1,8 @@
 // The diagnosis (POST /api/samples/{id}/diagnose, a job polled at GET /api/jobs/{id}): on a rig
 // sample with a hidden drive-point mass, the report names that effect, shows the gain and the
 // before/after plots, and the extended model can be adopted and is then overlaid on the plots;
-// the cause links to its help page.
+// the cause links to its help page. Demo samples 1 and 3 with the default rubber part answer
+// none and decoupler.
 
 import assert from 'node:assert/strict';
 
@@ -56,6 +57,36 @@ export const scenarios = [
       await help.waitFor();
       assert.match(await help.locator('table.effect-params').textContent(), /mr_kg/);
       assert.match(await help.textContent(), /high-band k falls/);
+    },
+  },
+  {
+    // Issue 13: the demo data hide no effect, and the decoupler samples are decouplers. Each
+    // diagnosed as a new user does it: open the sample, keep the default main rubber, click.
+    name: 'diagnosis: demo samples with the default rubber part answer none (a track) and decoupler',
+    async run(page, { url, shot }) {
+      const { samples } = await (await fetch(`${url}api/samples`)).json();
+      for (const [name, expected] of [['sample 1 (inertia-track-216)', 'none'],
+                                      ['sample 3 (track-decoupler)', 'decoupler']]) {
+        const sample = samples.find((s) => s.name === name);
+        assert.ok(sample, `demo sample ${name}`);
+        await page.goto(`${url}#/samples/${sample.id}`);
+        await page.locator('.plot-card svg.plot').waitFor();
+        const card = page.locator('section.card:has(> h3:text("Diagnosis: what the model gets wrong"))');
+        const rubber = card.locator('select');
+        assert.match(await rubber.locator('option:checked').textContent(), /sample 7 \(rubber\)/);
+        await card.getByRole('button', { name: 'Diagnose' }).click();
+        const failed = card.locator('p.status.error');
+        await card.locator('.report .cause, p.status.error').first().waitFor({ timeout: 600000 });
+        if (await failed.count()) assert.fail(await failed.textContent());
+        const cause = card.locator('.report .cause');
+        assert.equal(await cause.getAttribute('data-cause'), expected, await cause.textContent());
+        assert.doesNotMatch(await card.locator('.report').textContent(), /\[object Object\]|undefined|NaN/);
+        if (expected === 'none') {
+          // The rubber part is compared with this mount's rubber, not forced equal to it.
+          assert.match(await card.locator('.report').textContent(), /part-to-part scatter/);
+        }
+        await shot(page, `diagnosis-demo-${expected}`, card);
+      }
     },
   },
 ];
