@@ -4,6 +4,7 @@
 // (POST /api/samples/{id}/models), e.g. the extended model of a diagnosis.
 
 #include <algorithm>
+#include <cmath>
 
 #include "api_common.hpp"
 #include "hem/diagnosis/diagnosis.hpp"
@@ -36,13 +37,25 @@ std::vector<std::string> string_list(const json* value, const std::string& key) 
 
 void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
-  std::optional<long long> rubber_id;
+  std::vector<long long> rubber_ids;
   services::DiagnosisRequest request;
   request.name = "sample " + std::to_string(id);
   if (!req.body.empty()) {
     const json body_json = json_body(req);
     JsonObjectReader body(body_json, "request body");
-    rubber_id = body.optional_integer("rubber_sample_id");
+    // One rubber part or several (their spread then gives the part-to-part scatter).
+    if (const auto one = body.optional_integer("rubber_sample_id")) rubber_ids.push_back(*one);
+    if (const auto several = body.optional_number_list("rubber_sample_ids")) {
+      if (!rubber_ids.empty()) {
+        throw InvalidInput("request body: give rubber_sample_id or rubber_sample_ids, not both");
+      }
+      for (const double v : *several) {
+        if (!(v >= 1 && v == std::floor(v) && v < 9e15)) {
+          throw InvalidInput("request body: rubber_sample_ids must hold sample ids");
+        }
+        rubber_ids.push_back(static_cast<long long>(v));
+      }
+    }
     request.candidates = string_list(body.raw("candidates"), "candidates");
     request.pairs = body.optional_boolean("pairs").value_or(true);
     request.part_scatter = body.optional_number("part_scatter");
@@ -53,16 +66,16 @@ void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::
     auto store = context.stores.lease();
     request.known = store->sample(id).geometry;
     request.points = store->frf_points_of_sample(id);
-    if (rubber_id) {
-      (void)store->sample(*rubber_id);
-      request.rubber_points = store->frf_points_of_sample(*rubber_id);
+    for (const long long rubber_id : rubber_ids) {
+      (void)store->sample(rubber_id);
+      request.rubber_parts.push_back(store->frf_points_of_sample(rubber_id));
+      if (request.rubber_parts.back().empty()) {
+        throw InvalidInput("rubber sample " + std::to_string(rubber_id) + " has no dwells");
+      }
     }
   }
   if (request.points.empty()) {
     throw InvalidInput("sample " + std::to_string(id) + " has no dwells yet");
-  }
-  if (rubber_id && request.rubber_points.empty()) {
-    throw InvalidInput("rubber sample " + std::to_string(*rubber_id) + " has no dwells");
   }
   services::PreparedDiagnosis prepared = services::prepare_diagnosis(std::move(request));
 

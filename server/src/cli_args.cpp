@@ -55,13 +55,13 @@ Arguments::Arguments(std::span<const std::string> args, std::span<const OptionSp
     if (option == nullptr) throw InvalidInput("unknown option --" + std::string(name));
     if (!option->takes_value) {
       if (inline_value) throw InvalidInput("option --" + std::string(name) + " takes no value");
-      values_[std::string(name)] = "";
+      values_[std::string(name)].emplace_back();
       continue;
     }
     if (inline_value) {
-      values_[std::string(name)] = *inline_value;
+      values_[std::string(name)].push_back(*inline_value);
     } else if (i + 1 < args.size()) {
-      values_[std::string(name)] = args[++i];
+      values_[std::string(name)].push_back(args[++i]);
     } else {
       throw InvalidInput("option --" + std::string(name) + " needs a value");
     }
@@ -73,8 +73,13 @@ bool Arguments::has(std::string_view name) const {
 }
 
 std::optional<std::string> Arguments::value(std::string_view name) const {
-  if (const auto it = values_.find(name); it != values_.end()) return it->second;
+  if (const auto it = values_.find(name); it != values_.end()) return it->second.back();
   return std::nullopt;
+}
+
+std::vector<std::string> Arguments::values(std::string_view name) const {
+  if (const auto it = values_.find(name); it != values_.end()) return it->second;
+  return {};
 }
 
 std::string Arguments::required(std::string_view name) const {

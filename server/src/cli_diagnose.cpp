@@ -28,10 +28,13 @@ constexpr std::array<OptionSpec, 8> kDiagnoseOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
-    {"rubber", true, "data of the main-rubber-only mount (kr, br and what only it resolves)"},
+    {"rubber", true,
+     "data of a main-rubber-only part (kr, br and what only it resolves); repeat it for several "
+     "parts, whose spread then gives the part-to-part scatter"},
     {"part-scatter", true,
-     "part-to-part scatter of kr, br between the rubber part and the mount's rubber, a "
-     "fraction (default 0.03; 0: the same rubber, as the paper assumes)"},
+     "part-to-part scatter of kr, br between the rubber parts and the mount's rubber, a "
+     "fraction (default: estimated from two or more --rubber parts, else 0.03; 0: the same "
+     "rubber, as the paper assumes)"},
     {"candidates", true, "comma-separated effect ids to try (default: every effect)"},
     {"extended-params", true, "write the extended model as a hem-params file here"},
     {"json", false, "print the report as JSON (the default output is the summary)"},
@@ -40,7 +43,8 @@ constexpr std::array<OptionSpec, 8> kDiagnoseOptions{{
 }};
 
 constexpr std::string_view kDiagnoseUsage =
-    "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv [--part-scatter REL]]\n"
+    "usage: hem diagnose DATA.csv --geometry G.json [--rubber RUBBER.csv ...] [--part-scatter "
+    "REL]\n"
     "                    [--json]\n"
     "Fits the paper's model to DATA.csv, shows what it gets wrong (per property, amplitude and\n"
     "band, against the noise), fits every effect as an extension (`hem effects` lists them,\n"
@@ -78,8 +82,8 @@ int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::o
   request.name = args.positional().front();
   request.known = load_params_file(args.required("geometry")).params;
   request.points = read_nonempty_frf_points(args.positional().front(), err, "diagnose");
-  if (const auto path = args.value("rubber"))
-    request.rubber_points = read_nonempty_frf_points(*path, err, "diagnose");
+  for (const auto& path : args.values("rubber"))
+    request.rubber_parts.push_back(read_nonempty_frf_points(path, err, "diagnose"));
   if (const auto list = args.value("candidates")) request.candidates = split_ids(*list);
   request.pairs = !args.has("no-pairs");
   if (const auto scatter = args.value("part-scatter")) {

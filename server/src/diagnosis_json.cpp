@@ -92,6 +92,8 @@ json diagnosis_json(const DiagnosisReport& r) {
           {"extended", model_json(r.extended, true)},
           {"gain", r.gain},
           {"summary", r.summary},
+          {"within_noise", r.within_noise},
+          {"reduced_chi2_band", {r.reduced_chi2_band_lo, r.reduced_chi2_band_hi}},
           {"findings", findings},
           {"notes", r.notes},
           {"describing_function",

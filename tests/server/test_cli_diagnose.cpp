@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "hem/identification/model_fit.hpp"
 #include "hem/io/frf_csv.hpp"
 #include "hem/measurement/rig.hpp"
 #include "hem/measurement/signal.hpp"
@@ -80,6 +81,36 @@ TEST(CliDiagnose, NamesTheCauseWithTheStableFields) {
       run_hem("simulate --params " + extended + " --amplitude-mm 0.1 --freq-hz 100,200");
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   EXPECT_NE(sim.out.find("hem-frf v1"), std::string::npos);
+}
+
+// --rubber repeats: two rubber-only parts, 2 % apart either way of the mount's rubber, give
+// the part-to-part scatter (2 %) the report uses and states.
+TEST(CliDiagnose, RepeatedRubberPartsGiveTheScatter) {
+  const auto& f = files();
+  std::string rubbers;
+  for (const double scale : {0.98, 1.02}) {
+    MountParams part = rubber_only(preset("inertia-track-216").params);
+    part.kr_n_per_m *= scale;
+    RigOptions options;
+    options.noise_rel = 0.01;
+    options.seed = scale < 1 ? 32 : 33;
+    const auto path = (test::test_dir() / ("rubber" + std::to_string(options.seed) + ".csv"));
+    std::ofstream out(path, std::ios::binary);
+    FrfCsvOptions csv;
+    csv.uncertainty_columns = true;
+    write_frf_csv(out, estimate_frf(run_rig(part, protocol("case2"), options).dwells), csv);
+    rubbers += " --rubber " + path.string();
+  }
+  const auto r = run_hem("diagnose " + f.data + " --geometry " + f.geometry + rubbers +
+                         " --candidates drive_point_mass --no-pairs --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_NEAR(j["baseline"]["rubber_part"]["part_scatter"].get<double>(), 0.02, 0.003);
+  EXPECT_EQ(j["cause"], "drive_point_mass");
+  bool said = false;
+  for (const auto& note : j["notes"])
+    said = said || test::contains(note.get<std::string>(), "the 2 rubber parts'");
+  EXPECT_TRUE(said) << j["notes"].dump();
 }
 
 TEST(CliDiagnose, BadInputIsAClearError) {

@@ -112,6 +112,51 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
   EXPECT_EQ(stored["sample_id"], sample);
 }
 
+// Several rubber-only parts (rubber_sample_ids): their spread is the part-to-part scatter the
+// report states, and the mount is compared with their mean.
+TEST(HttpDiagnose, SeveralRubberPartsGiveThePartToPartScatter) {
+  TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
+  auto c = server.client();
+  // Sample 1 without a hidden effect: the rig's artefacts act on the rubber parts as well.
+  const auto plain =
+      c.Post("/api/rig", R"({"preset": "sample1", "noise": 0.01, "seed": 42})", "application/json");
+  ASSERT_EQ(plain->status, 201) << plain->body;
+  const long long sample = json_of(plain)["sample"]["id"].get<long long>();
+  json rubber, mount;
+  const json presets = json_of(c.Get("/api/presets"));
+  for (const auto& p : presets["presets"]) {
+    if (p["name"] == "rubber") rubber = p["params"];
+    if (p["name"] == "inertia-track-216") mount = p["params"];
+  }
+  ASSERT_TRUE(rubber.is_object());
+  std::vector<long long> rubbers;
+  for (const double scale : {0.98, 1.02}) {
+    json params = rubber;
+    params["kr_n_per_m"] = params["kr_n_per_m"].get<double>() * scale;
+    const json body = {{"params", params}, {"noise", 0.01}, {"seed", 7}, {"protocol", "case2"}};
+    const auto r = c.Post("/api/rig", body.dump(), "application/json");
+    ASSERT_EQ(r->status, 201) << r->body;
+    rubbers.push_back(json_of(r)["sample"]["id"].get<long long>());
+  }
+  const json request = {
+      {"rubber_sample_ids", rubbers}, {"candidates", {"drive_point_mass"}}, {"pairs", false}};
+  const auto r = c.Post("/api/samples/" + std::to_string(sample) + "/diagnose", request.dump(),
+                        "application/json");
+  ASSERT_EQ(r->status, 202) << r->body;
+  const json done = wait_for(c, r->get_header_value("Location"));
+  ASSERT_EQ(done["status"], "done") << done.dump();
+  EXPECT_EQ(done["result"]["cause"], "none");
+  const json& part = done["result"]["extended"]["rubber_part"];
+  EXPECT_NEAR(part["part_scatter"].get<double>(), 0.02, 0.003);
+  // The parts' geometric mean is the rubber preset's kr (sqrt(0.98 x 1.02) = 0.9998).
+  EXPECT_NEAR(part["kr_ratio"].get<double>(),
+              mount["kr_n_per_m"].get<double>() / rubber["kr_n_per_m"].get<double>(), 0.003);
+  bool said = false;
+  for (const auto& note : done["result"]["notes"])
+    said = said || test::contains(note.get<std::string>(), "estimated from 2 rubber parts");
+  EXPECT_TRUE(said) << done["result"]["notes"].dump();
+}
+
 TEST(HttpDiagnose, BadRequestsAreAnsweredAtOnceAndStoreNothing) {
   TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
   auto c = server.client();
@@ -131,6 +176,13 @@ TEST(HttpDiagnose, BadRequestsAreAnsweredAtOnceAndStoreNothing) {
     EXPECT_EQ(r->status, 400) << body;
     EXPECT_NE(r->body.find("part_scatter"), std::string::npos) << r->body;
   }
+  for (const char* body : {R"({"rubber_sample_ids": [1.5]})", R"({"rubber_sample_ids": "7"})",
+                           R"({"rubber_sample_id": 1, "rubber_sample_ids": [1]})"}) {
+    r = c.Post(path, body, "application/json");
+    EXPECT_EQ(r->status, 400) << body;
+    EXPECT_NE(r->body.find("rubber_sample_id"), std::string::npos) << r->body;
+  }
+  EXPECT_EQ(c.Post(path, R"({"rubber_sample_ids": [999]})", "application/json")->status, 404);
   // A sample without dwells.
   const auto empty = c.Post("/api/samples",
                             R"({"name": "empty", "kind": "inertia_track", "Ai_m2": 1e-4,

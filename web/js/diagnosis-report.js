@@ -31,8 +31,10 @@ const text = (item) => (typeof item === 'string' ? item : item && item.text) || 
 
 function headline(report) {
   if (report.cause === 'none') {
-    return h('p', { class: 'cause none', 'data-cause': 'none' },
-      'No cause named: the paper\'s model explains the data within the measurement noise.');
+    // "Within the noise" only where the server says so (reduced chi-square in its 99 % band).
+    return h('p', { class: 'cause none', 'data-cause': 'none' }, report.within_noise === false
+      ? 'No cause named: an unexplained misfit beyond the noise, not attributable to an effect of the catalogue.'
+      : 'No cause named: the paper\'s model explains the data within the measurement noise.');
   }
   const others = (report.causes || []).filter((c) => c !== report.cause);
   return h('p', { class: 'cause', 'data-cause': report.cause }, 'Cause: ',

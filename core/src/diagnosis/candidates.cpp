@@ -44,8 +44,9 @@ std::optional<BestStart> best_start(const EffectCandidate& candidate,
     try {
       ModelFitOptions start_options = options.fit;
       start_options.max_iterations = std::min(start_options.max_iterations, 25);
-      starts[variant].fit = fit_model({input.points, base.correction, input.rubber_points}, p,
-                                      all_free, start_options);
+      starts[variant].fit =
+          fit_model({input.points, base.correction, input.rubber_points, input.rubber_parts}, p,
+                    all_free, start_options);
       starts[variant].free = std::move(all_free);
     } catch (const Error&) {
       // a start outside the model's valid range: the others decide
@@ -92,8 +93,9 @@ void fit_candidate(Problem& problem, const DiagnosisInput& input, const Start& s
     score(problem, model, best->fit.params, free, &base);
     if (options.describing_function_correction && better_than(model, base, options)) {
       model.correction = describing_function_correction(model.params, input.points);
-      const auto refit = fit_model({input.points, model.correction, input.rubber_points},
-                                   model.params, free, options.fit);
+      const auto refit =
+          fit_model({input.points, model.correction, input.rubber_points, input.rubber_parts},
+                    model.params, free, options.fit);
       score(problem, model, refit.params, free);
     }
     model.identifiable = effect_parameters_identified(model, start.base_free.size());

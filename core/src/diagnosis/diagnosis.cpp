@@ -25,7 +25,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
   // Start: the paper's method (corrected PIM).
   progress(0.0, "identifying the paper's parameters (PIM)");
   const Start start = start_from_paper_method(input);
-  Problem problem{input.points, input.rubber_points,
+  Problem problem{input.points, input.rubber_points, input.rubber_parts,
                   make_folds(input.points, frequency_bands(input.points, 6)), &options};
   DiagnosisReport report;
   for (const auto& fold : problem.folds)

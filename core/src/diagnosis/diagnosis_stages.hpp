@@ -51,6 +51,7 @@ std::vector<Fold> make_folds(std::span<const FrfPoint> points,
 struct Problem {
   std::span<const FrfPoint> points;  // folds are decided by the baseline, the first scored
   std::span<const FrfPoint> rubber;
+  std::span<const std::size_t> rubber_parts;  // DiagnosisInput::rubber_parts
   std::vector<Fold> folds;
   const DiagnosisOptions* options;
 };

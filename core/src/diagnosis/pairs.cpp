@@ -76,8 +76,9 @@ std::vector<Trial> fit_trials(
     try {
       ModelFitOptions pair_options = options.fit;
       pair_options.max_iterations = std::min(pair_options.max_iterations, 25);
-      trial.fit = fit_model({input.points, first->correction, input.rubber_points}, p, trial.free,
-                            pair_options);
+      trial.fit =
+          fit_model({input.points, first->correction, input.rubber_points, input.rubber_parts}, p,
+                    trial.free, pair_options);
     } catch (const Error&) {
       return;
     }

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <optional>
+#include <tuple>
 
 #include "diagnosis_stages.hpp"
 #include "hem/diagnosis/effect_candidates.hpp"
@@ -175,22 +177,52 @@ std::string magnitude_text(const ModelScore& m) {
   return m.magnitude_name + " = " + general(*m.magnitude, 4);
 }
 
+// The central 99 % band of a reduced chi-square of `dof` degrees of freedom, by the
+// Wilson-Hilferty cube-root normal approximation (within 1e-3 of the exact band above 30 dof).
+std::pair<double, double> reduced_chi_square_band_99(int dof) {
+  if (dof <= 0) return {0.0, std::numeric_limits<double>::infinity()};
+  constexpr double kZ = 2.5758293035489004;  // the normal distribution's 99.5 % quantile
+  const double c = 2.0 / (9.0 * static_cast<double>(dof));
+  const auto at = [&](double q) { return std::pow(1.0 - c + q * std::sqrt(c), 3); };
+  return {std::max(0.0, at(-kZ)), at(kZ)};
+}
+
 std::string summary_of(const DiagnosisReport& r) {
   std::string s;
   const auto& base = r.baseline;
   if (r.cause == "none") {
     // Two residuals a point (the part-to-part prior's two are not points).
     const int points = (base.fit.residuals - (base.fit.rubber_part ? 2 : 0)) / 2;
-    s = "The paper's model, fitted to all " + std::to_string(points) +
-        " points, explains the data to within their noise (held-out RMS " +
-        fixed(base.heldout_rms, 2) + " sigma, reduced chi-square " +
-        fixed(base.fit.reduced_chi2, 2) + "). No effect of the catalogue predicts held-out " +
-        "data significantly better";
-    if (!r.ranking.empty()) {
-      s += " (the best, " + r.ranking.front().effect + ", has gain " +
-           fixed(r.ranking.front().gain, 2) + ")";
+    const double lo = r.reduced_chi2_band_lo, hi = r.reduced_chi2_band_hi;
+    const double chi2 = base.fit.reduced_chi2;
+    const std::string numbers = "held-out RMS " + fixed(base.heldout_rms, 2) +
+                                " sigma, reduced chi-square " + fixed(chi2, 2) +
+                                ", its 99 % band " + fixed(lo, 2) + "-" + fixed(hi, 2);
+    s = "The paper's model, fitted to all " + std::to_string(points) + " points, ";
+    if (chi2 > hi) {
+      s += "leaves a misfit beyond the noise (" + numbers +
+           "): an unexplained misfit, not attributable to an effect of the catalogue";
+      if (!r.ranking.empty()) {
+        s += " (the leading candidates";
+        for (std::size_t i = 0; i < std::min<std::size_t>(2, r.ranking.size()); ++i) {
+          s += std::string(i ? "," : "") + " " + r.ranking[i].effect + " (gain " +
+               fixed(r.ranking[i].gain, 2) + ")";
+        }
+        s += " explain too little of it)";
+      }
+      s += ", so no cause is named. Read the findings: where the model is off is what the data "
+           "show.";
+    } else {
+      s += chi2 < lo ? "fits the data closer than their stated uncertainties say (" + numbers +
+                           ": the uncertainties may be overstated)"
+                     : "explains the data to within their noise (" + numbers + ")";
+      s += ". No effect of the catalogue predicts held-out data significantly better";
+      if (!r.ranking.empty()) {
+        s += " (the best, " + r.ranking.front().effect + ", has gain " +
+             fixed(r.ranking.front().gain, 2) + ")";
+      }
+      s += ", so no cause is named.";
     }
-    s += ", so no cause is named.";
   } else {
     s = "The paper's model misses the data (held-out RMS " + fixed(base.heldout_rms, 1) + " sigma)";
     if (!r.findings.empty()) {
@@ -233,8 +265,10 @@ std::string summary_of(const DiagnosisReport& r) {
 namespace {
 
 // "kr of this mount is 1.9 % above the rubber part's, br 4.2 % below: within the 3 %
-// part-to-part scatter" (or "outside it: kr by 2.4 sigma").
-std::optional<std::string> rubber_part_note(const ModelScore& base, double tension_limit) {
+// part-to-part scatter" (or "outside it: kr by 2.4 sigma"), in the model named (the baseline
+// when none is).
+std::optional<std::string> rubber_part_note(const ModelScore& base, double tension_limit,
+                                            const std::string& origin) {
   if (!base.fit.rubber_part) return std::nullopt;
   const auto& part = *base.fit.rubber_part;
   const auto difference = [](double ratio) {
@@ -243,9 +277,12 @@ std::optional<std::string> rubber_part_note(const ModelScore& base, double tensi
   };
   const double kr_sigmas = std::abs(std::log(part.kr_ratio)) / part.scatter;
   const double br_sigmas = std::abs(std::log(part.br_ratio)) / part.scatter;
-  std::string note = "kr of this mount is " + difference(part.kr_ratio) +
-                     " the rubber part's, br " + difference(part.br_ratio) + ": ";
-  const std::string scatter = general(100 * part.scatter, 3) + " % part-to-part scatter";
+  const std::string parts =
+      part.parts > 1 ? "the " + std::to_string(part.parts) + " rubber parts'" : "the rubber part's";
+  std::string note = "kr of this mount is " + difference(part.kr_ratio) + " " + parts + ", br " +
+                     difference(part.br_ratio) + ": ";
+  const std::string scatter =
+      general(100 * part.scatter, 3) + " % part-to-part scatter (" + origin + ")";
   if (std::max(kr_sigmas, br_sigmas) <= 2) {
     note += "within the " + scatter + ".";
   } else {
@@ -262,11 +299,12 @@ std::optional<std::string> rubber_part_note(const ModelScore& base, double tensi
     }
   }
   if (!seen_by_part.empty()) {
+    // The mount's kr off every part by the same d: a tension of parts (d / scatter)^2.
+    const double sigmas = std::sqrt(tension_limit / part.parts);
     note += " What only the rubber part shows (" + seen_by_part +
             ") is named when it accounts for kr more than " +
-            fixed(100 * (std::exp(std::sqrt(tension_limit) * part.scatter) - 1), 1) +
-            " % away from the rubber part's (" + fixed(std::sqrt(tension_limit), 1) +
-            " sigma of the scatter).";
+            fixed(100 * (std::exp(sigmas * part.scatter) - 1), 1) + " % away from " + parts + " (" +
+            fixed(sigmas, 1) + " sigma of the scatter).";
   }
   return note;
 }
@@ -282,13 +320,20 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
   const auto ext_pred = predict(report.extended.params, input.points, report.extended.correction);
   report.findings = findings_of(input.points, base_pred, bands, fallback);
   if (auto note = q_drift_note(input.points)) report.notes.push_back(*note);
-  if (auto note = rubber_part_note(base, options.rubber_part_tension_chi2)) {
+  if (auto note = rubber_part_note(report.extended, options.rubber_part_tension_chi2,
+                                   options.part_scatter_origin)) {
     report.notes.push_back(*note);
   }
   for (const auto& m : report.ranking) {
     if (!m.identifiable && !m.note.empty()) report.notes.push_back(m.effect + ": " + m.note);
   }
   report.series = series_of(input.points, base_pred, ext_pred, fallback);
+  // The degrees of freedom: the residuals less the fitted parameters (with the part-to-part
+  // prior, its two residuals and two ratios cancel).
+  std::tie(report.reduced_chi2_band_lo, report.reduced_chi2_band_hi) = reduced_chi_square_band_99(
+      base.fit.residuals - static_cast<int>(base.fit.keys.size()) - (base.fit.rubber_part ? 2 : 0));
+  report.within_noise = base.fit.reduced_chi2 >= report.reduced_chi2_band_lo &&
+                        base.fit.reduced_chi2 <= report.reduced_chi2_band_hi;
   report.summary = summary_of(report);
 }
 

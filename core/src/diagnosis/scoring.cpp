@@ -68,7 +68,7 @@ FoldScore score_fold(const Problem& problem, Fold& fold, const ModelScore& model
     train_c = subset(std::span<const std::complex<double>>(model.correction), fold.train);
     held_c = subset(std::span<const std::complex<double>>(model.correction), fold.held);
   }
-  const ModelFitData data{train, train_c, problem.rubber};
+  const ModelFitData data{train, train_c, problem.rubber, problem.rubber_parts};
   // From the all-data optimum a fold's optimum is a short walk away.
   ModelFitOptions fold_options = options.fit;
   fold_options.max_iterations = std::min(fold_options.max_iterations, 12);
@@ -176,7 +176,7 @@ void take_heldout(ModelScore& model, const ModelScore& from) {
 void score(Problem& problem, ModelScore& model, const MountParams& start,
            const std::vector<FreeParameter>& free, const ModelScore* rival) {
   const auto& options = *problem.options;
-  ModelFitData all{problem.points, model.correction, problem.rubber};
+  ModelFitData all{problem.points, model.correction, problem.rubber, problem.rubber_parts};
   model.note.clear();  // of a previous scoring (before the model's own correction)
   model.fit = fit_model(all, start, free, options.fit);
   // A fit with no accepted point is no model: the caller (candidate or pair) catches this as

@@ -83,13 +83,14 @@ void fit_baseline(Problem& problem, const DiagnosisInput& input, const Start& st
       }
       return fit.params;
     };
-    MountParams p = usable(fit_model({input.points, {}, input.rubber_points}, start.params,
-                                     start.base_free, options.fit));
+    MountParams p = usable(fit_model({input.points, {}, input.rubber_points, input.rubber_parts},
+                                     start.params, start.base_free, options.fit));
     if (options.describing_function_correction) {
       for (int pass = 0; pass < 2; ++pass) {
         base.correction = describing_function_correction(p, input.points);
-        p = usable(fit_model({input.points, base.correction, input.rubber_points}, p,
-                             start.base_free, options.fit));
+        p = usable(
+            fit_model({input.points, base.correction, input.rubber_points, input.rubber_parts}, p,
+                      start.base_free, options.fit));
       }
     }
     score(problem, base, p, start.base_free);

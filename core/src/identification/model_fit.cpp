@@ -9,8 +9,10 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <optional>
 
+#include "hem/identification/pim.hpp"
 #include "hem/model/harmonic_balance.hpp"
 #include "hem/model/model_term.hpp"
 #include "hem/model/multi_harmonic_balance.hpp"
@@ -74,13 +76,14 @@ struct Residuals {
   const Coordinates* coordinates;
   const ModelFitData* data;
   std::vector<std::pair<double, double>> sigmas;  // points then rubber points
-  // With a part-to-part prior: the rubber part's log ratios u, v to the mount's kr, br are the
-  // coordinates after the free parameters (at 1 + u, 1 + v), and two residuals u/s, v/s end
-  // the vector.
+  // With a part-to-part prior: each rubber part's log ratios u, v to the mount's kr, br are
+  // coordinates after the free parameters (at 1 + u, 1 + v, part after part), and two
+  // residuals u/s, v/s a part end the vector.
   double part_scatter = 0;
+  std::size_t parts = 1;
   // Each point's amplitudes at the previous evaluation: the next one starts its Newton there
   // (a fit's evaluations are steps apart). One fit evaluates on one thread, in order.
-  mutable std::vector<std::optional<std::array<double, 3>>> previous_amplitudes;
+  mutable std::vector<std::optional<std::array<double, 3>>> previous_amplitudes = {};
 
   bool operator()(double const* const* parameters, double* out) const {
     try {
@@ -105,19 +108,27 @@ struct Residuals {
         add(point, k);
       }
       if (!data->rubber_points.empty()) {
-        MountParams part = rubber_only(p);
+        const MountParams rubber_part = rubber_only(p);
         const double* ratios = parameters[0] + coordinates->free().size();
-        if (part_scatter > 0) {
-          part.kr_n_per_m *= std::exp(ratios[0] - 1.0);
-          part.br_ns_per_m *= std::exp(ratios[1] - 1.0);
+        std::vector<HarmonicBalanceModel> rubber;  // one model a part
+        for (std::size_t j = 0; j < parts; ++j) {
+          MountParams part = rubber_part;
+          if (part_scatter > 0) {
+            part.kr_n_per_m *= std::exp(ratios[2 * j] - 1.0);
+            part.br_ns_per_m *= std::exp(ratios[2 * j + 1] - 1.0);
+          }
+          rubber.emplace_back(part);
         }
-        const HarmonicBalanceModel rubber(part);
-        for (const auto& point : data->rubber_points)
-          add(point, rubber.stiffness(point.frequency_hz, point.amplitude_m));
+        for (std::size_t i = 0; i < data->rubber_points.size(); ++i) {
+          const auto& point = data->rubber_points[i];
+          const auto& model_of_part =
+              rubber[data->rubber_parts.empty() ? 0 : data->rubber_parts[i]];
+          add(point, model_of_part.stiffness(point.frequency_hz, point.amplitude_m));
+        }
         if (part_scatter > 0) {
-          out[2 * r] = (ratios[0] - 1.0) / part_scatter;
-          out[2 * r + 1] = (ratios[1] - 1.0) / part_scatter;
-          ++r;
+          for (std::size_t j = 0; j < 2 * parts; ++j)
+            out[2 * r + j] = (ratios[j] - 1.0) / part_scatter;
+          r += parts;
         }
       }
       // A parameter set where the model breaks down (an amplitude solve that overflows) is
@@ -189,6 +200,47 @@ MountParams rubber_only(const MountParams& params) {
   }
   p.effects = kept;
   return p;
+}
+
+std::size_t rubber_part_count(std::size_t points, std::span<const std::size_t> parts) {
+  if (parts.empty()) return 1;
+  if (parts.size() != points) {
+    throw InvalidInput("fit: " + std::to_string(parts.size()) + " rubber part indices for " +
+                       std::to_string(points) + " rubber points");
+  }
+  const std::size_t count = *std::max_element(parts.begin(), parts.end()) + 1;
+  for (std::size_t j = 0; j < count; ++j) {
+    if (std::find(parts.begin(), parts.end(), j) == parts.end()) {
+      throw InvalidInput("fit: rubber part " + std::to_string(j) + " has no points");
+    }
+  }
+  return count;
+}
+
+double estimate_rubber_part_scatter(std::span<const FrfPoint> points,
+                                    std::span<const std::size_t> parts) {
+  const std::size_t count = rubber_part_count(points.size(), parts);
+  if (parts.empty() || count < 2) {
+    throw InvalidInput("part-to-part scatter: two or more rubber parts are needed to estimate it");
+  }
+  std::vector<double> log_kr, log_br;
+  for (std::size_t j = 0; j < count; ++j) {
+    std::vector<FrfPoint> own;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (parts[i] == j) own.push_back(points[i]);
+    const RubberProperties rubber = rubber_properties(own);
+    log_kr.push_back(std::log(rubber.kr_n_per_m.value));
+    log_br.push_back(std::log(rubber.br_ns_per_m.value));
+  }
+  // Pooled: the sum of squared deviations of both over 2 (parts - 1) degrees of freedom.
+  const auto squares = [](const std::vector<double>& v) {
+    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    double sum = 0;
+    for (const double x : v)
+      sum += (x - mean) * (x - mean);
+    return sum;
+  };
+  return std::sqrt((squares(log_kr) + squares(log_br)) / (2.0 * static_cast<double>(count - 1)));
 }
 
 std::vector<std::complex<double>> predict(const MountParams& params,
@@ -294,19 +346,22 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
                        std::to_string(n) + " free parameters");
   }
   const Coordinates coordinates(start, free);
-  Residuals residuals{&coordinates, &data, {}, 0, {}};
+  Residuals residuals{&coordinates, &data, {}};
   for (const auto& p : data.points)
     residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
   for (const auto& p : data.rubber_points)
     residuals.sigmas.push_back(point_uncertainties(p, options.fallback_relative_uncertainty));
+  const std::size_t parts = rubber_part_count(data.rubber_points.size(), data.rubber_parts);
+  residuals.parts = parts;
   if (prior) residuals.part_scatter = options.rubber_part_scatter;
-  // The coordinates: the free parameters, then with the prior the part's two log ratios (at 1:
-  // the part's kr and br are the mount's), each with a residual of its own.
-  const int n_all = n + (prior ? 2 : 0);
-  const int m_all = m + (prior ? 2 : 0);
+  // The coordinates: the free parameters, then with the prior each part's two log ratios (at
+  // 1: the part's kr and br are the mount's), each with a residual of its own.
+  const int extra = prior ? 2 * static_cast<int>(parts) : 0;
+  const int n_all = n + extra;
+  const int m_all = m + extra;
 
   std::vector<double> x = coordinates.start_x();
-  if (prior) x.insert(x.end(), {1.0, 1.0});
+  x.insert(x.end(), static_cast<std::size_t>(extra), 1.0);
   ceres::Problem problem;
   auto* cost = new ceres::DynamicNumericDiffCostFunction<Forwarder, ceres::CENTRAL>(
       new Forwarder{&residuals});
@@ -425,21 +480,32 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
     result.uncertainties.push_back(u);
   }
   if (prior) {
-    // The mount's over the part's: exp(-u), its uncertainty by the derivative, exp(-u) du.
+    // The mount's over the parts' geometric mean: exp(-mean u), its uncertainty by the
+    // derivative, exp(-mean u) d(mean u), from the covariance of the parts' ratios (the last
+    // coordinates, and the last of the covariance).
     RubberPartComparison part;
     part.scatter = options.rubber_part_scatter;
-    // The two ratios are the last coordinates, and the last two of the covariance.
+    part.parts = static_cast<int>(parts);
+    const Eigen::Index first = k_inside - extra;
     const auto ratio = [&](int which, double& value, double& uncertainty) {
-      value = std::exp(-(x[static_cast<std::size_t>(n + which)] - 1.0));
-      const Eigen::Index k = k_inside - 2 + which;
-      uncertainty = covariance_ok ? value * std::sqrt(std::max(0.0, cov(k, k)))
+      Eigen::VectorXd mean_of = Eigen::VectorXd::Zero(k_inside);
+      double mean = 0;
+      for (std::size_t j = 0; j < parts; ++j) {
+        const auto index = static_cast<std::size_t>(n) + 2 * j + static_cast<std::size_t>(which);
+        mean += (x[index] - 1.0) / static_cast<double>(parts);
+        mean_of[first + static_cast<Eigen::Index>(2 * j) + which] =
+            1.0 / static_cast<double>(parts);
+      }
+      value = std::exp(-mean);
+      uncertainty = covariance_ok ? value * std::sqrt(std::max(0.0, mean_of.dot(cov * mean_of)))
                                   : std::numeric_limits<double>::quiet_NaN();
     };
     ratio(0, part.kr_ratio, part.kr_ratio_uncertainty);
     ratio(1, part.br_ratio, part.br_ratio_uncertainty);
-    const double u = x[static_cast<std::size_t>(n)] - 1.0,
-                 v = x[static_cast<std::size_t>(n) + 1] - 1.0;
-    part.tension_chi2 = (u * u + v * v) / (part.scatter * part.scatter);
+    for (int j = n; j < n_all; ++j) {
+      const double u = x[static_cast<std::size_t>(j)] - 1.0;
+      part.tension_chi2 += u * u / (part.scatter * part.scatter);
+    }
     result.rubber_part = part;
   }
   const auto count = free.size();

@@ -23,12 +23,13 @@ class Arguments {
   Arguments(std::span<const std::string> args, std::span<const OptionSpec> spec);
 
   bool has(std::string_view name) const;
-  std::optional<std::string> value(std::string_view name) const;
-  std::string required(std::string_view name) const;  // throws InvalidInput when absent
+  std::optional<std::string> value(std::string_view name) const;  // the last one given
+  std::vector<std::string> values(std::string_view name) const;   // every one, in order
+  std::string required(std::string_view name) const;              // throws InvalidInput when absent
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:
-  std::map<std::string, std::string, std::less<>> values_;
+  std::map<std::string, std::vector<std::string>, std::less<>> values_;
   std::vector<std::string> positional_;
 };
 

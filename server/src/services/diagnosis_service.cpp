@@ -14,7 +14,16 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
   PreparedDiagnosis prepared;
   prepared.input.known = std::move(request.known);
   prepared.input.points = average_repeated_points(request.points);
-  prepared.input.rubber_points = average_repeated_points(request.rubber_points);
+  for (std::size_t j = 0; j < request.rubber_parts.size(); ++j) {
+    const auto part = average_repeated_points(request.rubber_parts[j]);
+    if (part.empty())
+      throw InvalidInput(request.name + ": rubber part " + std::to_string(j + 1) +
+                         " has no points");
+    prepared.input.rubber_points.insert(prepared.input.rubber_points.end(), part.begin(),
+                                        part.end());
+    if (request.rubber_parts.size() > 1)
+      prepared.input.rubber_parts.insert(prepared.input.rubber_parts.end(), part.size(), j);
+  }
   const auto missing = prepared.input.known.missing_keys();
   for (const auto* key : {"Ai_m2", "di_m", "rho_kg_per_m3", "mu_pa_s"}) {
     if (std::find(missing.begin(), missing.end(), key) != missing.end()) {
@@ -32,6 +41,14 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
                          "0.03 is 3 %), got " + std::to_string(*scatter));
     }
     prepared.options.fit.rubber_part_scatter = *scatter;
+    prepared.options.part_scatter_origin = "given";
+  } else if (request.rubber_parts.size() > 1) {
+    // Their spread (floored: kMinimumEstimatedPartScatter says why).
+    const double estimated =
+        estimate_rubber_part_scatter(prepared.input.rubber_points, prepared.input.rubber_parts);
+    prepared.options.fit.rubber_part_scatter = std::max(estimated, kMinimumEstimatedPartScatter);
+    prepared.options.part_scatter_origin =
+        "estimated from " + std::to_string(request.rubber_parts.size()) + " rubber parts";
   }
   return prepared;
 }

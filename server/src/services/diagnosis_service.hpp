@@ -18,12 +18,14 @@ namespace hem::server::services {
 struct DiagnosisRequest {
   std::string name;  // the sample's name or file, for messages
   PartialMountParams known;
-  std::vector<FrfPoint> points;         // as measured: repeated dwells are averaged here
-  std::vector<FrfPoint> rubber_points;  // the main-rubber-only mount's, or empty
+  std::vector<FrfPoint> points;  // as measured: repeated dwells are averaged here
+  // The main-rubber-only parts' points, one list a part (none, one, or several: their spread
+  // then gives the part-to-part scatter).
+  std::vector<std::vector<FrfPoint>> rubber_parts;
   std::vector<std::string> candidates;  // effect ids (empty: all)
   bool pairs = true;
-  // The rubber part's part-to-part scatter (relative, 1 sigma; 0: its kr and br are the
-  // mount's); unset: kDefaultRubberPartScatter.
+  // The rubber parts' part-to-part scatter (relative, 1 sigma; 0: their kr and br are the
+  // mount's); unset: estimated from two or more parts, else kDefaultRubberPartScatter.
   std::optional<double> part_scatter;
 };
 

@@ -214,6 +214,35 @@ TEST(Diagnosis, TheLowerChamberIsABlindSpotWithoutTheRubberOnlyMount) {
   EXPECT_TRUE(said);
 }
 
+// "Within the noise" only when the reduced chi-square is inside its 99 % band: the same null
+// data with their uncertainties understated by half leave a misfit that no effect explains.
+TEST(Diagnosis, AMisfitNoEffectExplainsIsCalledSoNotNoise) {
+  DiagnosisInput input = study::rig_input(sample1(), 25, false);
+  DiagnosisOptions options;
+  options.candidates = {"drive_point_mass"};
+  const DiagnosisReport honest = diagnose(input, options);
+  EXPECT_TRUE(honest.within_noise) << honest.summary;
+  EXPECT_LT(honest.reduced_chi2_band_lo, 1.0);
+  EXPECT_GT(honest.reduced_chi2_band_hi, 1.0);
+  // About 340 degrees of freedom: the band is 1 -+ 0.2.
+  EXPECT_NEAR(honest.reduced_chi2_band_hi, 1.21, 0.03);
+  EXPECT_TRUE(test::contains(honest.summary, "explains the data to within their noise"));
+  for (auto& p : input.points) {
+    p.k_uncertainty_n_per_m = 0.5 * *p.k_uncertainty_n_per_m;
+    p.k2_uncertainty_n_per_m = 0.5 * *p.k2_uncertainty_n_per_m;
+  }
+  const DiagnosisReport understated = diagnose(input, options);
+  std::printf("understated: cause %s, reduced chi2 %.2f (band %.2f-%.2f)\n",
+              understated.cause.c_str(), understated.baseline.fit.reduced_chi2,
+              understated.reduced_chi2_band_lo, understated.reduced_chi2_band_hi);
+  EXPECT_EQ(understated.cause, "none");
+  EXPECT_FALSE(understated.within_noise);
+  EXPECT_NEAR(understated.baseline.fit.reduced_chi2, 4 * honest.baseline.fit.reduced_chi2, 0.5);
+  EXPECT_TRUE(test::contains(understated.summary, "an unexplained misfit, not attributable"))
+      << understated.summary;
+  EXPECT_FALSE(test::contains(understated.summary, "within their noise"));
+}
+
 TEST(Diagnosis, RejectsBadInput) {
   DiagnosisInput input = study::rig_input(sample1(), 23, false);
   DiagnosisInput few = input;

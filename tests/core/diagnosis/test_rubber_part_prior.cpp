@@ -36,7 +36,8 @@ ModelFitResult baseline_fit(const DiagnosisInput& input, double scatter) {
   ModelFitOptions options;
   options.rubber_part_scatter = scatter;
   const auto correction = describing_function_correction(sample1(), input.points);
-  return fit_model({input.points, correction, input.rubber_points}, sample1(), free, options);
+  return fit_model({input.points, correction, input.rubber_points, input.rubber_parts}, sample1(),
+                   free, options);
 }
 
 TEST(RubberPartPrior, MeasuresHowFarTheRubberPartIsFromTheMountsRubber) {
@@ -81,6 +82,52 @@ TEST(RubberPartPrior, RefusesAScatterThatIsNoNumber) {
     const std::string message = test::invalid_input_message([&] { baseline_fit(input, bad); });
     EXPECT_TRUE(test::contains(message, "part-to-part scatter")) << message;
   }
+}
+
+// Two rubber parts, 2 % softer and 2 % stiffer than the mount's rubber: their spread gives
+// the scatter (2 %), and each part has kr, br of its own in the fit.
+TEST(RubberPartPrior, TwoPartsGiveTheScatterAndEachTheirOwnKr) {
+  const DiagnosisInput softer = with_rubber_part(0.98, 45);
+  const DiagnosisInput stiffer = with_rubber_part(1.02, 46);
+  DiagnosisInput input = softer;
+  input.rubber_points.insert(input.rubber_points.end(), stiffer.rubber_points.begin(),
+                             stiffer.rubber_points.end());
+  input.rubber_parts.assign(softer.rubber_points.size(), 0);
+  input.rubber_parts.resize(input.rubber_points.size(), 1);
+  const double scatter = estimate_rubber_part_scatter(input.rubber_points, input.rubber_parts);
+  std::printf("two parts: estimated scatter %.4f\n", scatter);
+  // The logs -0.0202 and +0.0198 of kr, br alike: sqrt((2 x 0.02^2) / 2).
+  EXPECT_NEAR(scatter, 0.02, 0.002);
+
+  const ModelFitResult fit = baseline_fit(input, scatter);
+  ASSERT_TRUE(fit.rubber_part.has_value());
+  EXPECT_EQ(fit.rubber_part->parts, 2);
+  // The mount over the parts' geometric mean, sqrt(0.98 x 1.02) = 0.9998.
+  EXPECT_NEAR(fit.rubber_part->kr_ratio, 1.0 / std::sqrt(0.98 * 1.02), 0.002);
+  EXPECT_NEAR(fit.params.kr_n_per_m / sample1().kr_n_per_m, 1.0, 0.01);
+  EXPECT_NEAR(fit.reduced_chi2, 1.0, 0.25);
+  // Each part's 2 % is one sigma of the scatter: a tension of about 2 (four ratios).
+  EXPECT_NEAR(fit.rubber_part->tension_chi2, 2.0, 0.6);
+  EXPECT_EQ(fit.residuals,
+            2 * static_cast<int>(input.points.size() + input.rubber_points.size()) + 4);
+}
+
+TEST(RubberPartPrior, RefusesPartIndicesThatDoNotMatchThePoints) {
+  const DiagnosisInput input = with_rubber_part(1.0, 47);
+  std::vector<std::size_t> short_list(3, 0);
+  EXPECT_TRUE(test::contains(test::invalid_input_message([&] {
+                               (void)rubber_part_count(input.rubber_points.size(), short_list);
+                             }),
+                             "rubber part indices"));
+  std::vector<std::size_t> gap(input.rubber_points.size(), 2);
+  EXPECT_TRUE(test::contains(test::invalid_input_message(
+                                 [&] { (void)rubber_part_count(input.rubber_points.size(), gap); }),
+                             "rubber part 0 has no points"));
+  std::vector<std::size_t> one(input.rubber_points.size(), 0);
+  EXPECT_TRUE(test::contains(test::invalid_input_message([&] {
+                               (void)estimate_rubber_part_scatter(input.rubber_points, one);
+                             }),
+                             "two or more rubber parts"));
 }
 
 #if !HEM_TESTS_SANITIZED

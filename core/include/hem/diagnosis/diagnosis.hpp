@@ -31,6 +31,9 @@ struct DiagnosisInput {
   std::vector<FrfPoint> points;         // the mount (several amplitudes)
   PartialMountParams known;             // geometry and fluid; further keys are held fixed
   std::vector<FrfPoint> rubber_points;  // the main-rubber-only mount (may be empty)
+  // The part each rubber point was measured on, when several rubber-only parts were (empty:
+  // one part); see ModelFitData::rubber_parts.
+  std::vector<std::size_t> rubber_parts;
 };
 
 struct DiagnosisOptions {
@@ -65,6 +68,9 @@ struct DiagnosisOptions {
   std::function<void(double fraction, const std::string& stage)> progress;
   // The fits' options; the rubber part's kr and br are tied to the mount's by the default
   // part-to-part scatter (kDefaultRubberPartScatter), not set equal to them.
+  // Where the part-to-part scatter of `fit` comes from, for the report: "hem's default",
+  // "given", "estimated from 3 rubber parts".
+  std::string part_scatter_origin = "hem's default";
   ModelFitOptions fit = [] {
     ModelFitOptions defaults;
     defaults.rubber_part_scatter = kDefaultRubberPartScatter;
@@ -133,6 +139,10 @@ struct DiagnosisReport {
   DescribingFunctionCost describing_function;
   std::vector<DiagnosisSeries> series;
   std::string summary;
+  // The baseline's reduced chi-square against the central 99 % band of its degrees of freedom:
+  // "within the noise" is said only inside it.
+  double reduced_chi2_band_lo = 0, reduced_chi2_band_hi = 0;
+  bool within_noise = false;
   std::vector<std::string> fold_names;  // what each fold held out
   double seconds = 0;
 };

@@ -46,11 +46,27 @@ struct ModelFitData {
   // (ModelTerm::acts_on_rubber_part: the rubber's and the rig's). Its kr and br are the
   // mount's, or tied to them by the part-to-part scatter (ModelFitOptions).
   std::span<const FrfPoint> rubber_points;
+  // The rubber part each rubber point was measured on (0, 1, ...; empty: all on one part).
+  // With a part-to-part scatter each part has kr and br of its own.
+  std::span<const std::size_t> rubber_parts = {};
 };
+
+// How many rubber parts `parts` (ModelFitData::rubber_parts) names for `points` points; throws
+// InvalidInput when it is neither empty nor one index a point, or skips an index.
+std::size_t rubber_part_count(std::size_t points, std::span<const std::size_t> parts);
+
+// The part-to-part scatter of two or more rubber parts' kr and br: the pooled standard deviation
+// of their logarithms (each part's by the paper's means, rubber_properties), relative. Throws
+// InvalidInput with fewer than two parts.
+double estimate_rubber_part_scatter(std::span<const FrfPoint> points,
+                                    std::span<const std::size_t> parts);
 
 // The part-to-part scatter hem assumes between a rubber-only part and the mount's own rubber
 // when none is given (docs/diagnosis.md says where it comes from).
 inline constexpr double kDefaultRubberPartScatter = 0.03;
+// The smallest scatter taken from an estimate: two parts alike to 0.1 % say little about the
+// next one, and a prior narrower than this would hold the mount's rubber to the parts' noise.
+inline constexpr double kMinimumEstimatedPartScatter = 0.005;
 
 struct ModelFitOptions {
   double fallback_relative_uncertainty = 0.01;  // for points without uncertainties
@@ -62,20 +78,23 @@ struct ModelFitOptions {
   double gradient_tolerance = 1e-12;
   // The rubber-only mount is another part: its kr and br differ from the mount's rubber by
   // part-to-part scatter of this relative standard deviation. 0: they are the mount's (the
-  // paper's assumption); > 0: the part's kr and br are two more fitted parameters, kr exp(u)
+  // paper's assumption); > 0: each part's kr and br are two more fitted parameters, kr exp(u)
   // and br exp(v), with the prior u, v ~ N(0, scatter^2) as two more residuals.
   double rubber_part_scatter = 0;
 };
 
-// The rubber part's kr and br against the mount's, from a fit with a part-to-part scatter.
+// The rubber parts' kr and br against the mount's, from a fit with a part-to-part scatter.
 struct RubberPartComparison {
   double scatter = 0;  // the prior's relative standard deviation
-  // The mount's over the rubber part's (1.019: the mount's kr is 1.9 % above the part's), and
-  // their standard uncertainties (NaN where the covariance is undefined).
+  int parts = 1;       // rubber parts measured
+  // The mount's over the rubber parts' (their geometric mean; 1.019: the mount's kr is 1.9 %
+  // above the parts'), and their standard uncertainties (NaN where the covariance is
+  // undefined).
   double kr_ratio = 1, kr_ratio_uncertainty = 0;
   double br_ratio = 1, br_ratio_uncertainty = 0;
-  // The prior's share of the chi-square, (u^2 + v^2) / scatter^2: how far the fit had to pull
-  // the two rubbers apart, in the scatter's units (a chi-square of two degrees of freedom).
+  // The prior's share of the chi-square, the sum of (u^2 + v^2) / scatter^2 over the parts:
+  // how far the fit had to pull the rubbers apart, in the scatter's units (a chi-square of two
+  // degrees of freedom a part).
   double tension_chi2 = 0;
 };
 
@@ -91,7 +110,7 @@ struct ModelFitResult {
   // Present when the fit had rubber points and a part-to-part scatter.
   std::optional<RubberPartComparison> rubber_part;
   double chi2 = 0;    // with the part-to-part prior's two terms, when it has one
-  int residuals = 0;  // 2 x (points + rubber points), + 2 with the part-to-part prior
+  int residuals = 0;  // 2 x (points + rubber points), + 2 a part with the part-to-part prior
   double reduced_chi2 = 0;
   FitSummary summary;
 };
