@@ -84,7 +84,14 @@ json diagnosis_json(const DiagnosisReport& r) {
                       {"extended", mm(s.extended)},
                       {"uncertainty", mm(s.uncertainty)}});
   }
+  json nuisances = json::array();
+  for (const auto& m : r.nuisances) {
+    json j = model_json(m, false);
+    j["kept"] = m.significant;
+    nuisances.push_back(j);
+  }
   return {{"cause", r.cause},
+          {"nuisances", nuisances},
           {"causes", r.causes},
           {"ranking", ranking},
           {"pairs", pairs},

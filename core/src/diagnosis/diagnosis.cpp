@@ -24,7 +24,7 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
 
   // Start: the paper's method (corrected PIM).
   progress(0.0, "identifying the paper's parameters (PIM)");
-  const Start start = start_from_paper_method(input);
+  Start start = start_from_paper_method(input);
   Problem problem{input.points, input.rubber_points, input.rubber_parts,
                   make_folds(input.points, frequency_bands(input.points, 6)), &options};
   DiagnosisReport report;
@@ -37,6 +37,10 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
   fit_baseline(problem, input, start, report.baseline);
   note_unused_folds(problem, report.notes);
   report.describing_function = describing_function_cost(report.baseline, input.points);
+
+  // 1b. The nuisances real data carry, kept in the baseline where the data support them.
+  progress(0.05, "fitting the nuisances (rubber softening with amplitude)");
+  report.nuisances = fit_nuisances(problem, input, start, report.baseline);
 
   // 2. Every candidate, fitted with the base parameters, then scored on the folds.
   const double total_steps = static_cast<double>(ids.size()) + (options.pairs ? 3.0 : 0.0) + 1.0;

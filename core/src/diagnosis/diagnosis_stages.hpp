@@ -113,6 +113,17 @@ void note_unused_folds(const Problem& problem, std::vector<std::string>& notes);
 DescribingFunctionCost describing_function_cost(const ModelScore& base,
                                                 std::span<const FrfPoint> points);
 
+// ---- The nuisances (nuisances.cpp) ----
+
+// Every nuisance (nuisance_candidates) fitted on the baseline and scored against it; one that
+// predicts held-out data significantly better (better_than) and alone brings the held-out RMS
+// to about the noise (pair_trigger_heldout_rms) is kept: it becomes part of the
+// baseline (`base`, and `start`'s parameters and free parameters, so that every candidate
+// fits it too) and is reported apart, never as the cause. Returns each nuisance's score,
+// `significant` where kept.
+std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& input, Start& start,
+                                      ModelScore& base);
+
 // ---- The candidates (candidates.cpp) ----
 
 // Every candidate effect fitted on the baseline's parameters and scored, ranked: significant

@@ -9,14 +9,26 @@
 namespace hem {
 
 // Each candidate is written with its term (core/src/effects/<id>.cpp).
+namespace {
+
+std::vector<EffectCandidate> candidates_of(bool nuisances) {
+  std::vector<EffectCandidate> out;
+  for (const auto* term : model_terms()) {
+    const auto* candidate = term->candidate();
+    if (candidate && (term->kind() == EffectKind::nuisance) == nuisances) out.push_back(*candidate);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::span<const EffectCandidate> effect_candidates() {
-  static const std::vector<EffectCandidate> candidates = [] {
-    std::vector<EffectCandidate> out;
-    for (const auto* term : model_terms()) {
-      if (const auto* candidate = term->candidate()) out.push_back(*candidate);
-    }
-    return out;
-  }();
+  static const std::vector<EffectCandidate> candidates = candidates_of(false);
+  return candidates;
+}
+
+std::span<const EffectCandidate> nuisance_candidates() {
+  static const std::vector<EffectCandidate> candidates = candidates_of(true);
   return candidates;
 }
 

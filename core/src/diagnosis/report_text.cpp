@@ -12,6 +12,7 @@
 #include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/pim.hpp"
+#include "hem/model/effect_catalogue.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 
@@ -320,6 +321,14 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
   const auto ext_pred = predict(report.extended.params, input.points, report.extended.correction);
   report.findings = findings_of(input.points, base_pred, bands, fallback);
   if (auto note = q_drift_note(input.points)) report.notes.push_back(*note);
+  for (const auto& nuisance : report.nuisances) {
+    if (!nuisance.significant) continue;
+    std::string note = "A nuisance, kept in the baseline and not a cause: " + nuisance.effect +
+                       " (" + std::string(effect_info(nuisance.effect).summary) + ")";
+    if (nuisance.magnitude) note += "; " + magnitude_text(nuisance);
+    note += "; it lowers the held-out RMS by a factor " + fixed(nuisance.gain, 2) + ".";
+    report.notes.push_back(note);
+  }
   if (auto note = rubber_part_note(report.extended, options.rubber_part_tension_chi2,
                                    options.part_scatter_origin)) {
     report.notes.push_back(*note);

@@ -37,6 +37,37 @@ double kraus(double amplitude_m, double corner_m) {
   return amplitude_m / (amplitude_m + corner_m);
 }
 
+// The baseline's nuisance (diagnosis: fitted and kept where the data support it, never a
+// cause): softening and damping rise linear from 0, the corner log-bounded in 0.05-5 mm.
+EffectCandidate make_candidate() {
+  EffectCandidate c;
+  c.id = kInfo.id;
+  c.what = "the rubber softens with amplitude (Payne): k falls and k' rises with the amplitude";
+  c.add = [](MountParams& p, const CandidateContext&, int) {
+    p.effects.rubber_amplitude_softening = RubberAmplitudeSoftening{0.01, 0.01, 0.3e-3};
+  };
+  c.parameters = [](const MountParams&) {
+    const auto field = [](double RubberAmplitudeSoftening::*member) {
+      return [member](MountParams& q) -> double& {
+        return (*q.effects.rubber_amplitude_softening).*member;
+      };
+    };
+    return std::vector{linear_parameter("rubber_amplitude_softening.softening",
+                                        field(&RubberAmplitudeSoftening::softening), 0.02, 0.5),
+                       linear_parameter("rubber_amplitude_softening.damping_rise",
+                                        field(&RubberAmplitudeSoftening::damping_rise), 0.02, 1.0),
+                       log_parameter("rubber_amplitude_softening.corner_m",
+                                     field(&RubberAmplitudeSoftening::corner_m), 0.05e-3, 5e-3)};
+  };
+  // The fall of kr from 0.05 to 1 mm, in %.
+  c.magnitude = [](const MountParams& p) {
+    const auto& r = *p.effects.rubber_amplitude_softening;
+    return 100 * r.softening * (kraus(1e-3, r.corner_m) - kraus(0.05e-3, r.corner_m));
+  };
+  c.magnitude_name = "fall of kr from 0.05 to 1 mm, %";
+  return c;
+}
+
 class RubberAmplitudeSofteningTerm final : public StoredTerm<&Effects::rubber_amplitude_softening> {
  public:
   const EffectInfo& info() const override { return kInfo; }
@@ -65,10 +96,14 @@ class RubberAmplitudeSofteningTerm final : public StoredTerm<&Effects::rubber_am
     });
   }
   bool acts_on_rubber_part() const override { return true; }
+  const EffectCandidate* candidate() const override { return &candidate_; }
   void add_example(MountParams& p, int level) const override {
     const double s = pick(level, 0.02, 0.04, 0.08);
     p.effects.rubber_amplitude_softening = RubberAmplitudeSoftening{s, s, 0.3e-3};
   }
+
+ private:
+  EffectCandidate candidate_ = make_candidate();
 };
 
 }  // namespace

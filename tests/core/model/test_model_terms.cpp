@@ -83,11 +83,14 @@ TEST(ModelTerms, LargerExamplesAreLargerByTheirCandidatesMeasure) {
   for (const auto* term : model_terms()) {
     SCOPED_TRACE(std::string(term->id()));
     const auto* candidate = term->candidate();
-    // A nuisance is never named as a cause: the diagnosis does not fit it as a candidate.
-    ASSERT_EQ(candidate == nullptr, term->kind() == EffectKind::nuisance);
-    if (!candidate) continue;
+    ASSERT_NE(candidate, nullptr);
     EXPECT_EQ(candidate->id, term->id());
-    EXPECT_EQ(effect_candidate(term->id()).id, term->id());
+    // A nuisance is never named as a cause: the diagnosis fits it on the baseline only.
+    if (term->kind() == EffectKind::nuisance) {
+      EXPECT_THROW((void)effect_candidate(term->id()), InvalidInput);
+    } else {
+      EXPECT_EQ(effect_candidate(term->id()).id, term->id());
+    }
     double previous = 0;
     for (int level = 0; level < 3; ++level) {
       MountParams p = sample1();

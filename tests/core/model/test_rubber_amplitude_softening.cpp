@@ -6,6 +6,7 @@
 #include <complex>
 #include <string>
 
+#include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/identification/model_fit.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/harmonic_balance.hpp"
@@ -33,10 +34,12 @@ double g(double amplitude_m) {
   return amplitude_m / (amplitude_m + kCorner);
 }
 
-TEST(RubberAmplitudeSoftening, IsANuisanceOfTheRubberWithoutACandidate) {
+TEST(RubberAmplitudeSoftening, IsANuisanceOfTheRubberNeverACandidateCause) {
   const auto& term = model_term("rubber_amplitude_softening");
   EXPECT_EQ(term.kind(), EffectKind::nuisance);
-  EXPECT_EQ(term.candidate(), nullptr) << "a nuisance is never fitted as a cause";
+  // The diagnosis fits it on the baseline (nuisance_candidates), never as a cause.
+  ASSERT_NE(term.candidate(), nullptr);
+  EXPECT_THROW((void)effect_candidate("rubber_amplitude_softening"), InvalidInput);
   EXPECT_TRUE(term.acts_on_rubber_part());
   // It stays on the main-rubber-only mount, and it is not the paper's model.
   EXPECT_TRUE(rubber_only(softening_sample1()).effects.rubber_amplitude_softening.has_value());

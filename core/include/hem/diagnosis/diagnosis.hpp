@@ -131,6 +131,9 @@ struct DiagnosisReport {
   std::vector<std::string> causes;  // every effect named (two when a pair wins)
   std::vector<ModelScore> ranking;  // single effects, best held-out RMS first
   std::vector<ModelScore> pairs;    // pairs tried, best first
+  // The nuisances tried on the baseline (docs/effects.md, kind nuisance); those `significant`
+  // are part of `baseline` (and of every candidate), reported in `notes`, never the cause.
+  std::vector<ModelScore> nuisances;
   ModelScore baseline;
   ModelScore extended;  // the named model (the baseline when the cause is none)
   double gain = 1;      // baseline held-out RMS / extended held-out RMS

@@ -39,8 +39,11 @@ struct EffectCandidate {
   std::string_view magnitude_name;
 };
 
-// Every candidate, in catalogue order.
+// Every candidate cause (effects and rig artefacts), in catalogue order.
 std::span<const EffectCandidate> effect_candidates();
+// Every nuisance the baseline may carry (kind nuisance: fitted and kept where the data support
+// it, reported apart, never named as the cause), in catalogue order.
+std::span<const EffectCandidate> nuisance_candidates();
 // Throws InvalidInput naming the valid ids.
 const EffectCandidate& effect_candidate(std::string_view id);
 
