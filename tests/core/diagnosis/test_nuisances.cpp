@@ -12,7 +12,7 @@ namespace {
 
 using test::sample1;
 
-const ModelScore* nuisance_named(const DiagnosisReport& r, const std::string& id) {
+[[maybe_unused]] const ModelScore* nuisance_named(const DiagnosisReport& r, const std::string& id) {
   for (const auto& n : r.nuisances)
     if (n.effect == id) return &n;
   return nullptr;
