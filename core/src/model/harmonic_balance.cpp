@@ -258,14 +258,24 @@ double entrained_air_gain(double a) {
   if (!(a >= 0) || !std::isfinite(a))
     throw InvalidInput("entrained air: amplitude ratio must be finite and >= 0");
   if (a == 0) return 1;
-  // N(a) = (4/pi) int_0^{pi/2} cos^2 t / (1 + a cos t) dt: analytic on the interval.
-  return 4.0 / units::kPi *
-         gauss_legendre().integrate(
-             [a](double t) {
-               const double c = std::cos(t);
-               return c * c / (1.0 + a * c);
-             },
-             0, 0.5 * units::kPi);
+  // N(a) = (4/pi) int_0^{pi/2} cos^2 t / (1 + a cos t) dt: analytic on the interval. The
+  // interval is fixed, so the nodes' cosines are taken once (they were 17 % of a diagnosis's
+  // time); the sum is the rule's, in its order, so the value is the same to the last bit.
+  static const auto cosines = [] {
+    const auto& rule = gauss_legendre();
+    const double half = 0.25 * units::kPi, mid = 0.25 * units::kPi;
+    std::array<double, GaussLegendre::kNodes> c{};
+    for (std::size_t i = 0; i < c.size(); ++i)
+      c[i] = std::cos(mid + half * rule.x[i]);
+    return c;
+  }();
+  const auto& rule = gauss_legendre();
+  double sum = 0;
+  for (std::size_t i = 0; i < cosines.size(); ++i) {
+    const double c = cosines[i];
+    sum += rule.w[i] * (c * c / (1.0 + a * c));
+  }
+  return 4.0 / units::kPi * (0.25 * units::kPi * sum);
 }
 
 HarmonicBalanceModel::HarmonicBalanceModel(const MountParams& params)
