@@ -4,7 +4,6 @@
 // (POST /api/samples/{id}/models), e.g. the extended model of a diagnosis.
 
 #include <algorithm>
-#include <cmath>
 
 #include "api_common.hpp"
 #include "hem/diagnosis/diagnosis.hpp"
@@ -45,16 +44,11 @@ void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::
     JsonObjectReader body(body_json, "request body");
     // One rubber part or several (their spread then gives the part-to-part scatter).
     if (const auto one = body.optional_integer("rubber_sample_id")) rubber_ids.push_back(*one);
-    if (const auto several = body.optional_number_list("rubber_sample_ids")) {
+    if (auto several = body.optional_id_list("rubber_sample_ids")) {
       if (!rubber_ids.empty()) {
         throw InvalidInput("request body: give rubber_sample_id or rubber_sample_ids, not both");
       }
-      for (const double v : *several) {
-        if (!(v >= 1 && v == std::floor(v) && v < 9e15)) {
-          throw InvalidInput("request body: rubber_sample_ids must hold sample ids");
-        }
-        rubber_ids.push_back(static_cast<long long>(v));
-      }
+      rubber_ids = std::move(*several);
     }
     request.candidates = string_list(body.raw("candidates"), "candidates");
     request.pairs = body.optional_boolean("pairs").value_or(true);

@@ -24,13 +24,8 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     JsonObjectReader body(request_json, "request body");
     rubber_id = body.optional_integer("rubber_sample_id");
     if (const auto one = body.optional_integer("track_sample_id")) track_ids.push_back(*one);
-    if (const auto several = body.optional_number_list("track_sample_ids")) {
-      for (const double v : *several) {
-        if (!(v >= 1 && v == std::floor(v) && v < 9e15)) {
-          throw InvalidInput("request body: track_sample_ids must hold sample ids");
-        }
-        track_ids.push_back(static_cast<long long>(v));
-      }
+    if (const auto several = body.optional_id_list("track_sample_ids")) {
+      track_ids.insert(track_ids.end(), several->begin(), several->end());
     }
     global_fit = body.optional_boolean("global_fit").value_or(true);
     body.finish();

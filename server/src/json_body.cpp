@@ -90,6 +90,19 @@ std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const 
   return numbers;
 }
 
+std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const std::string& key) {
+  const auto numbers = optional_number_list(key);
+  if (!numbers) return std::nullopt;
+  std::vector<long long> ids;
+  for (const double v : *numbers) {
+    if (!(v >= 1 && v == std::floor(v) && v < 9e15)) {
+      throw InvalidInput(where_ + ": " + key + " must hold sample ids");
+    }
+    ids.push_back(static_cast<long long>(v));
+  }
+  return ids;
+}
+
 std::vector<double> JsonObjectReader::number_list(const std::string& key) {
   if (auto v = optional_number_list(key)) return *v;
   throw InvalidInput(where_ + ": missing " + key);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hem/diagnosis/diagnosis.hpp"
+#include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/identification/model_fit.hpp"
 
 namespace hem::diagnosis_stages {
@@ -112,6 +113,10 @@ void note_unused_folds(const Problem& problem, std::vector<std::string>& notes);
 // What the one-harmonic approximation costs at the fitted baseline.
 DescribingFunctionCost describing_function_cost(const ModelScore& base,
                                                 std::span<const FrfPoint> points);
+
+// What a candidate's (or a nuisance's) start values may depend on: the data's largest
+// amplitude and highest frequency (candidates.cpp).
+CandidateContext candidate_context(const DiagnosisInput& input);
 
 // ---- The nuisances (nuisances.cpp) ----
 

@@ -9,9 +9,7 @@ namespace hem::diagnosis_stages {
 std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& input, Start& start,
                                       ModelScore& base) {
   const auto& options = *problem.options;
-  CandidateContext context;
-  for (const auto& p : input.points)
-    context.largest_amplitude_m = std::max(context.largest_amplitude_m, p.amplitude_m);
+  const CandidateContext context = candidate_context(input);
   std::vector<ModelScore> found;
   for (const auto& nuisance : nuisance_candidates()) {
     const auto t = Clock::now();

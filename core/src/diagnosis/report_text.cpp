@@ -188,12 +188,17 @@ std::pair<double, double> reduced_chi_square_band_99(int dof) {
   return {std::max(0.0, at(-kZ)), at(kZ)};
 }
 
+// The residuals of the part-to-part prior: two a rubber part (they are neither points nor, with
+// the parts' two ratios each, degrees of freedom).
+int prior_residuals(const ModelFitResult& fit) {
+  return fit.rubber_part ? 2 * fit.rubber_part->parts : 0;
+}
+
 std::string summary_of(const DiagnosisReport& r) {
   std::string s;
   const auto& base = r.baseline;
   if (r.cause == "none") {
-    // Two residuals a point (the part-to-part prior's two are not points).
-    const int points = (base.fit.residuals - (base.fit.rubber_part ? 2 : 0)) / 2;
+    const int points = (base.fit.residuals - prior_residuals(base.fit)) / 2;  // two a point
     const double lo = r.reduced_chi2_band_lo, hi = r.reduced_chi2_band_hi;
     const double chi2 = base.fit.reduced_chi2;
     const std::string numbers = "held-out RMS " + fixed(base.heldout_rms, 2) +
@@ -337,10 +342,10 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
     if (!m.identifiable && !m.note.empty()) report.notes.push_back(m.effect + ": " + m.note);
   }
   report.series = series_of(input.points, base_pred, ext_pred, fallback);
-  // The degrees of freedom: the residuals less the fitted parameters (with the part-to-part
-  // prior, its two residuals and two ratios cancel).
+  // The degrees of freedom: the residuals less the fitted parameters, the parts' ratios among
+  // them (as many as the prior's residuals).
   std::tie(report.reduced_chi2_band_lo, report.reduced_chi2_band_hi) = reduced_chi_square_band_99(
-      base.fit.residuals - static_cast<int>(base.fit.keys.size()) - (base.fit.rubber_part ? 2 : 0));
+      base.fit.residuals - static_cast<int>(base.fit.keys.size()) - prior_residuals(base.fit));
   report.within_noise = base.fit.reduced_chi2 >= report.reduced_chi2_band_lo &&
                         base.fit.reduced_chi2 <= report.reduced_chi2_band_hi;
   report.summary = summary_of(report);

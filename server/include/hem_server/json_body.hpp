@@ -24,6 +24,8 @@ class JsonObjectReader {
   std::optional<bool> optional_boolean(const std::string& key);
   std::vector<double> number_list(const std::string& key);
   std::optional<std::vector<double>> optional_number_list(const std::string& key);
+  // A list of record ids (whole numbers >= 1): "<where>: <key> must hold sample ids" otherwise.
+  std::optional<std::vector<long long>> optional_id_list(const std::string& key);
   // The raw value (marked as known), or nullptr if absent.
   const nlohmann::json* raw(const std::string& key);
   // Throws InvalidInput naming the first key that no getter asked for.
