@@ -25,6 +25,8 @@ nlohmann::json frf_point_to_json(const FrfPoint& point) {
     out["k2_uncertainty_n_per_mm"] = units::n_per_m_to_n_per_mm(*point.k2_uncertainty_n_per_m);
   }
   if (point.thd) out["thd"] = *point.thd;
+  if (point.displacement_thd) out["displacement_thd"] = *point.displacement_thd;
+  if (point.force_drift_n) out["force_drift_n"] = *point.force_drift_n;
   if (point.n_periods) out["n_periods"] = *point.n_periods;
   if (!point.flags.empty()) out["flags"] = point.flags;
   for (const auto& [key, value] : point.extra)

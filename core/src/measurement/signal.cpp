@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "hem/io/frf_csv.hpp"
@@ -33,10 +34,14 @@ using Cov2 = std::array<std::array<double, 2>, 2>;  // covariance of (Re X, Im X
 struct ChannelFit {
   double mean = 0;
   std::vector<std::complex<double>> harmonics;  // X_1..X_H
-  Cov2 fundamental_covariance{};                // of (Re X_1, Im X_1)
+  Cov2 fundamental_covariance{};                // of (Re X_1, Im X_1), white noise
   double noise_rms = 0;                         // sqrt(RSS / degrees of freedom)
-  double half_mean_difference = 0;              // mean of last half - first half of the residual
-  double half_mean_standard_error = 0;          // of that difference, for white noise
+  double drift = 0;                             // fitted change of the mean over the record
+  double drift_standard_error = 0;              // of that change, for white noise
+  // Power of the residual in the DFT bins around the fundamental's over white noise's (1 for
+  // white noise), and its degrees of freedom (0: not estimated).
+  double colour_ratio = 1;
+  double colour_degrees_of_freedom = 0;
 };
 
 std::string describe(const DwellSignals& dwell) {
@@ -94,25 +99,27 @@ double largest_magnitude(std::span<const double> x) {
   return largest;
 }
 
-// Residual statistics shared by both paths.
-void finish_residual(ChannelFit& fit, std::span<const double> residual, std::size_t first_half,
-                     std::size_t parameters) {
-  const std::size_t n = residual.size();
-  double rss = 0, sum_first = 0, sum_last = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    rss += residual[i] * residual[i];
-    (i < first_half ? sum_first : sum_last) += residual[i];
-  }
-  fit.noise_rms = std::sqrt(rss / static_cast<double>(n - parameters));
-  const auto n1 = static_cast<double>(first_half), n2 = static_cast<double>(n - first_half);
-  fit.half_mean_difference = sum_last / n2 - sum_first / n1;
-  fit.half_mean_standard_error = fit.noise_rms * std::sqrt(1.0 / n1 + 1.0 / n2);
+double residual_rms(std::span<const double> residual, std::size_t parameters) {
+  double rss = 0;
+  for (const double r : residual)
+    rss += r * r;
+  return std::sqrt(rss / static_cast<double>(residual.size() - parameters));
+}
+
+// The record's time scaled to [-1, 1] (first to last sample): the drift column of both paths.
+double centred_time(double t, double t_mid, double half_span) {
+  return (t - t_mid) / half_span;
 }
 
 // Single-bin DFT of harmonics 1..H over n samples spanning `periods` whole periods. The bins h *
 // periods are exact DFT bins, so offset and harmonics are orthogonal and the projection is the
 // least-squares fit. The phase index h * periods * i (mod n) is always a multiple of g =
 // gcd(periods, n), so the twiddles are the n / g roots of unity (32 for the rig's plan).
+//
+// A linear drift of the mean is not orthogonal to the harmonics (a ramp over whole periods has
+// a quadrature component at every harmonic: a force drifting 2 N over 32 periods moves F1 by
+// 2 / (32 pi) N), so it is fitted with them: its coefficient is the residual's projection on
+// the part of the ramp the harmonics do not explain, tau_perp.
 class WholePeriodDft {
  public:
   WholePeriodDft(std::size_t n, std::size_t periods, int harmonics) : n_(n), harmonics_(harmonics) {
@@ -123,9 +130,79 @@ class WholePeriodDft {
     const double step = 2.0 * std::numbers::pi / static_cast<double>(roots_);
     for (std::size_t m = 0; m < roots_; ++m)
       twiddle_[m] = std::polar(1.0, -step * static_cast<double>(m));
+    ramp_.resize(n_);
+    const double mid = 0.5 * static_cast<double>(n_ - 1);
+    for (std::size_t i = 0; i < n_; ++i)
+      ramp_[i] = centred_time(static_cast<double>(i), mid, mid);
+    ramp_fit_ = project(ramp_, ramp_perp_);
+    for (const double r : ramp_perp_)
+      ramp_perp_norm2_ += r * r;
   }
 
-  ChannelFit fit(std::span<const double> x, std::vector<double>& residual) const {
+  ChannelFit fit(std::span<const double> x, bool remove_drift, std::size_t colour_bins_each_side,
+                 std::vector<double>& residual) const {
+    ChannelFit result = project(x, residual);
+    double dot = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      dot += residual[i] * ramp_perp_[i];
+    const double d = dot / ramp_perp_norm2_;  // per unit of centred time
+    std::size_t parameters = 1 + 2 * static_cast<std::size_t>(harmonics_);
+    if (remove_drift) {
+      result.mean -= d * ramp_fit_.mean;
+      for (std::size_t h = 0; h < result.harmonics.size(); ++h)
+        result.harmonics[h] -= d * ramp_fit_.harmonics[h];
+      for (std::size_t i = 0; i < n_; ++i)
+        residual[i] -= d * ramp_perp_[i];
+      ++parameters;
+    }
+    result.noise_rms = residual_rms(residual, parameters);
+    result.drift = 2 * d;
+    result.drift_standard_error = 2 * result.noise_rms / std::sqrt(ramp_perp_norm2_);
+    // White noise of variance s^2: Var Re X = (4 / n^2) s^2 sum cos^2 = 2 s^2 / n, likewise Im,
+    // uncorrelated; a removed drift adds Var d X_ramp X_ramp^T (d is independent of the plain
+    // projection, tau_perp being orthogonal to the harmonics).
+    const double s2 = result.noise_rms * result.noise_rms;
+    const double variance = 2.0 * s2 / static_cast<double>(n_);
+    result.fundamental_covariance = {{{variance, 0.0}, {0.0, variance}}};
+    if (remove_drift) {
+      const std::complex<double> r = ramp_fit_.harmonics.front();
+      const double drift_variance = s2 / ramp_perp_norm2_;
+      result.fundamental_covariance[0][0] += drift_variance * r.real() * r.real();
+      result.fundamental_covariance[0][1] += drift_variance * r.real() * r.imag();
+      result.fundamental_covariance[1][0] += drift_variance * r.real() * r.imag();
+      result.fundamental_covariance[1][1] += drift_variance * r.imag() * r.imag();
+    }
+    // The noise's colour: the residual's power in the bins beside the fundamental's
+    // (f (1 +- j / periods), harmonics' bins skipped) over white noise's 4 s^2 / n in each. Those
+    // bins are as narrow as the fundamental's, so they see the noise that it does.
+    const std::size_t periods = periods_ * (n_ / roots_);
+    std::size_t bins = 0;
+    double power = 0;
+    for (std::size_t j = 1; j <= colour_bins_each_side; ++j) {
+      for (const std::size_t k : {periods + j, periods - std::min(j, periods)}) {
+        if (k == 0 || k % periods == 0 || 2 * k >= n_) continue;
+        const std::complex<double> step = std::polar(
+            1.0, -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n_));
+        std::complex<double> twiddle = 1, acc = 0;
+        for (std::size_t i = 0; i < n_; ++i) {
+          acc += residual[i] * twiddle;
+          twiddle *= step;
+        }
+        power += std::norm(acc * (2.0 / static_cast<double>(n_)));
+        ++bins;
+      }
+    }
+    if (bins >= 4 && s2 > 0) {
+      result.colour_ratio =
+          power / static_cast<double>(bins) / (4.0 * s2 / static_cast<double>(n_));
+      result.colour_degrees_of_freedom = 2.0 * static_cast<double>(bins);
+    }
+    return result;
+  }
+
+ private:
+  // Offset and harmonics of x by projection; the residual x minus them.
+  ChannelFit project(std::span<const double> x, std::vector<double>& residual) const {
     ChannelFit result;
     const auto n = static_cast<double>(n_);
     // Every sample sits on one of the `roots` phases: fold the window onto them first, so the
@@ -166,20 +243,18 @@ class WholePeriodDft {
       m += periods_;
       if (m >= roots_) m -= roots_;
     }
-    finish_residual(result, residual, n_ / 2, 1 + 2 * static_cast<std::size_t>(harmonics_));
-    // White noise of variance s^2: Var Re X = (4 / n^2) s^2 sum cos^2 = 2 s^2 / n, likewise Im,
-    // uncorrelated.
-    const double variance = 2.0 * result.noise_rms * result.noise_rms / n;
-    result.fundamental_covariance = {{{variance, 0.0}, {0.0, variance}}};
     return result;
   }
 
- private:
   std::size_t n_;
   int harmonics_;
   std::size_t roots_ = 0;    // n / g
   std::size_t periods_ = 0;  // periods / g
   std::vector<std::complex<double>> twiddle_;
+  std::vector<double> ramp_;       // centred time of each sample
+  std::vector<double> ramp_perp_;  // the ramp less its offset and harmonics
+  ChannelFit ramp_fit_;            // the ramp's offset and harmonics
+  double ramp_perp_norm2_ = 0;
 };
 
 // Both channels by one least-squares fit of offset (+ drift) + harmonics 1..H at the commanded
@@ -201,7 +276,7 @@ std::array<ChannelFit, 2> least_squares_fit(const DwellSignals& dwell, int harmo
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto ti = t[static_cast<std::size_t>(i)];
     a(i, 0) = 1.0;
-    if (fit_drift) a(i, 1) = (ti - t_mid) / half_span;  // scaled to [-1, 1]
+    if (fit_drift) a(i, 1) = centred_time(ti, t_mid, half_span);
     const std::complex<double> z = std::polar(1.0, omega * (ti - t0));
     std::complex<double> zh = z;
     for (int h = 1; h <= harmonics; ++h) {
@@ -222,12 +297,6 @@ std::array<ChannelFit, 2> least_squares_fit(const DwellSignals& dwell, int harmo
   const Eigen::Matrix2d unit_covariance = (r_inverse.middleRows(first_harmonic, 2) *
                                            r_inverse.middleRows(first_harmonic, 2).transpose());
 
-  // The drift test asks about the mean, so a fitted drift is put back into the residual.
-  if (fit_drift) residual += a.col(1) * beta.row(1);
-  std::size_t first_half = 0;
-  while (first_half < t.size() && t[first_half] < t_mid)
-    ++first_half;
-
   std::array<ChannelFit, 2> fits;
   std::vector<double> column(t.size());
   for (Eigen::Index c = 0; c < 2; ++c) {
@@ -241,8 +310,11 @@ std::array<ChannelFit, 2> least_squares_fit(const DwellSignals& dwell, int harmo
     }
     for (std::size_t i = 0; i < t.size(); ++i)
       column[i] = residual(static_cast<Eigen::Index>(i), c);
-    finish_residual(fit, column, std::clamp<std::size_t>(first_half, 1, t.size() - 1),
-                    static_cast<std::size_t>(p));
+    fit.noise_rms = residual_rms(column, static_cast<std::size_t>(p));
+    if (fit_drift) {
+      fit.drift = 2 * beta(1, c);  // the column runs from -1 to 1
+      fit.drift_standard_error = 2 * fit.noise_rms * r_inverse.row(1).norm();
+    }
     const double s2 = fit.noise_rms * fit.noise_rms;
     // (Re X, Im X) = (c, -s): the cross term changes sign.
     fit.fundamental_covariance = {{{s2 * unit_covariance(0, 0), -s2 * unit_covariance(0, 1)},
@@ -264,9 +336,17 @@ Cov2 propagate(std::complex<double> a, const Cov2& c) {
 }
 
 bool drifts(const ChannelFit& fit, const DwellEstimationOptions& options) {
-  const double difference = std::abs(fit.half_mean_difference);
-  return difference > options.drift_threshold_sigma * fit.half_mean_standard_error &&
-         difference > options.drift_min_relative * std::abs(fit.harmonics.front());
+  const double change = std::abs(fit.drift);
+  return change > options.drift_threshold_sigma * fit.drift_standard_error &&
+         change > options.drift_min_relative * std::abs(fit.harmonics.front());
+}
+
+// The 99 % band of chi2_nu / nu (Wilson-Hilferty): a variance ratio inside it is white noise.
+bool inside_white_band(double ratio, double nu) {
+  const double z = 2.5758293035489;  // two-sided 99 %
+  const double c = 2.0 / (9.0 * nu);
+  const auto quantile = [&](double zz) { return std::pow(1 - c + zz * std::sqrt(c), 3); };
+  return ratio >= quantile(-z) && ratio <= quantile(z);
 }
 
 }  // namespace
@@ -322,14 +402,25 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
   if (dft) {
     const WholePeriodDft transform(window_n, window_periods, harmonics);
     std::vector<double> residual;
-    fits[0] = transform.fit(dwell.force_n, residual);
-    fits[1] = transform.fit(dwell.displacement_m, residual);
+    fits[0] = transform.fit(dwell.force_n, options.fit_linear_drift, options.colour_bins_each_side,
+                            residual);
+    fits[1] = transform.fit(dwell.displacement_m, options.fit_linear_drift,
+                            options.colour_bins_each_side, residual);
     summary.method = FundamentalMethod::kSingleBinDft;
     summary.samples_used = window_n;
     summary.samples_dropped = n_total - window_n;
     n_periods = static_cast<double>(window_periods);
   } else {
-    fits = least_squares_fit(dwell, harmonics, options.fit_linear_drift);
+    // The drift is always estimated, for its flag; it is removed from the estimate as asked.
+    fits = least_squares_fit(dwell, harmonics, true);
+    if (!options.fit_linear_drift) {
+      auto kept = least_squares_fit(dwell, harmonics, false);
+      for (std::size_t c = 0; c < 2; ++c) {
+        kept[c].drift = fits[c].drift;
+        kept[c].drift_standard_error = fits[c].drift_standard_error;
+      }
+      fits = std::move(kept);
+    }
     summary.method = FundamentalMethod::kLeastSquares;
     summary.samples_used = n_total;
     n_periods = periods_total;
@@ -362,13 +453,39 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
   point.amplitude_m = dwell.amplitude_m;
   point.frequency_hz = dwell.frequency_hz;
   point.stiffness_n_per_m = stiffness;
-  point.k_uncertainty_n_per_m = std::sqrt(from_force[0][0] + from_displacement[0][0]);
-  point.k2_uncertainty_n_per_m = std::sqrt(from_force[1][1] + from_displacement[1][1]);
+  const double white_k_variance = from_force[0][0] + from_displacement[0][0];
+  const double white_k2_variance = from_force[1][1] + from_displacement[1][1];
+  summary.white_k_uncertainty_n_per_m = std::sqrt(white_k_variance);
+  summary.white_k2_uncertainty_n_per_m = std::sqrt(white_k2_variance);
+  // The white-noise formula, each channel's share scaled by its noise's colour where that is
+  // outside white noise's 99 % band (32 degrees of freedom on the rig's plan: a colour ratio
+  // within 0.5-1.7 is white noise's scatter, and is not applied, since weights that scatter move a
+  // fit whose residual holds any model error more than the noise does).
+  const auto colour = [](const ChannelFit& fit) {
+    return fit.colour_degrees_of_freedom > 0 &&
+                   !inside_white_band(fit.colour_ratio, fit.colour_degrees_of_freedom)
+               ? fit.colour_ratio
+               : 1.0;
+  };
+  const double force_colour = colour(force), displacement_colour = colour(displacement);
+  summary.colour_applied = force_colour != 1 || displacement_colour != 1;
+  summary.colour_bins = static_cast<std::size_t>(force.colour_degrees_of_freedom / 2);
+  summary.force_noise_colour = std::sqrt(force.colour_ratio);
+  summary.displacement_noise_colour = std::sqrt(displacement.colour_ratio);
+  point.k_uncertainty_n_per_m =
+      std::sqrt(force_colour * from_force[0][0] + displacement_colour * from_displacement[0][0]);
+  point.k2_uncertainty_n_per_m =
+      std::sqrt(force_colour * from_force[1][1] + displacement_colour * from_displacement[1][1]);
   point.n_periods = n_periods;
-  double distortion_power = 0;
-  for (std::size_t h = 1; h < force.harmonics.size(); ++h)
-    distortion_power += std::norm(force.harmonics[h]);
-  point.thd = std::sqrt(distortion_power) / std::abs(f1);
+  const auto thd = [](const std::vector<std::complex<double>>& phasors) {
+    double distortion_power = 0;
+    for (std::size_t h = 1; h < phasors.size(); ++h)
+      distortion_power += std::norm(phasors[h]);
+    return std::sqrt(distortion_power) / std::abs(phasors.front());
+  };
+  point.thd = thd(force.harmonics);
+  point.displacement_thd = thd(displacement.harmonics);
+  point.force_drift_n = force.drift;
   // Finite samples can still overflow or underflow on the way (squares of 1e200, a stiffness of
   // 1e303 times its variance): the dwell is refused rather than written as inf or NaN.
   const auto require_finite = [&](double value, const char* what) {
@@ -383,6 +500,8 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
   require_finite(*point.k_uncertainty_n_per_m, "the uncertainty of k");
   require_finite(*point.k2_uncertainty_n_per_m, "the uncertainty of k'");
   if (point.thd) require_finite(*point.thd, "the force's THD");
+  require_finite(*point.displacement_thd, "the displacement's THD");
+  require_finite(*point.force_drift_n, "the force's drift");
 
   const auto flag = [&](std::string_view name) { point.flags.emplace_back(name); };
   if (!whole_periods) flag(dwell_flags::kNotWholePeriods);
@@ -419,7 +538,16 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
                                               : "whole periods are not whole samples")
             << ")";
   }
-  message << ", " << harmonics << " harmonics; flags:";
+  message << ", " << harmonics << " harmonics, uncertainty from ";
+  message << "the residual as white noise";
+  if (summary.colour_bins > 0) {
+    message << (summary.colour_applied ? " scaled to" : " (checked on") << " the noise in the "
+            << 2 * summary.colour_bins << " bins beside the fundamental: force x"
+            << summary.force_noise_colour << ", displacement x" << summary.displacement_noise_colour
+            << (summary.colour_applied ? "" : ", white)");
+  }
+  if (options.fit_linear_drift) message << ", linear drift removed";
+  message << "; flags:";
   if (point.flags.empty()) message << " none";
   for (const auto& name : point.flags)
     message << " " << name;

@@ -28,6 +28,8 @@ struct FrfPoint {
   std::optional<double> k_uncertainty_n_per_m;   // standard uncertainty of k = Re K*
   std::optional<double> k2_uncertainty_n_per_m;  // standard uncertainty of k' = Im K*
   std::optional<double> thd;                     // total harmonic distortion of the force
+  std::optional<double> displacement_thd;        // ...of the displacement (the drive's distortion)
+  std::optional<double> force_drift_n;           // change of the force's mean over the dwell
   std::optional<double> n_periods;               // periods the point was taken over
   std::vector<std::string> flags;                // quality flags (see signal.hpp)
   std::map<std::string, double> extra;           // further columns, by column name (unit in name)

@@ -16,10 +16,14 @@
 // - otherwise a linear least-squares fit of offset (+ linear drift, optional) + cosine and sine
 //   at the fundamental and harmonics 2..H over all samples, which needs neither whole periods
 //   nor uniform sampling.
-// Noise: the residual of each channel after offset and harmonics 1..H, divided by its degrees
-// of freedom (samples - fitted parameters); propagated to first order through F1 / Y1 with both
-// channels noisy (white noise on a DFT bin: variance 2 sigma^2 / N on Re and Im of the
-// amplitude; least squares: sigma^2 (A^T A)^-1).
+// Both fit a linear drift of each channel's mean with the harmonics (a creeping load cell, a
+// warming bridge) and remove it.
+// Uncertainty: the residual of each channel after offset, drift and harmonics, divided by its
+// degrees of freedom (samples - fitted parameters), propagated to first order through F1 / Y1
+// with both channels noisy as white noise (a DFT bin: variance 2 sigma^2 / N on Re and Im of the
+// amplitude; least squares: sigma^2 (A^T A)^-1). On the DFT path the residual's spectrum in the
+// bins beside the fundamental's (the noise the fundamental sees) checks each channel's share,
+// and scales it where the noise is not white.
 
 #include <complex>
 #include <cstddef>
@@ -62,9 +66,11 @@ struct DwellEstimationOptions {
   // Highest harmonic fitted (and used in the THD); capped below the Nyquist frequency, i.e.
   // h < samples_per_period / 2.
   int harmonics = 10;
-  // Least-squares path only: also fit a linear drift of each channel. Off by default so that
-  // both paths estimate the same model; a drift is flagged either way.
-  bool fit_linear_drift = false;
+  // Fit a linear drift of each channel's mean with the harmonics and remove it from the estimate
+  // (both paths). A ramp over whole periods is not orthogonal to the harmonics: a force drifting
+  // 2 N over 32 periods would move F1 by 2 / (32 pi) N in quadrature, 0.1 % of k' at 0.05 mm.
+  // The drift is estimated and flagged either way.
+  bool fit_linear_drift = true;
   // Take the least-squares path even where the DFT applies (to fit a drift, or to compare).
   bool force_least_squares = false;
   // Samples are uniform when every step is within this fraction of the mean step (printed
@@ -73,6 +79,12 @@ struct DwellEstimationOptions {
   // A window is a whole number of periods when periods x samples_per_period is within this many
   // samples of an integer (leakage is then of the order tolerance / N, far below the noise).
   double whole_period_tolerance_samples = 1e-2;
+  // The uncertainty of K* is the residual's RMS propagated as white noise, checked (DFT path)
+  // against the residual's power in this many bins on each side of the fundamental's,
+  // f (1 +- j / periods): where a channel's power there is outside white noise's 99 % band,
+  // its share is scaled to it, so that correlated or coloured noise gives an honest sigma. 0
+  // turns the check off.
+  std::size_t colour_bins_each_side = 8;
   // Below this many periods in the estimate, the point is flagged few_periods (Table 3: 32).
   double requested_periods = 32;
   // Relative tolerance of the measured displacement amplitude against the commanded one.
@@ -104,7 +116,19 @@ struct DwellEstimationSummary {
   std::size_t samples_dropped = 0;  // trailing samples beyond the whole periods (DFT path)
   int harmonics = 0;                // harmonics fitted, after the Nyquist cap
   double samples_per_period = 0;    // 1 / (f * mean step)
-  std::string message;              // one line: the method chosen, why, and the flags
+  // DFT bins beside the fundamental's, per channel, that checked the noise's colour (0: not
+  // checked, least-squares path).
+  std::size_t colour_bins = 0;
+  // The noise's amplitude there over white noise's of the same RMS, per channel (1 for white
+  // noise, 2.1 for AR(1) noise of coefficient 0.9 at 32 points per period).
+  double force_noise_colour = 1;
+  double displacement_noise_colour = 1;
+  // Whether the uncertainties were scaled by a colour (it is outside white noise's band).
+  bool colour_applied = false;
+  // The white-noise formula's uncertainties.
+  double white_k_uncertainty_n_per_m = 0;
+  double white_k2_uncertainty_n_per_m = 0;
+  std::string message;  // one line: the method chosen, why, and the flags
 };
 
 struct DwellEstimate {
