@@ -33,8 +33,8 @@ void decide(DiagnosisReport& report, const DiagnosisOptions& options) {
         });
   }
   report.extended = *chosen;
-  report.gain =
-      report.extended.heldout_rms > 0 ? base.heldout_rms / report.extended.heldout_rms : 1;
+  // The cause's own gain: a nuisance kept on top of it (fit_nuisances_on_leader) is not its.
+  report.gain = chosen == &base ? 1.0 : chosen->gain;
 }
 
 }  // namespace hem::diagnosis_stages

@@ -12,11 +12,29 @@ double seconds_since(Clock::time_point start) {
 
 }  // namespace diagnosis_stages
 
+namespace {
+
+// The points in the order they were measured, which is the order they are given in: each gets
+// its position in the test (-1/2 first, 1/2 last) where it has none, for the drift through the
+// test (a nuisance).
+DiagnosisInput with_test_positions(const DiagnosisInput& given) {
+  DiagnosisInput input = given;
+  const std::size_t n = input.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& position = input.points[i].test_position;
+    if (!position) position = n > 1 ? static_cast<double>(i) / static_cast<double>(n - 1) - 0.5 : 0;
+  }
+  return input;
+}
+
+}  // namespace
+
 // The flow: the paper's method, the baseline, every candidate, the pairs, the decision, the
 // report. The stages are in diagnosis_stages.hpp, each in a file of its own.
-DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& options) {
+DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& options) {
   using namespace diagnosis_stages;
   const auto started = Clock::now();
+  const DiagnosisInput input = with_test_positions(given);
   const Progress progress = [&](double fraction, const std::string& stage) {
     if (options.progress) options.progress(fraction, stage);
   };
@@ -39,13 +57,18 @@ DiagnosisReport diagnose(const DiagnosisInput& input, const DiagnosisOptions& op
   report.describing_function = describing_function_cost(report.baseline, input.points);
 
   // 1b. The nuisances real data carry, kept in the baseline where the data support them.
-  progress(0.05, "fitting the nuisances (rubber softening with amplitude)");
+  progress(0.05, "fitting the nuisances (rubber softening with amplitude, drift through the test)");
   report.nuisances = fit_nuisances(problem, input, start, report.baseline);
 
   // 2. Every candidate, fitted with the base parameters, then scored on the folds.
   const double total_steps = static_cast<double>(ids.size()) + (options.pairs ? 3.0 : 0.0) + 1.0;
   report.ranking =
       fit_candidates(problem, input, start, report.baseline, ids, total_steps, progress);
+
+  // 2b. The nuisances the baseline could not take, on top of a significant leader.
+  if (!report.ranking.empty() && report.ranking.front().significant) {
+    fit_nuisances_on_leader(problem, input, start, report.ranking.front(), report.nuisances);
+  }
 
   // 3. Pairs of effects, where the leading effect leaves more than the noise.
   if (const ModelScore* leader = pair_leader(report.ranking, options)) {

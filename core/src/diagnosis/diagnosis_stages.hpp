@@ -129,6 +129,15 @@ CandidateContext candidate_context(const DiagnosisInput& input);
 std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& input, Start& start,
                                       ModelScore& base);
 
+// When the leading candidate is significant: each nuisance the baseline did not keep, fitted on
+// top of the leader's model and kept in it where it predicts held-out data significantly better
+// than the leader alone (a drift through the test under a hidden mass: the misfit was too large
+// for the nuisance alone; the leader's model leaves it). The leader's gain stays its own, its
+// held-out numbers are those with the nuisance, so that a pair is tried only where the two
+// leave more than the noise.
+void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, const Start& start,
+                             ModelScore& leader, std::vector<ModelScore>& nuisances);
+
 // ---- The candidates (candidates.cpp) ----
 
 // Every candidate effect fitted on the baseline's parameters and scored, ranked: significant

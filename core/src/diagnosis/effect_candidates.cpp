@@ -41,4 +41,10 @@ const EffectCandidate& effect_candidate(std::string_view id) {
   throw InvalidInput("unknown effect '" + std::string(id) + "'; the effects are " + ids);
 }
 
+const EffectCandidate& candidate_or_nuisance(std::string_view id) {
+  for (const auto& c : nuisance_candidates())
+    if (c.id == id) return c;
+  return effect_candidate(id);
+}
+
 }  // namespace hem

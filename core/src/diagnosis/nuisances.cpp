@@ -58,4 +58,52 @@ std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& in
   return found;
 }
 
+void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, const Start& start,
+                             ModelScore& leader, std::vector<ModelScore>& nuisances) {
+  const auto& options = *problem.options;
+  const CandidateContext context = candidate_context(input);
+  const EffectCandidate& cause = effect_candidate(leader.effect);
+  // The leader's model frees what it freed: the base parameters and the effect's.
+  std::vector<FreeParameter> leader_free = start.base_free;
+  for (auto& f : cause.parameters(leader.params))
+    leader_free.push_back(std::move(f));
+  for (auto& found : nuisances) {
+    if (found.significant) continue;
+    const auto t = Clock::now();
+    const auto& nuisance = candidate_or_nuisance(found.effect);
+    ModelScore model;
+    model.effect = leader.effect;
+    model.magnitude_name = leader.magnitude_name;
+    MountParams p = leader.params;
+    nuisance.add(p, context, 0);
+    auto free = leader_free;
+    for (auto& f : nuisance.parameters(p))
+      free.push_back(std::move(f));
+    try {
+      model.correction = leader.correction;
+      score(problem, model, p, free, &leader);
+      if (!effect_parameters_identified(model, leader_free.size()) ||
+          !better_than(model, leader, options)) {
+        continue;
+      }
+    } catch (const Error&) {
+      continue;  // the leader's model stays as it is
+    }
+    found.significant = true;
+    found.params = model.params;
+    found.magnitude = nuisance.magnitude(model.params);
+    found.gain = model.heldout_rms > 0 ? leader.heldout_rms / model.heldout_rms : 1.0;
+    found.note = "kept on top of the cause: with " + leader.effect +
+                 "'s model it lowers the held-out RMS from " + fixed(leader.heldout_rms, 2) +
+                 " to " + fixed(model.heldout_rms, 2) + " sigma";
+    found.seconds += seconds_since(t);
+    model.magnitude = cause.magnitude(model.params);
+    model.gain = leader.gain;  // the cause's own
+    model.significant = leader.significant;
+    model.identifiable = leader.identifiable;
+    model.seconds = leader.seconds + seconds_since(t);
+    leader = std::move(model);
+  }
+}
+
 }  // namespace hem::diagnosis_stages

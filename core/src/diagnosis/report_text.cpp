@@ -13,6 +13,7 @@
 #include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/pim.hpp"
 #include "hem/model/effect_catalogue.hpp"
+#include "hem/support/chi_square.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 
@@ -178,14 +179,21 @@ std::string magnitude_text(const ModelScore& m) {
   return m.magnitude_name + " = " + general(*m.magnitude, 4);
 }
 
-// The central 99 % band of a reduced chi-square of `dof` degrees of freedom, by the
-// Wilson-Hilferty cube-root normal approximation (within 1e-3 of the exact band above 30 dof).
-std::pair<double, double> reduced_chi_square_band_99(int dof) {
-  if (dof <= 0) return {0.0, std::numeric_limits<double>::infinity()};
-  constexpr double kZ = 2.5758293035489004;  // the normal distribution's 99.5 % quantile
-  const double c = 2.0 / (9.0 * static_cast<double>(dof));
-  const auto at = [&](double q) { return std::pow(1.0 - c + q * std::sqrt(c), 3); };
-  return {std::max(0.0, at(-kZ)), at(kZ)};
+// A nuisance kept in the cause's model, not in the baseline (fit_nuisances_on_cause).
+bool on_top_of_cause(const ModelScore& nuisance) {
+  return nuisance.significant && nuisance.note.rfind("kept on top of the cause", 0) == 0;
+}
+
+// ", with the nuisances the data carry (...)" for the nuisances kept in the baseline, or "".
+std::string kept_nuisances_text(const DiagnosisReport& r) {
+  std::string s;
+  for (const auto& n : r.nuisances) {
+    if (!n.significant || on_top_of_cause(n)) continue;
+    const auto& describe = candidate_or_nuisance(n.effect).describe;
+    s += std::string(s.empty() ? "" : "; ") +
+         (describe ? describe(n.params) : n.effect + " " + magnitude_text(n));
+  }
+  return s.empty() ? s : " with the nuisances the data carry (" + s + ")";
 }
 
 // The residuals of the part-to-part prior: two a rubber part (they are neither points nor, with
@@ -204,7 +212,8 @@ std::string summary_of(const DiagnosisReport& r) {
     const std::string numbers = "held-out RMS " + fixed(base.heldout_rms, 2) +
                                 " sigma, reduced chi-square " + fixed(chi2, 2) +
                                 ", its 99 % band " + fixed(lo, 2) + "-" + fixed(hi, 2);
-    s = "The paper's model, fitted to all " + std::to_string(points) + " points, ";
+    s = "The paper's model" + kept_nuisances_text(r) + ", fitted to all " + std::to_string(points) +
+        " points, ";
     if (chi2 > hi) {
       s += "leaves a misfit beyond the noise (" + numbers +
            "): an unexplained misfit, not attributable to an effect of the catalogue";
@@ -230,7 +239,8 @@ std::string summary_of(const DiagnosisReport& r) {
       s += ", so no cause is named.";
     }
   } else {
-    s = "The paper's model misses the data (held-out RMS " + fixed(base.heldout_rms, 1) + " sigma)";
+    s = "The paper's model" + kept_nuisances_text(r) + " misses the data (held-out RMS " +
+        fixed(base.heldout_rms, 1) + " sigma)";
     if (!r.findings.empty()) {
       s += ": " + r.findings.front().text;
       if (r.findings.size() > 1) s += "; " + r.findings[1].text;
@@ -328,9 +338,15 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
   if (auto note = q_drift_note(input.points)) report.notes.push_back(*note);
   for (const auto& nuisance : report.nuisances) {
     if (!nuisance.significant) continue;
-    std::string note = "A nuisance, kept in the baseline and not a cause: " + nuisance.effect +
-                       " (" + std::string(effect_info(nuisance.effect).summary) + ")";
-    if (nuisance.magnitude) note += "; " + magnitude_text(nuisance);
+    std::string note = std::string(on_top_of_cause(nuisance)
+                                       ? "A nuisance, kept in the cause's model and not a cause: "
+                                       : "A nuisance, kept in the baseline and not a cause: ") +
+                       nuisance.effect + " (" + std::string(effect_info(nuisance.effect).summary) +
+                       ")";
+    if (const auto& describe = candidate_or_nuisance(nuisance.effect).describe)
+      note += ": " + describe(nuisance.params);
+    else if (nuisance.magnitude)
+      note += "; " + magnitude_text(nuisance);
     note += "; it lowers the held-out RMS by a factor " + fixed(nuisance.gain, 2) + ".";
     report.notes.push_back(note);
   }

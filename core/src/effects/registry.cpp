@@ -19,6 +19,7 @@ std::span<const ModelTerm* const> model_terms() {
       &effects::entrained_air_term(),
       &effects::force_sensor_lag_term(),
       &effects::rubber_amplitude_softening_term(),
+      &effects::test_drift_term(),
   };
   return terms;
 }

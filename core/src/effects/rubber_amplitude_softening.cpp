@@ -1,5 +1,6 @@
 // Rubber that softens with amplitude (the Payne effect): a nuisance of real data, never a cause.
 #include <array>
+#include <string>
 
 #include "term_support.hpp"
 #include "terms.hpp"
@@ -65,6 +66,12 @@ EffectCandidate make_candidate() {
     return 100 * r.softening * (kraus(1e-3, r.corner_m) - kraus(0.05e-3, r.corner_m));
   };
   c.magnitude_name = "fall of kr from 0.05 to 1 mm, %";
+  c.describe = [](const MountParams& p) {
+    const auto& r = *p.effects.rubber_amplitude_softening;
+    const double g = kraus(1e-3, r.corner_m) - kraus(0.05e-3, r.corner_m);
+    return "the rubber softens " + percent(r.softening * g) +
+           " from 0.05 to 1 mm and its damping " + "rises " + percent(r.damping_rise * g);
+  };
   return c;
 }
 

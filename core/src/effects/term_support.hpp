@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <optional>
 #include <span>
@@ -96,6 +97,13 @@ inline double value_of(const ModelTerm& term, std::span<const TermValue> values,
   throw InvalidInput("effect " + std::string(term.id()) +
                      (element >= 0 ? " element " + std::to_string(element + 1) : "") +
                      ": missing " + std::string(key));
+}
+
+// A fraction as a percentage with one decimal: 0.0381 -> "3.8 %".
+inline std::string percent(double fraction) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f %%", 100 * fraction);
+  return buffer;
 }
 
 inline FreeParameter log_parameter(std::string key, std::function<double&(MountParams&)> field,

@@ -15,5 +15,6 @@ const ModelTerm& decoupler_term();
 const ModelTerm& entrained_air_term();
 const ModelTerm& force_sensor_lag_term();
 const ModelTerm& rubber_amplitude_softening_term();
+const ModelTerm& test_drift_term();
 
 }  // namespace hem::effects

@@ -16,6 +16,7 @@
 #include "hem/model/harmonic_balance.hpp"
 #include "hem/model/model_term.hpp"
 #include "hem/model/multi_harmonic_balance.hpp"
+#include "hem/model/test_drift.hpp"
 #include "hem/model/time_domain.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/invariant.hpp"
@@ -72,6 +73,28 @@ class Coordinates {
   std::vector<double> start_values_;
 };
 
+// The model of each point: one for all points, or where the parameters drift through the test
+// one per point, the mount as it was at that point's dwell (hem/model/test_drift.hpp).
+template <class Model>
+class PointModels {
+ public:
+  PointModels(const MountParams& params, std::span<const FrfPoint> points) {
+    if (!drifts_through_test(params)) {
+      models_.emplace_back(params);
+      return;
+    }
+    models_.reserve(points.size());
+    for (const auto& point : points)
+      models_.emplace_back(drifted_to(params, point.test_position));
+  }
+  const Model& at(std::size_t i) const {
+    return models_.size() == 1 ? models_.front() : models_[i];
+  }
+
+ private:
+  std::vector<Model> models_;
+};
+
 struct Residuals {
   const Coordinates* coordinates;
   const ModelFitData* data;
@@ -88,7 +111,7 @@ struct Residuals {
   bool operator()(double const* const* parameters, double* out) const {
     try {
       const MountParams p = coordinates->params(parameters[0]);
-      const HarmonicBalanceModel model(p);
+      const PointModels<HarmonicBalanceModel> models(p, data->points);
       std::size_t r = 0;
       const auto add = [&](const FrfPoint& point, std::complex<double> k) {
         const std::complex<double> d = k - point.stiffness_n_per_m;
@@ -100,8 +123,8 @@ struct Residuals {
       for (std::size_t i = 0; i < data->points.size(); ++i) {
         const auto& point = data->points[i];
         auto& previous = previous_amplitudes[i];
-        const auto solution =
-            model.solve(point.frequency_hz, point.amplitude_m, previous ? &*previous : nullptr);
+        const auto solution = models.at(i).solve(point.frequency_hz, point.amplitude_m,
+                                                 previous ? &*previous : nullptr);
         previous = solution.amplitudes;
         std::complex<double> k = solution.stiffness_n_per_m;
         if (!data->correction.empty()) k *= data->correction[i];
@@ -246,11 +269,11 @@ double estimate_rubber_part_scatter(std::span<const FrfPoint> points,
 std::vector<std::complex<double>> predict(const MountParams& params,
                                           std::span<const FrfPoint> points,
                                           std::span<const std::complex<double>> correction) {
-  const HarmonicBalanceModel model(params);
+  const PointModels<HarmonicBalanceModel> models(params, points);
   std::vector<std::complex<double>> out;
   out.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    std::complex<double> k = model.stiffness(points[i].frequency_hz, points[i].amplitude_m);
+    std::complex<double> k = models.at(i).stiffness(points[i].frequency_hz, points[i].amplitude_m);
     if (!correction.empty()) k *= correction[i];
     out.push_back(k);
   }
@@ -261,7 +284,7 @@ namespace {
 
 std::vector<std::complex<double>> time_domain_correction(const MountParams& params,
                                                          std::span<const FrfPoint> points) {
-  const HarmonicBalanceModel model(params);
+  const PointModels<HarmonicBalanceModel> models(params, points);
   TimeDomainOptions options;
   options.harmonics = 1;
   // Bounded work: a fit may ask for a membrane that rattles on a stiff cage, whose periodic
@@ -283,8 +306,8 @@ std::vector<std::complex<double>> time_domain_correction(const MountParams& para
     const auto& p = points[i];
     if (options.min_steps_per_contact_period * contact_hz / p.frequency_hz > 20000) return;
     try {
-      const auto td = simulate_dwell(params, p.frequency_hz, p.amplitude_m, options);
-      const auto hb = model.stiffness(p.frequency_hz, p.amplitude_m);
+      const auto td = simulate_dwell(models.at(i).params(), p.frequency_hz, p.amplitude_m, options);
+      const auto hb = models.at(i).stiffness(p.frequency_hz, p.amplitude_m);
       if (td.summary.converged && std::isfinite(std::abs(td.stiffness_n_per_m / hb))) {
         out[i] = td.stiffness_n_per_m / hb;
       }
@@ -306,13 +329,13 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
   if (method == CorrectionMethod::time_domain || contributions(params.effects).decoupler) {
     return time_domain_correction(params, points);
   }
-  const MultiHarmonicBalanceModel model(params);
+  const PointModels<MultiHarmonicBalanceModel> models(params, points);
   // The points are independent: each on a core of its own, into its own slot.
   std::vector<std::complex<double>> out(points.size(), 1.0);
   parallel_for(points.size(), [&](std::size_t i) {
     const auto& p = points[i];
     try {
-      const auto s = model.solve(p.frequency_hz, p.amplitude_m);
+      const auto s = models.at(i).solve(p.frequency_hz, p.amplitude_m);
       const std::complex<double> ratio = s.stiffness_n_per_m / s.one_harmonic_stiffness_n_per_m;
       if (s.converged && std::isfinite(ratio.real()) && std::isfinite(ratio.imag())) out[i] = ratio;
     } catch (const Error&) {

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include "hem/model/test_drift.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/thread_pool.hpp"
 #include "hem/support/units.hpp"
@@ -38,6 +39,13 @@ void check_options(const RigOptions& o) {
   if (!(o.scatter_rel >= 0) || !std::isfinite(o.scatter_rel) || o.scatter_rel > 0.3) {
     throw InvalidInput("rig scatter must be a fraction from 0 to 0.3, got " +
                        std::to_string(o.scatter_rel));
+  }
+  if (!(o.noise_ar1 >= 0) || !(o.noise_ar1 < 1)) {
+    throw InvalidInput("rig noise correlation (AR(1) coefficient) must be in [0, 1), got " +
+                       std::to_string(o.noise_ar1));
+  }
+  if (!std::isfinite(o.force_offset_n) || !std::isfinite(o.force_drift_n)) {
+    throw InvalidInput("rig force offset and drift must be finite");
   }
 }
 
@@ -109,7 +117,12 @@ RigRun run_rig(const MountParams& params, std::span<const DwellPlan> plan,
   run.settling.resize(plan.size());
   parallel_for(plan.size(), [&](std::size_t i) {
     const auto& dwell_plan = plan[i];
-    auto result = simulate_dwell(run.truth, dwell_plan.frequency_hz, dwell_plan.amplitude_m, td);
+    // The mount as it is at this dwell of the test (a drift through the test, if the parameters
+    // carry one).
+    const double position =
+        plan.size() > 1 ? static_cast<double>(i) / static_cast<double>(plan.size() - 1) - 0.5 : 0;
+    auto result = simulate_dwell(drifted_to(run.truth, position), dwell_plan.frequency_hz,
+                                 dwell_plan.amplitude_m, td);
     DwellSignals& dwell = run.dwells[i];
     dwell.amplitude_m = dwell_plan.amplitude_m;
     dwell.frequency_hz = dwell_plan.frequency_hz;
@@ -121,9 +134,23 @@ RigRun run_rig(const MountParams& params, std::span<const DwellPlan> plan,
       std::normal_distribution<double> normal(0.0, 1.0);
       const double sigma_y = options.noise_rel * rms(dwell.displacement_m);
       const double sigma_f = options.noise_rel * rms(dwell.force_n);
+      // AR(1): e_k = phi e_{k-1} + sqrt(1 - phi^2) w_k keeps the variance; started in its
+      // stationary distribution.
+      const double phi = options.noise_ar1, innovation = std::sqrt(1 - phi * phi);
+      double ey = normal(rng), ef = normal(rng);
       for (std::size_t k = 0; k < dwell.time_s.size(); ++k) {
-        dwell.displacement_m[k] += sigma_y * normal(rng);
-        dwell.force_n[k] += sigma_f * normal(rng);
+        dwell.displacement_m[k] += sigma_y * ey;
+        dwell.force_n[k] += sigma_f * ef;
+        ey = phi * ey + innovation * normal(rng);
+        ef = phi * ef + innovation * normal(rng);
+      }
+    }
+    if (options.force_offset_n != 0 || options.force_drift_n != 0) {
+      const std::size_t n = dwell.time_s.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        dwell.force_n[k] +=
+            options.force_offset_n + options.force_drift_n * static_cast<double>(k) /
+                                         static_cast<double>(std::max<std::size_t>(n - 1, 1));
       }
     }
     run.settling[i] = result.summary;

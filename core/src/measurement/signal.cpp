@@ -11,6 +11,7 @@
 
 #include "hem/io/frf_csv.hpp"
 #include "hem/measurement/dynamic_properties.hpp"
+#include "hem/support/chi_square.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 
@@ -341,12 +342,10 @@ bool drifts(const ChannelFit& fit, const DwellEstimationOptions& options) {
          change > options.drift_min_relative * std::abs(fit.harmonics.front());
 }
 
-// The 99 % band of chi2_nu / nu (Wilson-Hilferty): a variance ratio inside it is white noise.
+// A ratio of variances with nu degrees of freedom inside white noise's 99 % band.
 bool inside_white_band(double ratio, double nu) {
-  const double z = 2.5758293035489;  // two-sided 99 %
-  const double c = 2.0 / (9.0 * nu);
-  const auto quantile = [&](double zz) { return std::pow(1 - c + zz * std::sqrt(c), 3); };
-  return ratio >= quantile(-z) && ratio <= quantile(z);
+  const auto [lo, hi] = reduced_chi_square_band_99(nu);
+  return ratio >= lo && ratio <= hi;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
 
 #include "hem/io/frf_csv.hpp"
@@ -18,7 +19,8 @@
 namespace hem {
 namespace {
 
-// The mount as an ODE on the half-step grid of one period, y1 = Y1 sin(w t) from tables.
+// The mount as an ODE on the half-step grid of one period, y1 = Y1 sin(w t) (plus the drive's
+// harmonics, when the options give any) from tables.
 // State: y2, y2' (track), xd, xd' (decoupler fluid), z1..z3 (Maxwell elements).
 class MountSystem {
  public:
@@ -28,18 +30,31 @@ class MountSystem {
   static constexpr std::size_t kDecoupler = 2, kMaxwell = 4;
 
   MountSystem(const MountParams& p, double frequency_hz, double amplitude_m, int steps_per_period,
-              double fluid_scale_m, double contact_smoothing)
+              double fluid_scale_m, double contact_smoothing,
+              std::span<const DriveHarmonic> drive_harmonics)
       : p_(p),
         dynamics_(p, contact_smoothing),
         omega_(units::hz_to_rad_per_s(frequency_hz)),
         amplitude_(amplitude_m),
         fluid_scale_(fluid_scale_m),
-        sin_(static_cast<std::size_t>(2 * steps_per_period + 1)),
-        cos_(sin_.size()) {
-    for (std::size_t j = 0; j < sin_.size(); ++j) {
+        y_(static_cast<std::size_t>(2 * steps_per_period + 1)),
+        rate_(y_.size()),
+        acceleration_(y_.size()) {
+    // y = Y1 Im(e^{j theta} + sum c_h e^{j h theta}).
+    for (std::size_t j = 0; j < y_.size(); ++j) {
       const double phase = units::kPi * static_cast<double>(j) / steps_per_period;
-      sin_[j] = std::sin(phase);
-      cos_[j] = std::cos(phase);
+      std::complex<double> y = std::polar(1.0, phase), rate = y * omega_,
+                           acceleration = -y * omega_ * omega_;
+      for (const auto& h : drive_harmonics) {
+        const double w = h.order * omega_;
+        const std::complex<double> yh = h.relative * std::polar(1.0, h.order * phase);
+        y += yh;
+        rate += yh * w;  // Im(j w c e^{j h theta}) = Re(w c e^{...}): the real part, below
+        acceleration -= yh * w * w;
+      }
+      y_[j] = amplitude_ * y.imag();
+      rate_[j] = amplitude_ * rate.real();
+      acceleration_[j] = amplitude_ * acceleration.imag();
     }
     maxwell_ = dynamics_.terms().maxwell;
     const auto scale = dynamics_.terms().rubber_at(amplitude_m);
@@ -49,8 +64,8 @@ class MountSystem {
 
   void derivative(const State& x, State& dxdt, int half_step) const {
     const auto j = static_cast<std::size_t>(half_step);
-    const double y1 = amplitude_ * sin_[j];
-    const double y1_rate = amplitude_ * omega_ * cos_[j];
+    const double y1 = y_[j];
+    const double y1_rate = rate_[j];
     const auto [track, decoupler] = dynamics_.accelerations(fluid(x), y1, y1_rate);
     dxdt[0] = x[1];
     dxdt[1] = track;
@@ -62,17 +77,17 @@ class MountSystem {
     }
   }
 
-  double drive(int step) const { return amplitude_ * sin_[static_cast<std::size_t>(2 * step)]; }
+  double drive(int step) const { return y_[static_cast<std::size_t>(2 * step)]; }
 
   // The force at the top, Eq. (17) with the chamber pressure: f1 = mr y1'' + F_rubber - Ap p1.
   double output(const State& x, int step) const {
     const auto j = static_cast<std::size_t>(2 * step);
-    const double y1 = amplitude_ * sin_[j];
-    const double y1_rate = amplitude_ * omega_ * cos_[j];
+    const double y1 = y_[j];
+    const double y1_rate = rate_[j];
     double rubber = kr_ * y1 + br_ * y1_rate;
     for (std::size_t i = 0; i < maxwell_.size(); ++i)
       rubber += maxwell_[i].k_n_per_m * x[kMaxwell + i];
-    return -dynamics_.mass() * omega_ * omega_ * y1 + rubber -
+    return dynamics_.mass() * acceleration_[j] + rubber -
            p_.Ap_m2 * dynamics_.pressures(fluid(x), y1, y1_rate).first;
   }
 
@@ -109,7 +124,7 @@ class MountSystem {
   double omega_, amplitude_, fluid_scale_;
   double kr_ = 0, br_ = 0;  // the rubber's at this dwell's amplitude
   std::vector<MaxwellElement> maxwell_;
-  std::vector<double> sin_, cos_;
+  std::vector<double> y_, rate_, acceleration_;  // the drive on the half-step grid
 };
 
 // The fastest motions of the model: the free oscillation of the fluid (track and decoupler)
@@ -256,6 +271,19 @@ void check_options(const TimeDomainOptions& o) {
     throw InvalidInput("min_steps_per_period must be at least samples_per_period");
   }
   if (o.recorded_periods < 1) throw InvalidInput("recorded_periods must be at least 1");
+  for (const auto& h : o.drive_harmonics) {
+    if (h.order < 2 || 2 * h.order >= o.samples_per_period) {
+      throw InvalidInput(
+          "a drive harmonic's order must be from 2 to below half the samples per "
+          "period, got " +
+          std::to_string(h.order));
+    }
+    if (!std::isfinite(std::abs(h.relative)) || std::abs(h.relative) > 0.5) {
+      throw InvalidInput("drive harmonic " + std::to_string(h.order) +
+                         ": its relative amplitude must be finite and at most 0.5, got " +
+                         format_number(std::abs(h.relative)));
+    }
+  }
   if (o.harmonics < 1) throw InvalidInput("harmonics must be at least 1");
   if (!(o.settle_tolerance_rel > 0)) throw InvalidInput("settle_tolerance_rel must be positive");
   if (!(o.decoupler_contact_smoothing >= 0 && o.decoupler_contact_smoothing <= 1)) {
@@ -333,7 +361,7 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   const double fluid_scale =
       std::abs(hf) * amplitude_m > 0 ? std::abs(hf) * amplitude_m : amplitude_m;
   const MountSystem system(params, frequency_hz, amplitude_m, steps, fluid_scale,
-                           options.decoupler_contact_smoothing);
+                           options.decoupler_contact_smoothing, options.drive_harmonics);
   const TermContributions& terms = system.terms();
   MountSystem::State start{};
   start[0] = amplitude_m * hf.imag();

@@ -21,8 +21,11 @@ using test::sample1;
 TEST(Nuisances, AreNotCandidateCauses) {
   for (const auto& c : effect_candidates())
     EXPECT_NE(c.id, "rubber_amplitude_softening");
-  ASSERT_EQ(nuisance_candidates().size(), 1u);
-  EXPECT_EQ(nuisance_candidates().front().id, "rubber_amplitude_softening");
+  ASSERT_EQ(nuisance_candidates().size(), 2u);
+  EXPECT_EQ(nuisance_candidates()[0].id, "rubber_amplitude_softening");
+  EXPECT_EQ(nuisance_candidates()[1].id, "test_drift");
+  for (const auto& c : effect_candidates())
+    EXPECT_NE(c.id, "test_drift");
 }
 
 #if !HEM_TESTS_SANITIZED
@@ -50,11 +53,59 @@ TEST(Nuisances, RubberSofteningIsKeptInTheBaselineNotNamed) {
 
 TEST(Nuisances, NullDataKeepNone) {
   const DiagnosisReport r = diagnose(study::rig_input(sample1(), 52, true));
-  const ModelScore* softening = nuisance_named(r, "rubber_amplitude_softening");
-  ASSERT_NE(softening, nullptr);
-  EXPECT_FALSE(softening->significant) << softening->note;
+  for (const auto& c : nuisance_candidates()) {
+    const ModelScore* nuisance = nuisance_named(r, std::string(c.id));
+    ASSERT_NE(nuisance, nullptr) << c.id;
+    EXPECT_FALSE(nuisance->significant) << c.id << ": " << nuisance->note;
+  }
   EXPECT_FALSE(r.baseline.params.effects.rubber_amplitude_softening.has_value());
+  EXPECT_FALSE(r.baseline.params.effects.test_drift.has_value());
   EXPECT_EQ(r.cause, "none");
+}
+
+// kr falls 3 % and the viscosity 10 % from the first dwell of Table 3 to the last: it looked
+// like a drive-point mass (frequency rises within each sweep). With the dwells' order the drift
+// is the baseline's, measured, and nothing is named.
+TEST(Nuisances, ADriftThroughTheTestIsKeptInTheBaselineNotNamed) {
+  const MountParams truth = study::with_hidden_effect(sample1(), "test_drift", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 54, true));
+  const ModelScore* drift = nuisance_named(r, "test_drift");
+  ASSERT_NE(drift, nullptr);
+  std::printf("drift: cause %s, kept %d, gain %.2f, baseline %.2f sigma\n", r.cause.c_str(),
+              drift->significant, drift->gain, r.baseline.heldout_rms);
+  EXPECT_EQ(r.cause, "none") << r.summary;
+  EXPECT_TRUE(drift->significant);
+  ASSERT_TRUE(r.baseline.params.effects.test_drift.has_value());
+  EXPECT_NEAR(r.baseline.params.effects.test_drift->stiffness_fall, 0.03, 0.003);
+  EXPECT_NEAR(r.baseline.params.effects.test_drift->viscosity_fall, 0.10, 0.02);
+  EXPECT_GT(drift->gain, 4);
+  EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
+  EXPECT_TRUE(test::contains(r.summary, "with the nuisances the data carry (kr fell 3.0 %") ||
+              test::contains(r.summary, "with the nuisances the data carry (kr fell 2.9 %") ||
+              test::contains(r.summary, "with the nuisances the data carry (kr fell 3.1 %"))
+      << r.summary;
+}
+
+TEST(Nuisances, AMassUnderADriftIsStillNamedAndSized) {
+  MountParams truth = study::with_hidden_effect(sample1(), "test_drift", 1);
+  truth = study::with_hidden_effect(truth, "drive_point_mass", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(truth, 55, true));
+  std::printf("drift + mass: cause %s, gain %.1f\n", r.cause.c_str(), r.gain);
+  EXPECT_EQ(r.cause, "drive_point_mass") << r.summary;
+  EXPECT_EQ(r.causes.size(), 1u) << r.summary;
+  // The misfit is the mass's: the drift is kept on top of it, in the cause's model.
+  EXPECT_FALSE(r.baseline.params.effects.test_drift.has_value());
+  ASSERT_TRUE(r.extended.params.effects.test_drift.has_value());
+  EXPECT_NEAR(r.extended.params.effects.test_drift->stiffness_fall, 0.03, 0.005);
+  EXPECT_NEAR(r.extended.heldout_rms, 1.0, 0.3);
+  ASSERT_NE(nuisance_named(r, "test_drift"), nullptr);
+  EXPECT_TRUE(nuisance_named(r, "test_drift")->significant);
+  bool reported = false;
+  for (const auto& note : r.notes)
+    reported = reported || test::contains(note, "A nuisance, kept in the cause's model");
+  EXPECT_TRUE(reported);
+  ASSERT_TRUE(r.extended.magnitude.has_value());
+  EXPECT_NEAR(*r.extended.magnitude / study::hidden_magnitude(truth, "drive_point_mass"), 1.0, 0.1);
 }
 
 TEST(Nuisances, AnEffectUnderTheNuisanceIsStillNamed) {
@@ -63,6 +114,7 @@ TEST(Nuisances, AnEffectUnderTheNuisanceIsStillNamed) {
   const DiagnosisReport r = diagnose(study::rig_input(truth, 53, true));
   std::printf("softening + mass: cause %s, gain %.1f\n", r.cause.c_str(), r.gain);
   EXPECT_EQ(r.cause, "drive_point_mass") << r.summary;
+  EXPECT_EQ(r.causes.size(), 1u) << r.summary;  // no false second cause
   ASSERT_TRUE(r.extended.magnitude.has_value());
   EXPECT_NEAR(*r.extended.magnitude / study::hidden_magnitude(truth, "drive_point_mass"), 1.0, 0.2);
 }

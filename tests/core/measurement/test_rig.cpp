@@ -3,12 +3,15 @@
 
 #include "hem/measurement/rig.hpp"
 
+#include <cmath>
+#include <complex>
 #include <iostream>
 #include <map>
 
 #include "hem/measurement/signal.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
+#include "hem/model/test_drift.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 #include "hem_test.hpp"
@@ -108,6 +111,57 @@ TEST(Rig, RejectsBadOptions) {
   options.scatter_rel = std::nan("");
   EXPECT_THROW((void)run_rig(preset("sample1").params, plan, options), InvalidInput);
   EXPECT_THROW((void)run_rig(preset("sample1").params, {}, {}), InvalidInput);
+  options = {};
+  options.noise_ar1 = 1;
+  EXPECT_THROW((void)run_rig(preset("sample1").params, plan, options), InvalidInput);
+  options = {};
+  options.force_drift_n = std::nan("");
+  EXPECT_THROW((void)run_rig(preset("sample1").params, plan, options), InvalidInput);
+  options = {};
+  options.time_domain.drive_harmonics = {{2, 0.7}};
+  EXPECT_THROW((void)run_rig(preset("sample1").params, plan, options), InvalidInput);
+}
+
+// The nuisances of a real test, one by one: the mount warming through the test, a force
+// channel's offset and creep, coloured noise, a distorted drive. Each is seen where the FRF
+// estimate says it should be, and none moves K* beyond its noise.
+TEST(Rig, NuisancesOfARealTest) {
+  MountParams p = preset("sample1").params;
+  const std::vector<DwellPlan> plan{{mm_to_m(1.0), 10}, {mm_to_m(1.0), 10}, {mm_to_m(1.0), 10}};
+  const auto clean = estimate_frf(run_rig(p, plan).dwells);
+  // Drift: the middle dwell is the mount at mid-test, the first a stiffer one.
+  p.effects.test_drift = TestDrift{0.04, 0.0};
+  const auto drifting = estimate_frf(run_rig(p, plan).dwells);
+  EXPECT_TRUE(near_rel(drifting[1].stiffness_n_per_m, clean[1].stiffness_n_per_m, 1e-9));
+  EXPECT_GT(drifting[0].stiffness_n_per_m.real(), clean[0].stiffness_n_per_m.real() * 1.005);
+  EXPECT_LT(drifting[2].stiffness_n_per_m.real(), clean[2].stiffness_n_per_m.real() * 0.995);
+  p.effects.test_drift.reset();
+  // A force offset of 5 N creeping 2 N over each dwell: reported, removed from K*.
+  RigOptions options;
+  options.force_offset_n = 5;
+  options.force_drift_n = 2;
+  const auto creeping = estimate_frf(run_rig(p, plan, options).dwells);
+  EXPECT_NEAR(*creeping[0].force_drift_n, 2.0, 1e-4);
+  EXPECT_TRUE(near_rel(creeping[0].stiffness_n_per_m, clean[0].stiffness_n_per_m, 1e-9));
+  // Coloured noise: its colour is found and the uncertainty scaled.
+  options = {};
+  options.noise_rel = 0.01;
+  options.noise_ar1 = 0.9;
+  for (const auto& dwell : run_rig(p, plan, options).dwells) {
+    const DwellEstimate e = estimate_dwell(dwell);
+    EXPECT_TRUE(e.summary.colour_applied) << e.summary.message;
+    EXPECT_NEAR(e.summary.force_noise_colour, 2.07, 0.5);
+  }
+  // A drive with 2 % second and 1 % third harmonic: the displacement's THD, and a K* within
+  // 0.5 % of the pure drive's: near fn the track's quadratic loss carries the harmonics into the
+  // fundamental (+0.25 % at 10 Hz, 1 mm), a real bias of a distorted drive on this mount.
+  options = {};
+  options.time_domain.drive_harmonics = {{2, 0.02}, {3, std::complex<double>(0, 0.01)}};
+  const auto distorted = estimate_frf(run_rig(p, plan, options).dwells);
+  EXPECT_NEAR(*distorted[0].displacement_thd, std::sqrt(5e-4), 1e-4);
+  EXPECT_TRUE(near_rel(distorted[0].stiffness_n_per_m, clean[0].stiffness_n_per_m, 5e-3));
+  EXPECT_FALSE(near_rel(distorted[0].stiffness_n_per_m, clean[0].stiffness_n_per_m, 1e-3));
+  EXPECT_LT(*clean[0].displacement_thd, 1e-6);
 }
 
 // The in-phase curves of two amplitudes cross at the fixed point Q: found on the measured grid

@@ -15,6 +15,7 @@
 #include "hem/model/harmonic_balance.hpp"
 #include "hem/model/params.hpp"
 #include "hem/model/presets.hpp"
+#include "hem/model/test_drift.hpp"
 #include "hem/model/time_domain.hpp"
 #include "hem/support/error.hpp"
 #include "hem_test.hpp"
@@ -153,11 +154,13 @@ TEST(ModelTerms, ContributeWhereTheyEnterTheEquations) {
   EXPECT_EQ(all.decoupler->gap_m, p.effects.decoupler->gap_m);
   EXPECT_TRUE(all.nonlinear());
 
-  // Only a mass and a bellow leave the paper's closed forms as they are.
+  // Only a mass and a bellow leave the paper's closed forms as they are (and a drift through the
+  // test, which changes the parameters from dwell to dwell, not the equations).
   for (const auto* term : model_terms()) {
     MountParams q = sample1();
     term->add_example(q, 1);
-    const bool paper = term->id() == "drive_point_mass" || term->id() == "lower_chamber_compliance";
+    const bool paper = term->id() == "drive_point_mass" ||
+                       term->id() == "lower_chamber_compliance" || term->id() == "test_drift";
     EXPECT_EQ(contributions(q.effects).only_paper_parameters(), paper) << term->id();
     const bool nonlinear = term->id() == "turbulent_track_flow" || term->id() == "decoupler" ||
                            term->id() == "entrained_air";
@@ -201,6 +204,25 @@ TEST(ModelTerms, AMassAndABellowAreThePapersParametersRaised) {
   const EquivalentLinearModel paper(sample1());
   EXPECT_GT(std::abs(a.stiffness(150, 0.5e-3) / paper.stiffness(150, 0.5e-3) - 1.0), 0.01);
   EXPECT_GT(std::abs(a.stiffness(11, 0.5e-3) / paper.stiffness(11, 0.5e-3) - 1.0), 0.01);
+}
+
+}  // namespace
+}  // namespace hem
+
+namespace hem {
+namespace {
+
+// The mount at a moment of its test: kr and the viscosity as they were then, the drift gone.
+TEST(TestDrift, TheMountAtAMomentOfItsTest) {
+  MountParams p = sample1();
+  EXPECT_EQ(drifted_to(p, 0.5).kr_n_per_m, p.kr_n_per_m);  // nothing drifts
+  p.effects.test_drift = TestDrift{0.03, 0.1};
+  const MountParams first = drifted_to(p, -0.5), last = drifted_to(p, 0.5);
+  EXPECT_DOUBLE_EQ(first.kr_n_per_m / last.kr_n_per_m, 1.015 / 0.985);
+  EXPECT_DOUBLE_EQ(first.mu_pa_s / p.mu_pa_s, 1.05);
+  EXPECT_FALSE(first.effects.test_drift.has_value());
+  EXPECT_EQ(drifted_to(p, std::nullopt).effects.test_drift.has_value(), true);
+  EXPECT_DOUBLE_EQ(drifted_to(p, 0.0).kr_n_per_m, p.kr_n_per_m);
 }
 
 }  // namespace

@@ -37,6 +37,9 @@ struct EffectCandidate {
   // The effect's size as one number (the effect must be present), and what it is.
   std::function<double(const MountParams& params)> magnitude;
   std::string_view magnitude_name;
+  // What the fitted effect amounts to, in a phrase for a report ("kr fell 3.0 % over the test");
+  // empty: the report says magnitude_name = magnitude.
+  std::function<std::string(const MountParams& params)> describe;
 };
 
 // Every candidate cause (effects and rig artefacts), in catalogue order.
@@ -46,5 +49,7 @@ std::span<const EffectCandidate> effect_candidates();
 std::span<const EffectCandidate> nuisance_candidates();
 // Throws InvalidInput naming the valid ids.
 const EffectCandidate& effect_candidate(std::string_view id);
+// A cause's or a nuisance's candidate; throws like effect_candidate.
+const EffectCandidate& candidate_or_nuisance(std::string_view id);
 
 }  // namespace hem

@@ -31,8 +31,11 @@ struct FrfPoint {
   std::optional<double> displacement_thd;        // ...of the displacement (the drive's distortion)
   std::optional<double> force_drift_n;           // change of the force's mean over the dwell
   std::optional<double> n_periods;               // periods the point was taken over
-  std::vector<std::string> flags;                // quality flags (see signal.hpp)
-  std::map<std::string, double> extra;           // further columns, by column name (unit in name)
+  // Where in its test the dwell was measured: -1/2 the first dwell, 1/2 the last (the diagnosis
+  // sets it from the points' order where it is not given).
+  std::optional<double> test_position;
+  std::vector<std::string> flags;       // quality flags (see signal.hpp)
+  std::map<std::string, double> extra;  // further columns, by column name (unit in name)
 };
 
 }  // namespace hem

@@ -31,6 +31,16 @@ struct RigOptions {
   // White noise on force and on displacement, as a fraction of each signal's RMS (0.1-2 % is
   // typical of an elastomer test rig).
   double noise_rel = 0;
+  // Correlation of that noise from sample to sample, an AR(1) coefficient in [0, 1) (0: white;
+  // an anti-alias filter or a bridge amplifier's bandwidth makes it coloured).
+  double noise_ar1 = 0;
+  // The force channel's offset and its linear drift over each dwell, N (a load cell's zero and
+  // its warming; the estimate of K* fits and removes both).
+  double force_offset_n = 0;
+  double force_drift_n = 0;
+  // The drive's distortion: harmonics in the displacement are time_domain.drive_harmonics; a
+  // drift of the mount through the test is the parameters' test_drift (each dwell is run on
+  // the mount as it is at its place in the plan).
   // Sample-to-sample scatter: kr, br, Ap, Ku and Df each multiplied by (1 + scatter_rel N(0,1))
   // once per run (the paper tested two samples of every configuration).
   double scatter_rel = 0;

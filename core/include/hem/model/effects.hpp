@@ -71,6 +71,14 @@ struct RubberAmplitudeSoftening {
   double corner_m = 0;
 };
 
+// A nuisance of real data: kr and the fluid's viscosity fall through the test (the mount
+// warms), linearly in the dwell's position t in the test (-1/2 first, 1/2 last):
+// kr (1 - stiffness_fall t), mu (1 - viscosity_fall t) (hem/model/test_drift.hpp).
+struct TestDrift {
+  double stiffness_fall = 0;
+  double viscosity_fall = 0;
+};
+
 struct Effects {
   std::optional<RubberViscoelasticity> rubber_viscoelasticity;
   std::optional<DrivePointMass> drive_point_mass;
@@ -81,6 +89,7 @@ struct Effects {
   std::optional<EntrainedAir> entrained_air;
   std::optional<ForceSensorLag> force_sensor_lag;
   std::optional<RubberAmplitudeSoftening> rubber_amplitude_softening;
+  std::optional<TestDrift> test_drift;
 
   bool empty() const { return active_ids().empty(); }
   // Ids of the effects present, in catalogue order.

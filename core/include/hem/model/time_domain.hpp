@@ -22,6 +22,13 @@ namespace hem {
 
 class StepBudget;
 
+// A harmonic of the drive: the displacement is Y1 Im(e^{j w t} + sum c_h e^{j h w t}), c_h
+// relative to the fundamental (a servo rig's distortion).
+struct DriveHarmonic {
+  int order = 2;                      // h >= 2
+  std::complex<double> relative = 0;  // c_h, |c_h| <= 0.5
+};
+
 struct TimeDomainOptions {
   // Integration steps per excitation period, at least; rounded up to a multiple of
   // samples_per_period. Halving the step from this default changes K* by < 1e-6 relative.
@@ -51,6 +58,9 @@ struct TimeDomainOptions {
   bool shooting = true;
   // Never settle for longer than this many periods; the result then says not converged.
   int max_settle_periods = 20000;
+  // Harmonics in the drive (none: the paper's pure sine). K* is the force's fundamental over
+  // the displacement's.
+  std::vector<DriveHarmonic> drive_harmonics;
   // Harmonics of the force reported (1 = fundamental only).
   int harmonics = 5;
   // Keep the recorded time signals (samples_per_period per period) in the result.
