@@ -100,10 +100,14 @@ if(HEM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The diagnosis study: every effect hidden in rig data at three magnitudes, seeds, rates.
+# The diagnosis study (every effect hidden in rig data at three magnitudes, seeds, rates) and
+# the nuisance study (every nuisance of a real test, alone and under an effect).
 # Release builds only: it is a study to run, not a test.
 if(NOT HEM_SANITIZE)
   add_executable(diagnosis_study study/diagnosis_study.cpp)
   target_link_libraries(diagnosis_study PRIVATE hem::core hem_warnings)
   target_include_directories(diagnosis_study PRIVATE study)
+  add_executable(nuisance_study study/nuisance_study.cpp)
+  target_link_libraries(nuisance_study PRIVATE hem::core hem_warnings)
+  target_include_directories(nuisance_study PRIVATE study)
 endif()

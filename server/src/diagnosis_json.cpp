@@ -90,8 +90,22 @@ json diagnosis_json(const DiagnosisReport& r) {
     j["kept"] = m.significant;
     nuisances.push_back(j);
   }
+  // The limits in the candidate's own units; null where the data cannot see the effect (or
+  // give no limit), with the text saying which.
+  json limits = json::array();
+  for (const auto& d : r.detection_limits) {
+    const auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(); };
+    limits.push_back({{"effect", d.effect},
+                      {"magnitude_name", d.magnitude_name},
+                      {"limit", finite_or_null(d.limit)},
+                      {"realistic", {d.realistic_low, d.realistic_high}},
+                      {"decreasing", d.decreasing},
+                      {"named_at_every_realistic_size", d.named_at_every_realistic_size},
+                      {"text", d.text}});
+  }
   return {{"cause", r.cause},
           {"nuisances", nuisances},
+          {"detection_limits", limits},
           {"causes", r.causes},
           {"ranking", ranking},
           {"pairs", pairs},

@@ -84,12 +84,15 @@ TEST(CliDiagnose, NamesTheCauseWithTheStableFields) {
 }
 
 // --rubber repeats: two rubber-only parts, 2 % apart either way of the mount's rubber, give
-// the part-to-part scatter (2 %) the report uses and states.
+// the part-to-part scatter (2 %) the report uses and states. The parts are tested on the same
+// rig, so its uncancelled 40 g are in their data too.
 TEST(CliDiagnose, RepeatedRubberPartsGiveTheScatter) {
   const auto& f = files();
   std::string rubbers;
   for (const double scale : {0.98, 1.02}) {
-    MountParams part = rubber_only(preset("inertia-track-216").params);
+    MountParams mount = preset("inertia-track-216").params;
+    mount.effects.drive_point_mass = DrivePointMass{0.04};
+    MountParams part = rubber_only(mount);
     part.kr_n_per_m *= scale;
     RigOptions options;
     options.noise_rel = 0.01;

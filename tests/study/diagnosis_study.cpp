@@ -70,16 +70,7 @@ int main(int argc, char** argv) {
       argument(argc, argv, "--jobs", static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::string> presets{"inertia-track-216", "orifice-144"};
   for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--presets") {
-      presets.clear();
-      std::string list = argv[i + 1];
-      for (std::size_t start = 0; start <= list.size();) {
-        const auto comma = list.find(',', start);
-        presets.push_back(list.substr(start, comma == std::string::npos ? comma : comma - start));
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-    }
+    if (std::string(argv[i]) == "--presets") presets = study::split_list(argv[i + 1]);
   }
   std::vector<Case> cases;
   for (const auto& name : presets) {
@@ -199,60 +190,51 @@ int main(int argc, char** argv) {
       options.pair_trigger_heldout_rms = std::atof(argv[i + 1]);
   const bool verbose = flag(argc, argv, "--verbose");
   std::vector<Outcome> outcomes(cases.size());
-  std::atomic<std::size_t> next{0};
   std::mutex print;
-  std::vector<std::thread> workers;
-  for (int w = 0; w < std::max(1, jobs); ++w) {
-    workers.emplace_back([&] {
-      for (std::size_t i = next++; i < cases.size(); i = next++) {
-        const Case& k = cases[i];
-        Outcome& o = outcomes[i];
-        try {
-          const DiagnosisReport r = diagnose(k.make(), options);
-          o.cause = r.cause;
-          for (std::size_t j = 0; j < std::min<std::size_t>(2, r.ranking.size()); ++j)
-            o.top_two.push_back(r.ranking[j].effect);
-          o.gain = r.gain;
-          o.seconds = r.seconds;
-          if (verbose) {
-            std::string lines = "  baseline held-out " + std::to_string(r.baseline.heldout_rms) +
-                                " sigma, BIC " + std::to_string(r.baseline.bic) + "\n";
-            const auto line = [&](const ModelScore& m) {
-              lines += "  " + m.effect + ": held-out " + std::to_string(m.heldout_rms) +
-                       " sigma, BIC " + std::to_string(m.bic) + ", gain " + std::to_string(m.gain) +
-                       (m.magnitude ? ", " + m.magnitude_name + " " + std::to_string(*m.magnitude)
-                                    : std::string()) +
-                       (m.significant ? ", significant" : "") +
-                       (m.identifiable ? "" : ", not identifiable") + ", " +
-                       std::to_string(m.seconds) + " s" +
-                       (m.note.empty() ? std::string() : " (" + m.note + ")") + "\n";
-            };
-            for (const auto& m : r.ranking)
-              line(m);
-            for (const auto& m : r.pairs)
-              line(m);
-            const std::lock_guard lock(print);
-            std::fprintf(stderr, "%s %s seed %llu\n%s", k.preset.c_str(), k.group.c_str(),
-                         static_cast<unsigned long long>(k.seed), lines.c_str());
-          }
-          if (at_study_magnitude(k) && r.cause == k.hidden[0] && r.extended.magnitude) {
-            const MountParams truth =
-                study::with_hidden_effect(preset(k.preset).params, k.hidden[0], k.level);
-            o.fitted_rel_error =
-                std::abs(*r.extended.magnitude / study::hidden_magnitude(truth, k.hidden[0]) - 1);
-          }
-        } catch (const std::exception& e) {
-          o.cause = std::string("error: ") + e.what();
-        }
+  study::for_each_case(cases.size(), jobs, [&](std::size_t i) {
+    const Case& k = cases[i];
+    Outcome& o = outcomes[i];
+    try {
+      const DiagnosisReport r = diagnose(k.make(), options);
+      o.cause = r.cause;
+      for (std::size_t j = 0; j < std::min<std::size_t>(2, r.ranking.size()); ++j)
+        o.top_two.push_back(r.ranking[j].effect);
+      o.gain = r.gain;
+      o.seconds = r.seconds;
+      if (verbose) {
+        std::string lines = "  baseline held-out " + std::to_string(r.baseline.heldout_rms) +
+                            " sigma, BIC " + std::to_string(r.baseline.bic) + "\n";
+        const auto line = [&](const ModelScore& m) {
+          lines += "  " + m.effect + ": held-out " + std::to_string(m.heldout_rms) +
+                   " sigma, BIC " + std::to_string(m.bic) + ", gain " + std::to_string(m.gain) +
+                   (m.magnitude ? ", " + m.magnitude_name + " " + std::to_string(*m.magnitude)
+                                : std::string()) +
+                   (m.significant ? ", significant" : "") +
+                   (m.identifiable ? "" : ", not identifiable") + ", " + std::to_string(m.seconds) +
+                   " s" + (m.note.empty() ? std::string() : " (" + m.note + ")") + "\n";
+        };
+        for (const auto& m : r.ranking)
+          line(m);
+        for (const auto& m : r.pairs)
+          line(m);
         const std::lock_guard lock(print);
-        std::fprintf(stderr, "[%zu/%zu] %s %s seed %llu: %s (gain %.3g, %.1f s)\n", i + 1,
-                     cases.size(), k.preset.c_str(), k.group.c_str(),
-                     static_cast<unsigned long long>(k.seed), o.cause.c_str(), o.gain, o.seconds);
+        std::fprintf(stderr, "%s %s seed %llu\n%s", k.preset.c_str(), k.group.c_str(),
+                     static_cast<unsigned long long>(k.seed), lines.c_str());
       }
-    });
-  }
-  for (auto& w : workers)
-    w.join();
+      if (at_study_magnitude(k) && r.cause == k.hidden[0] && r.extended.magnitude) {
+        const MountParams truth =
+            study::with_hidden_effect(preset(k.preset).params, k.hidden[0], k.level);
+        o.fitted_rel_error =
+            std::abs(*r.extended.magnitude / study::hidden_magnitude(truth, k.hidden[0]) - 1);
+      }
+    } catch (const std::exception& e) {
+      o.cause = std::string("error: ") + e.what();
+    }
+    const std::lock_guard lock(print);
+    std::fprintf(stderr, "[%zu/%zu] %s %s seed %llu: %s (gain %.3g, %.1f s)\n", i + 1, cases.size(),
+                 k.preset.c_str(), k.group.c_str(), static_cast<unsigned long long>(k.seed),
+                 o.cause.c_str(), o.gain, o.seconds);
+  });
 
   // The table: per group and preset, the rate of a correct answer, the median gain and the
   // median error of the fitted effect size.

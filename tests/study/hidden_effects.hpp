@@ -7,8 +7,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hem/diagnosis/diagnosis.hpp"
@@ -76,6 +79,33 @@ inline std::size_t rank_of(const DiagnosisReport& r, const std::string& id) {
   for (std::size_t i = 0; i < r.ranking.size(); ++i)
     if (r.ranking[i].effect == id) return i;
   return r.ranking.size();
+}
+
+// "a,b,c" as {"a", "b", "c"} (a study's --presets, --mounts).
+inline std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> items;
+  for (std::size_t start = 0; start <= list.size();) {
+    const auto comma = list.find(',', start);
+    items.push_back(list.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+// work(i) for every i in [0, count), on `jobs` threads that take the next case as they finish.
+inline void for_each_case(std::size_t count, int jobs,
+                          const std::function<void(std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> workers;
+  for (int w = 0; w < std::max(1, jobs); ++w) {
+    workers.emplace_back([&] {
+      for (std::size_t i = next++; i < count; i = next++)
+        work(i);
+    });
+  }
+  for (auto& w : workers)
+    w.join();
 }
 
 inline double median(std::vector<double> v) {

@@ -49,15 +49,25 @@ function gainLine(report) {
     ` held-out RMS (in units of the measurement's σ): paper's model ${sig(b.heldout_rms, 3)} → extended model ${sig(e.heldout_rms, 3)}`);
 }
 
+// The smallest size of an effect these data would have named (the report's detection_limits).
+function limitText(limit) {
+  if (!limit) return '—';
+  if (limit.named_at_every_realistic_size) return 'any realistic size';
+  if (limit.limit === null || limit.limit === undefined) return limit.text.includes('not visible') ? 'not visible' : '—';
+  return `${limit.magnitude_name} ${limit.decreasing ? '<' : '>'} ${sig(limit.limit, 2)}`;
+}
+
 function rankingTable(report) {
+  const limits = new Map((report.detection_limits || []).map((d) => [d.effect, d]));
   const rows = (report.ranking || []).map((r) => [
     h('span', { title: r.effect }, effectLink(r.effect), r.note ? h('span', { class: 'note' }, ` (${r.note})`) : null),
     sig(r.heldout_rms, 3), sig(r.gain, 3),
     r.significant ? 'yes' : 'no', r.identifiable === false ? 'no' : 'yes',
     h('span', { class: 'params' }, fittedText(r)),
+    h('span', { class: 'limit', title: limits.get(r.effect)?.text || '' }, limitText(limits.get(r.effect))),
   ]);
-  return table(['effect', 'held-out RMS (σ)', 'gain', 'significant', 'identifiable', 'its fitted parameters'], rows,
-    { className: 'numeric ranking' });
+  return table(['effect', 'held-out RMS (σ)', 'gain', 'significant', 'identifiable', 'its fitted parameters',
+    'named in these data above'], rows, { className: 'numeric ranking' });
 }
 
 // Before/after and residual charts of one property, from the report's series.

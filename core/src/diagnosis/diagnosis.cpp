@@ -1,6 +1,7 @@
 #include "hem/diagnosis/diagnosis.hpp"
 
 #include "diagnosis_stages.hpp"
+#include "hem/diagnosis/effect_candidates.hpp"
 
 namespace hem {
 
@@ -79,6 +80,14 @@ DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& op
   // 4. The decision and the report.
   progress(0.97, "writing the report");
   decide(report, options);
+  // The limits of these data against the model named (the baseline when none is): what else
+  // would have been seen.
+  std::vector<FreeParameter> named_free = start.base_free;
+  for (const auto& id : report.causes) {
+    for (auto& f : effect_candidate(id).parameters(report.extended.params))
+      named_free.push_back(std::move(f));
+  }
+  report.detection_limits = detection_limits(input, report.extended, named_free, options);
   write_report(report, input, options);
   report.seconds = seconds_since(started);
   progress(1.0, "done");

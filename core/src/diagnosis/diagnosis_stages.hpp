@@ -138,6 +138,13 @@ std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& in
 void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, const Start& start,
                              ModelScore& leader, std::vector<ModelScore>& nuisances);
 
+// ---- Detection limits (detection_limits.cpp) ----
+
+// DiagnosisReport::detection_limits for the fitted baseline `base` and its free parameters.
+std::vector<DetectionLimit> detection_limits(const DiagnosisInput& input, const ModelScore& base,
+                                             const std::vector<FreeParameter>& base_free,
+                                             const DiagnosisOptions& options);
+
 // ---- The candidates (candidates.cpp) ----
 
 // Every candidate effect fitted on the baseline's parameters and scored, ranked: significant

@@ -82,8 +82,11 @@ void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, cons
     try {
       model.correction = leader.correction;
       score(problem, model, p, free, &leader);
+      // As on the baseline: kept only where the two bring the held-out RMS to about the noise
+      // (a 15 % "drift" once took up part of a misfit that neither explained).
       if (!effect_parameters_identified(model, leader_free.size()) ||
-          !better_than(model, leader, options)) {
+          !better_than(model, leader, options) ||
+          !(model.heldout_rms <= options.pair_trigger_heldout_rms)) {
         continue;
       }
     } catch (const Error&) {

@@ -350,6 +350,15 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
     note += "; it lowers the held-out RMS by a factor " + fixed(nuisance.gain, 2) + ".";
     report.notes.push_back(note);
   }
+  if (!report.detection_limits.empty()) {
+    std::string note =
+        "What these data would have named (detection limits at their noise and "
+        "plan, against the " +
+        std::string(report.causes.empty() ? "paper's model" : "named model") + "): ";
+    for (std::size_t i = 0; i < report.detection_limits.size(); ++i)
+      note += (i ? "; " : "") + report.detection_limits[i].text;
+    report.notes.push_back(note + ".");
+  }
   if (auto note = rubber_part_note(report.extended, options.rubber_part_tension_chi2,
                                    options.part_scatter_origin)) {
     report.notes.push_back(*note);

@@ -306,7 +306,13 @@ std::vector<std::complex<double>> time_domain_correction(const MountParams& para
     const auto& p = points[i];
     if (options.min_steps_per_contact_period * contact_hz / p.frequency_hz > 20000) return;
     try {
-      const auto td = simulate_dwell(models.at(i).params(), p.frequency_hz, p.amplitude_m, options);
+      // Driven as the dwell was: a distorted drive's harmonics reach the fundamental through the
+      // track's quadratic loss (+0.25 % in k at 10 Hz, 1 mm with 2 % and 1 % on sample 1).
+      TimeDomainOptions dwell_options = options;
+      for (std::size_t h = 0; h < p.drive_harmonics.size(); ++h)
+        dwell_options.drive_harmonics.push_back({static_cast<int>(h + 2), p.drive_harmonics[h]});
+      const auto td =
+          simulate_dwell(models.at(i).params(), p.frequency_hz, p.amplitude_m, dwell_options);
       const auto hb = models.at(i).stiffness(p.frequency_hz, p.amplitude_m);
       if (td.summary.converged && std::isfinite(std::abs(td.stiffness_n_per_m / hb))) {
         out[i] = td.stiffness_n_per_m / hb;
@@ -326,7 +332,11 @@ std::vector<std::complex<double>> describing_function_correction(const MountPara
   // A membrane striking its cage needs harmonics up to the contact's frequency (~2 kHz): the
   // balance then costs ~6x the shooting (bench_multi_harmonic, 93 ms against 15.5 ms a dwell),
   // so a decoupler's parameter set keeps the shooting.
-  if (method == CorrectionMethod::time_domain || contributions(params.effects).decoupler) {
+  // A distorted drive is simulated as it was; the balance assumes a pure sine.
+  const bool distorted = std::any_of(points.begin(), points.end(),
+                                     [](const FrfPoint& p) { return !p.drive_harmonics.empty(); });
+  if (method == CorrectionMethod::time_domain || contributions(params.effects).decoupler ||
+      distorted) {
     return time_domain_correction(params, points);
   }
   const PointModels<MultiHarmonicBalanceModel> models(params, points);

@@ -31,6 +31,11 @@ namespace {
 
 using Cov2 = std::array<std::array<double, 2>, 2>;  // covariance of (Re X, Im X)
 
+// A drive whose THD is above this carries its harmonics 2..kDriveHarmonics in the point, for the
+// model of the dwell (FrfPoint::drive_harmonics).
+constexpr double kDriveHarmonicsThd = 1e-3;
+constexpr std::size_t kDriveHarmonics = 5;
+
 // What the fit of one channel gives.
 struct ChannelFit {
   double mean = 0;
@@ -484,6 +489,17 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
   };
   point.thd = thd(force.harmonics);
   point.displacement_thd = thd(displacement.harmonics);
+  // y = Re(X1 e^{j w t}) + ... = |X1| sin(w t'), w t' = w t + arg X1 + pi / 2, so harmonic h is
+  // Im(c_h |X1| e^{j h w t'}) with c_h = j X_h e^{-j h (arg X1 + pi / 2)} / |X1|.
+  if (*point.displacement_thd > kDriveHarmonicsThd) {
+    const double shift = std::arg(y1) + std::numbers::pi / 2;
+    const std::size_t last = std::min<std::size_t>(displacement.harmonics.size(), kDriveHarmonics);
+    for (std::size_t h = 2; h <= last; ++h) {
+      point.drive_harmonics.push_back(std::complex<double>(0, 1) * displacement.harmonics[h - 1] *
+                                      std::polar(1.0, -static_cast<double>(h) * shift) /
+                                      std::abs(y1));
+    }
+  }
   point.force_drift_n = force.drift;
   // Finite samples can still overflow or underflow on the way (squares of 1e200, a stiffness of
   // 1e303 times its variance): the dwell is refused rather than written as inf or NaN.

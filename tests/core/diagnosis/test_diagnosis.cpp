@@ -99,6 +99,42 @@ TEST(Diagnosis, NamesRubberViscoelasticity) {
               1.0, 0.2);
   EXPECT_TRUE(test::contains(r.summary, "The evidence is the rubber part")) << r.summary;
 }
+// The detection limits the report states for these data (a Fisher-information estimate) hold
+// where it matters: the effect injected at twice its limit is named, at half of it is not. On
+// sample 1 at 1 % noise a mass of 0.3 g and a lag of 3 us are the limits: the 174 dwells of 32
+// periods make each point's sigma 0.04 % of |K*|.
+TEST(Diagnosis, ItsDetectionLimitsHoldInInjections) {
+  const DiagnosisReport null = diagnose(study::rig_input(sample1(), 511, false));
+  const auto limit_of = [&](const std::string& id) {
+    for (const auto& d : null.detection_limits)
+      if (d.effect == id) return d;
+    ADD_FAILURE() << "no detection limit for " << id;
+    return DetectionLimit{};
+  };
+  EXPECT_EQ(null.detection_limits.size(), effect_candidates().size() - 1);  // less the bellow's
+  bool noted = false;
+  for (const auto& note : null.notes)
+    noted = noted || test::contains(note, "What these data would have named");
+  EXPECT_TRUE(noted);
+  const DetectionLimit mass = limit_of("drive_point_mass"), lag = limit_of("force_sensor_lag");
+  std::printf("limits: mass %.3g kg, lag %.3g s\n", mass.limit, lag.limit);
+  EXPECT_GT(mass.limit, 1e-4);
+  EXPECT_LT(mass.limit, 2e-3);
+  EXPECT_GT(lag.limit, 1e-6);
+  EXPECT_LT(lag.limit, 1e-5);
+  for (const double factor : {2.0, 0.5}) {
+    MountParams with_mass = sample1(), with_lag = sample1();
+    with_mass.effects.drive_point_mass = DrivePointMass{factor * mass.limit};
+    with_lag.effects.force_sensor_lag = ForceSensorLag{factor * lag.limit};
+    const DiagnosisReport m = diagnose(study::rig_input(with_mass, 512, false));
+    const DiagnosisReport l = diagnose(study::rig_input(with_lag, 513, false));
+    std::printf("x%.1f the limit: mass -> %s, lag -> %s\n", factor, m.cause.c_str(),
+                l.cause.c_str());
+    EXPECT_EQ(m.cause, factor > 1 ? "drive_point_mass" : "none") << m.summary;
+    EXPECT_EQ(l.cause, factor > 1 ? "force_sensor_lag" : "none") << l.summary;
+  }
+}
+
 TEST(Diagnosis, NamesTheLowerChamberWithTheRubberOnlyMount) {
   // Kl = 0.1 Ku: kr 4.4 times the default 3 % part-to-part scatter off the rubber part's.
   expect_named_by_the_rubber_part(2, kDefaultRubberPartScatter);

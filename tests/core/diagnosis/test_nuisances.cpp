@@ -5,7 +5,7 @@
 #include "hem/diagnosis/diagnosis.hpp"
 #include "hem/diagnosis/effect_candidates.hpp"
 #include "hem_test.hpp"
-#include "hidden_effects.hpp"
+#include "real_test_nuisances.hpp"
 
 namespace hem {
 namespace {
@@ -84,6 +84,19 @@ TEST(Nuisances, ADriftThroughTheTestIsKeptInTheBaselineNotNamed) {
               test::contains(r.summary, "with the nuisances the data carry (kr fell 2.9 %") ||
               test::contains(r.summary, "with the nuisances the data carry (kr fell 3.1 %"))
       << r.summary;
+}
+
+// A drive with 4 % second and 2 % third harmonic: the track's quadratic loss carries them into
+// the fundamental near fn, which named rubber viscoelasticity (gain 1.2) while the model's
+// correction assumed a pure sine. Each dwell's model is now driven as it was.
+TEST(Nuisances, ADistortedDriveIsModelledNotNamed) {
+  study::RigSetup setup{sample1(), 0, {}};
+  setup = study::with_nuisance(setup, "drive_distortion", 2);
+  const DiagnosisReport r = diagnose(study::rig_input(setup, 56));
+  std::printf("distorted drive: cause %s, baseline %.2f sigma\n", r.cause.c_str(),
+              r.baseline.heldout_rms);
+  EXPECT_EQ(r.cause, "none") << r.summary;
+  EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
 }
 
 TEST(Nuisances, AMassUnderADriftIsStillNamedAndSized) {

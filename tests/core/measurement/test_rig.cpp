@@ -162,6 +162,12 @@ TEST(Rig, NuisancesOfARealTest) {
   EXPECT_TRUE(near_rel(distorted[0].stiffness_n_per_m, clean[0].stiffness_n_per_m, 5e-3));
   EXPECT_FALSE(near_rel(distorted[0].stiffness_n_per_m, clean[0].stiffness_n_per_m, 1e-3));
   EXPECT_LT(*clean[0].displacement_thd, 1e-6);
+  // The point carries the drive's harmonics in the model's form, for the model of its dwell.
+  EXPECT_TRUE(clean[0].drive_harmonics.empty());
+  ASSERT_EQ(distorted[0].drive_harmonics.size(), 4u);
+  EXPECT_LT(std::abs(distorted[0].drive_harmonics[0] - 0.02), 1e-6);
+  EXPECT_LT(std::abs(distorted[0].drive_harmonics[1] - std::complex<double>(0, 0.01)), 1e-6);
+  EXPECT_LT(std::abs(distorted[0].drive_harmonics[2]), 1e-6);
 }
 
 // The in-phase curves of two amplitudes cross at the fixed point Q: found on the measured grid

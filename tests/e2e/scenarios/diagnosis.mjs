@@ -24,6 +24,10 @@ export const scenarios = [
       await page.goto(`${url}#/samples/${sample.id}`);
       await page.locator('.plot-card svg.plot').waitFor();
       const card = page.locator('section.card:has(> h3:text("Diagnosis: what the model gets wrong"))');
+      // The picker's default rubber part is the demo's, tested on a rig without this sample's
+      // 50 g: with it the rubber part contradicts a mass on the rig, and the report calls the
+      // misfit not attributable. This sample's own data are diagnosed.
+      await card.getByLabel('Main rubber for kr, br').selectOption('');
       await card.getByRole('button', { name: 'Diagnose' }).click();
       await card.locator('p.status', { hasText: /^(Queued|Running)/ }).waitFor({ timeout: 10000 })
         .then(() => shot(page, 'diagnosis-00-progress', card)).catch(() => {});
@@ -36,6 +40,9 @@ export const scenarios = [
       assert.match(await cause.textContent(), /drive-point mass/);
       assert.match(await page.locator('.report .gain').textContent(), /gain ×\d/);
       assert.ok(await page.locator('.report table.ranking tbody tr').count() >= 1);
+      // Each candidate's detection limit in these data, beside its ranking.
+      assert.match(await page.locator('.report table.ranking thead').textContent(), /named in these data above/);
+      assert.match(await page.locator('.report table.ranking tbody').textContent(), /tau_s > \d/);
       assert.ok(await page.locator('.report .findings li').count() >= 1, 'what the model gets wrong');
       assert.doesNotMatch(await page.locator('.report').textContent(), /\[object Object\]|undefined|NaN/);
       const charts = page.locator('.report .chart svg.plot');

@@ -58,6 +58,12 @@ struct DiagnosisOptions {
   // that is grossly wrong a negligible improvement is still significant (a drive-point mass at
   // a gain of 1.0003 against 138 sigma under a 300 us lag), and must name nothing.
   double min_heldout_gain = 1.05;
+  // A cause is named only where its model explains at least this share of the baseline's
+  // misfit beyond the noise, (R_b^2 - R_e^2) / (R_b^2 - 1) in held-out RMS R (a significant
+  // effect that explains part of a larger misfit is a leading candidate of an "unexplained
+  // misfit, not attributable", not a cause: in the nuisance study a lag at gain 1.25 against a
+  // baseline 1066 sigma off was named before).
+  double min_explained_share = 0.5;
   // An effect the held-out points cannot see (a lower-chamber compliance trades exactly
   // against kr, Ku and Ap) shows only as tension between the mount's rubber and the rubber
   // part (RubberPartComparison::tension_chi2). It is significant when it lowers that tension by
@@ -126,6 +132,25 @@ struct Finding {
   std::string text;
 };
 
+// The smallest size of an effect these data would have named: the effect injected into the
+// fitted baseline's prediction at the data's own points and uncertainties, its misfit taken less
+// what the baseline's parameters absorb (to first order), against the decision rule's
+// thresholds (DiagnosisOptions). A Fisher-information estimate, checked by injections in rig
+// data in the tests.
+struct DetectionLimit {
+  std::string effect;
+  std::string magnitude_name;  // the candidate's measure of its size
+  // The smallest size named, in magnitude_name's units; infinite where even 10 times the high
+  // end of the realistic range would not be (the data cannot see the effect).
+  double limit = 0;
+  double realistic_low = 0, realistic_high = 0;  // the realistic range's ends, same units
+  // The size falls as the effect grows (entrained air's V0): the limit is an upper one.
+  bool decreasing = false;
+  // No limit as one number (a decoupler's size is not one), but every realistic size is named.
+  bool named_at_every_realistic_size = false;
+  std::string text;  // "drive_point_mass above mr_kg = 0.0062 would have been named ..."
+};
+
 struct DiagnosisReport {
   std::string cause;                // an effect id, or "none"
   std::vector<std::string> causes;  // every effect named (two when a pair wins)
@@ -147,6 +172,9 @@ struct DiagnosisReport {
   double reduced_chi2_band_lo = 0, reduced_chi2_band_hi = 0;
   bool within_noise = false;
   std::vector<std::string> fold_names;  // what each fold held out
+  // Per candidate effect, in catalogue order (lower-chamber compliance's is the rubber part's
+  // note: it is seen through the part-to-part prior, not the mount's points).
+  std::vector<DetectionLimit> detection_limits;
   double seconds = 0;
 };
 

@@ -65,8 +65,10 @@ struct RubberProperties {
 };
 struct RubberOptions {
   // A rubber-only mount has nearly constant k; a relative sd of k above this means the data
-  // carry a fluid resonance (an HEM passed as rubber), which is refused.
-  double max_relative_sd_of_k = 0.1;
+  // carry a fluid resonance (an HEM passed as rubber), which is refused. An HEM's k varies by
+  // 30-60 % over 20-200 Hz; a rubber part on a rig with an uncancelled 40 g at its top, or a
+  // viscoelastic rubber, by 10-15 % (10 % refused such a part in the nuisance study).
+  double max_relative_sd_of_k = 0.2;
 };
 RubberProperties rubber_properties(std::span<const FrfPoint> points,
                                    const RubberOptions& options = {});
