@@ -106,6 +106,7 @@ json diagnosis_json(const DiagnosisReport& r) {
   return {{"cause", r.cause},
           {"nuisances", nuisances},
           {"detection_limits", limits},
+          {"plan_advice", r.plan_advice},
           {"causes", r.causes},
           {"ranking", ranking},
           {"pairs", pairs},

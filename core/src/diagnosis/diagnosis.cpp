@@ -88,6 +88,7 @@ DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& op
       named_free.push_back(std::move(f));
   }
   report.detection_limits = detection_limits(input, report.extended, named_free, options);
+  report.plan_advice = plan_advice(input, report);
   write_report(report, input, options);
   report.seconds = seconds_since(started);
   progress(1.0, "done");

@@ -145,6 +145,14 @@ std::vector<DetectionLimit> detection_limits(const DiagnosisInput& input, const 
                                              const std::vector<FreeParameter>& base_free,
                                              const DiagnosisOptions& options);
 
+// ---- Advice on the test plan (plan_advice.cpp) ----
+
+// What this plan cannot tell apart or see, and the dwells that would: amplitudes that share no
+// band (softening with amplitude against stiffening with frequency), no repeated dwell (a drift
+// seen only through the model), effects whose detection limit is beyond their realistic range,
+// no rubber part (the lower chamber). After the detection limits and the nuisances.
+std::vector<std::string> plan_advice(const DiagnosisInput& input, const DiagnosisReport& report);
+
 // ---- The candidates (candidates.cpp) ----
 
 // Every candidate effect fitted on the baseline's parameters and scored, ranked: significant

@@ -350,6 +350,8 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
     note += "; it lowers the held-out RMS by a factor " + fixed(nuisance.gain, 2) + ".";
     report.notes.push_back(note);
   }
+  for (const auto& advice : report.plan_advice)
+    report.notes.push_back("On the test plan: " + advice);
   if (!report.detection_limits.empty()) {
     std::string note =
         "What these data would have named (detection limits at their noise and "

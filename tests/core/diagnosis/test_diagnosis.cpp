@@ -5,6 +5,9 @@
 
 #include "hem/diagnosis/diagnosis.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "hem/model/harmonic_balance.hpp"
 #include "hem/support/error.hpp"
 #include "hem_test.hpp"
@@ -133,6 +136,65 @@ TEST(Diagnosis, ItsDetectionLimitsHoldInInjections) {
     EXPECT_EQ(m.cause, factor > 1 ? "drive_point_mass" : "none") << m.summary;
     EXPECT_EQ(l.cause, factor > 1 ? "force_sensor_lag" : "none") << l.summary;
   }
+}
+
+// Plans other than Table 3: log-spaced frequencies at three amplitudes with a reference dwell
+// repeated through the test is diagnosed like Table 3 (folds from its own amplitudes and bands)
+// and needs no advice on amplitudes or drift; a plan that ties amplitude to band gets the advice
+// that would tell softening with amplitude from stiffening with frequency; Table 3 repeats no
+// dwell.
+TEST(Diagnosis, AnyTestPlanAndAdviceOnIt) {
+  const auto advises = [](const DiagnosisReport& r, const std::string& what) {
+    return std::any_of(r.plan_advice.begin(), r.plan_advice.end(),
+                       [&](const std::string& a) { return test::contains(a, what); });
+  };
+  const auto diagnose_plan = [](const std::vector<DwellPlan>& plan, std::uint64_t seed) {
+    RigOptions rig;
+    rig.noise_rel = 0.01;
+    rig.seed = seed;
+    DiagnosisInput input;
+    input.points = estimate_frf(run_rig(sample1(), plan, rig).dwells);
+    input.known = study::known_geometry(sample1());
+    rig.seed = seed + 1000;
+    input.rubber_points =
+        estimate_frf(run_rig(rubber_only(sample1()), protocol("case2"), rig).dwells);
+    return diagnose(input);
+  };
+  std::vector<DwellPlan> logarithmic;
+  for (const double a : {0.1, 0.4, 1.0}) {
+    for (int i = 0; i < 16; ++i)
+      logarithmic.push_back({units::mm_to_m(a), 2 * std::pow(100.0, i / 15.0)});
+    logarithmic.push_back(logarithmic.front());  // the reference dwell again
+  }
+  const DiagnosisReport log_plan = diagnose_plan(logarithmic, 521);
+  std::printf("log-spaced plan: cause %s, %.2f sigma, %zu folds, %zu advice\n",
+              log_plan.cause.c_str(), log_plan.baseline.heldout_rms, log_plan.fold_names.size(),
+              log_plan.plan_advice.size());
+  EXPECT_EQ(log_plan.cause, "none") << log_plan.summary;
+  EXPECT_NEAR(log_plan.baseline.heldout_rms, 1.0, 0.3);
+  EXPECT_FALSE(advises(log_plan, "No three amplitudes"));
+  EXPECT_FALSE(advises(log_plan, "no dwell is repeated"));
+
+  std::vector<DwellPlan> tied;
+  for (const double a : {0.5, 1.0})
+    for (double f = 2; f <= 40; f += 2)
+      tied.push_back({units::mm_to_m(a), f});
+  for (const double a : {0.05, 0.1})
+    for (double f = 60; f <= 200; f += 10)
+      tied.push_back({units::mm_to_m(a), f});
+  const DiagnosisReport tied_plan = diagnose_plan(tied, 522);
+  EXPECT_EQ(tied_plan.cause, "none") << tied_plan.summary;
+  EXPECT_TRUE(advises(tied_plan, "No three amplitudes a factor 5 apart share three frequencies"));
+  EXPECT_TRUE(advises(tied_plan, "no dwell is repeated"));
+
+  const DiagnosisReport table3 = diagnose(study::rig_input(sample1(), 523, true));
+  EXPECT_FALSE(advises(table3, "No three amplitudes"));
+  EXPECT_TRUE(advises(table3, "no dwell is repeated"));
+  EXPECT_FALSE(advises(table3, "Without the main-rubber-only mount"));
+  bool noted = false;
+  for (const auto& note : table3.notes)
+    noted = noted || test::contains(note, "On the test plan: ");
+  EXPECT_TRUE(noted);
 }
 
 TEST(Diagnosis, NamesTheLowerChamberWithTheRubberOnlyMount) {

@@ -175,6 +175,9 @@ struct DiagnosisReport {
   // Per candidate effect, in catalogue order (lower-chamber compliance's is the rubber part's
   // note: it is seen through the part-to-part prior, not the mount's points).
   std::vector<DetectionLimit> detection_limits;
+  // What this test plan cannot tell apart or see, each with the dwells that would (also in
+  // `notes`).
+  std::vector<std::string> plan_advice;
   double seconds = 0;
 };
 
