@@ -70,6 +70,51 @@ Start start_from_paper_method(const DiagnosisInput& input) {
   return start;
 }
 
+namespace {
+
+// A start that does not lean on the fixed points: fn from the peak of k' at the smallest
+// amplitude that reaches below 20 Hz, k_inf as the mean k above 50 Hz at the smallest
+// amplitude, then Ku = (2 pi fn)^2 rho li / Ai and Ap = sqrt((k_inf - kr) / Ku), Df 2. Where the
+// fixed points mislead the paper's method (entrained air and a drift through the test put Q at
+// 6.5 Hz for 13.8 and Df at 207), its fit ended with no fluid at all (Ap at 1e-6 of its start,
+// reduced chi-square 6.6e5).
+std::optional<MountParams> start_from_the_curves(std::span<const FrfPoint> points,
+                                                 const MountParams& paper) {
+  std::optional<double> low_amplitude, high_band_amplitude;
+  for (const auto& p : points) {
+    if (p.frequency_hz < 20 && (!low_amplitude || p.amplitude_m < *low_amplitude))
+      low_amplitude = p.amplitude_m;
+    if (p.frequency_hz > 50 && (!high_band_amplitude || p.amplitude_m < *high_band_amplitude))
+      high_band_amplitude = p.amplitude_m;
+  }
+  if (!low_amplitude || !high_band_amplitude) return std::nullopt;
+  double peak = -1, fn = 0, sum = 0;
+  int count = 0;
+  for (const auto& p : points) {
+    if (p.amplitude_m == *low_amplitude && p.stiffness_n_per_m.imag() > peak) {
+      peak = p.stiffness_n_per_m.imag();
+      fn = p.frequency_hz;
+    }
+    if (p.amplitude_m == *high_band_amplitude && p.frequency_hz > 50) {
+      sum += p.stiffness_n_per_m.real();
+      ++count;
+    }
+  }
+  const double k_inf = sum / count;
+  MountParams q = paper;
+  q.Ku_n_per_m5 = std::pow(2 * units::kPi * fn, 2) * q.rho_kg_per_m3 * q.li_m / q.Ai_m2;
+  if (!(k_inf > q.kr_n_per_m) || !(q.Ku_n_per_m5 > 0)) return std::nullopt;
+  q.Ap_m2 = std::sqrt((k_inf - q.kr_n_per_m) / q.Ku_n_per_m5);
+  q.Df = 2;
+  return q;
+}
+
+// A fit this far from the data (reduced chi-square) is a start in the wrong basin, not a model
+// that misses an effect: a hidden 40 g mass leaves 5500, a broken start 6.6e5.
+constexpr double kWrongBasinReducedChi2 = 2e4;
+
+}  // namespace
+
 void fit_baseline(Problem& problem, const DiagnosisInput& input, const Start& start,
                   ModelScore& base) {
   const auto& options = *problem.options;
@@ -81,16 +126,28 @@ void fit_baseline(Problem& problem, const DiagnosisInput& input, const Start& st
         throw NumericalFailure("the paper's model could not be fitted to these data (" +
                                fit.summary.termination + ": " + fit.summary.message + ")");
       }
-      return fit.params;
+      return fit;
     };
-    MountParams p = usable(fit_model({input.points, {}, input.rubber_points, input.rubber_parts},
-                                     start.params, start.base_free, options.fit));
+    const ModelFitData all{input.points, {}, input.rubber_points, input.rubber_parts};
+    ModelFitResult first = usable(fit_model(all, start.params, start.base_free, options.fit));
+    if (first.reduced_chi2 > kWrongBasinReducedChi2) {
+      if (const auto other = start_from_the_curves(input.points, start.params)) {
+        try {
+          ModelFitResult second = fit_model(all, *other, start.base_free, options.fit);
+          if (second.summary.usable && second.chi2 < first.chi2) first = std::move(second);
+        } catch (const Error&) {
+          // the paper's start stays
+        }
+      }
+    }
+    MountParams p = first.params;
     if (options.describing_function_correction) {
       for (int pass = 0; pass < 2; ++pass) {
         base.correction = describing_function_correction(p, input.points);
         p = usable(
-            fit_model({input.points, base.correction, input.rubber_points, input.rubber_parts}, p,
-                      start.base_free, options.fit));
+                fit_model({input.points, base.correction, input.rubber_points, input.rubber_parts},
+                          p, start.base_free, options.fit))
+                .params;
       }
     }
     score(problem, base, p, start.base_free);

@@ -99,6 +99,26 @@ TEST(Nuisances, ADistortedDriveIsModelledNotNamed) {
   EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
 }
 
+// Entrained air under a drift through the test moves the fixed point Q to 6.5 Hz (fn 13.8): the
+// paper's method started the fit with Df 207 and a sixth of Ku, and the fit ended with no fluid
+// at all (reduced chi-square 6.6e5), so nothing could be named. A start from the curves (fn
+// from the peak of k') takes over where the fit is that far off: the air is named, the drift
+// kept in its model.
+TEST(Nuisances, AStartTheFixedPointsMisleadIsTakenFromTheCurves) {
+  study::RigSetup setup{sample1(), 0, {}};
+  setup = study::with_nuisance(setup, "test_drift", 1);
+  setup.truth = study::with_hidden_effect(setup.truth, "entrained_air", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(setup, 2303));
+  std::printf("air under drift: cause %s, baseline fit reduced chi2 %.3g, extended %.2f sigma\n",
+              r.cause.c_str(), r.baseline.fit.reduced_chi2, r.extended.heldout_rms);
+  EXPECT_EQ(r.cause, "entrained_air") << r.summary;
+  EXPECT_EQ(r.causes.size(), 1u);
+  EXPECT_LT(r.baseline.fit.reduced_chi2, 2e4);
+  ASSERT_TRUE(r.extended.params.effects.test_drift.has_value());
+  EXPECT_NEAR(r.extended.params.effects.test_drift->stiffness_fall, 0.03, 0.005);
+  EXPECT_NEAR(r.extended.heldout_rms, 1.0, 0.3);
+}
+
 TEST(Nuisances, AMassUnderADriftIsStillNamedAndSized) {
   MountParams truth = study::with_hidden_effect(sample1(), "test_drift", 1);
   truth = study::with_hidden_effect(truth, "drive_point_mass", 1);
