@@ -116,7 +116,11 @@ std::vector<DetectionLimit> detection_limits(const DiagnosisInput& input, const 
     // fall as the effect grows (entrained air's V0): the limit is then an upper one.
     d.decreasing = size[2] < size[0];
     const auto crossing = [&](std::size_t a, std::size_t b) {
-      const double slope = std::log(gain[b] / gain[a]) / std::log(size[b] / size[a]);
+      double slope = std::log(gain[b] / gain[a]) / std::log(size[b] / size[a]);
+      // Below the low end a small effect's gain falls at least like size^2 (its misfit is
+      // linear in it); a flatter segment there is a saturated one (turbulence that is fully
+      // developed at every realistic scale of a wide track) and would extrapolate to nothing.
+      if (threshold < gain[a] && std::abs(slope) < 2) slope = slope < 0 ? -2 : 2;
       return size[a] * std::exp(std::log(threshold / gain[a]) / slope);
     };
     const bool grows = gain[0] > 0 && gain[1] > gain[0] && gain[2] > gain[1];
