@@ -179,6 +179,43 @@ std::string magnitude_text(const ModelScore& m) {
   return m.magnitude_name + " = " + general(*m.magnitude, 4);
 }
 
+// What the K* estimate took out of the dwells before the diagnosis saw them: how many carried a
+// drift of the mean (fitted and removed), a distorted drive (modelled as driven), coloured
+// noise is in each point's sigma already; and the dwells flagged for other reasons.
+std::optional<std::string> dwell_quality_note(std::span<const FrfPoint> points) {
+  std::size_t drifting = 0, distorted = 0, other = 0;
+  double largest_drift = 0;
+  for (const auto& p : points) {
+    const bool drift = std::find(p.flags.begin(), p.flags.end(), "drift") != p.flags.end();
+    drifting += drift;
+    if (drift && p.force_drift_n)
+      largest_drift = std::max(largest_drift, std::abs(*p.force_drift_n));
+    distorted += !p.drive_harmonics.empty();
+    other += std::any_of(p.flags.begin(), p.flags.end(),
+                         [](const std::string& f) { return f != "drift"; });
+  }
+  if (drifting + distorted + other == 0) return std::nullopt;
+  std::string s = "The dwells: ";
+  std::vector<std::string> parts;
+  if (drifting) {
+    parts.push_back(std::to_string(drifting) + " of " + std::to_string(points.size()) +
+                    " drifted within the dwell (a force creep of up to " +
+                    general(largest_drift, 3) + " N), fitted and removed from K*");
+  }
+  if (distorted) {
+    parts.push_back(std::to_string(distorted) +
+                    " had a distorted drive (THD above 0.1 %), modelled as driven");
+  }
+  if (other) {
+    parts.push_back(std::to_string(other) +
+                    " carry other quality flags (clipping, few periods, amplitude off, high "
+                    "distortion of the force, uneven sampling): see their flags");
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    s += (i ? "; " : "") + parts[i];
+  return s + ".";
+}
+
 // A nuisance kept in the cause's model, not in the baseline (fit_nuisances_on_cause).
 bool on_top_of_cause(const ModelScore& nuisance) {
   return nuisance.significant && nuisance.note.rfind("kept on top of the cause", 0) == 0;
@@ -350,6 +387,7 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
     note += "; it lowers the held-out RMS by a factor " + fixed(nuisance.gain, 2) + ".";
     report.notes.push_back(note);
   }
+  if (auto note = dwell_quality_note(input.points)) report.notes.push_back(*note);
   for (const auto& advice : report.plan_advice)
     report.notes.push_back("On the test plan: " + advice);
   if (!report.detection_limits.empty()) {

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hem/fixed_points/fixed_points.hpp"
+#include "hem/identification/identify.hpp"
 #include "hem/model/harmonic_balance.hpp"
 #include "hem/support/error.hpp"
 #include "hem_test.hpp"
@@ -165,6 +167,27 @@ TEST(Diagnosis, AnyTestPlanAndAdviceOnIt) {
     for (int i = 0; i < 16; ++i)
       logarithmic.push_back({units::mm_to_m(a), 2 * std::pow(100.0, i / 15.0)});
     logarithmic.push_back(logarithmic.front());  // the reference dwell again
+  }
+  // Identification and the fixed points read the same plan: the global fit's Ku within 3 % of
+  // the truth, Q between the amplitudes' curves near the model's.
+  {
+    RigOptions rig;
+    rig.noise_rel = 0.01;
+    rig.seed = 520;
+    const auto points = estimate_frf(run_rig(sample1(), logarithmic, rig).dwells);
+    const IdentificationSample sample{"log-spaced", points, study::known_geometry(sample1())};
+    const auto identified = identify(std::span(&sample, 1), {});
+    const MountParams& best = identified.samples.front().best;
+    std::printf("log-spaced plan: %s, Ku %.4g (truth %.4g), Q %.2f Hz\n",
+                identified.samples.front().best_source.c_str(), best.Ku_n_per_m5,
+                sample1().Ku_n_per_m5, identified.samples.front().fq_hz);
+    EXPECT_NEAR(best.Ku_n_per_m5 / sample1().Ku_n_per_m5, 1.0, 0.03);
+    const FixedPointReport fixed = find_fixed_points(points);
+    ASSERT_FALSE(fixed.Q.empty()) << fixed.message;
+    const double amplitudes[] = {1e-4, 4e-4, 1e-3};
+    const FixedPointReport model = predicted_fixed_points(sample1(), amplitudes, 2, 200);
+    ASSERT_FALSE(model.Q.empty());
+    EXPECT_NEAR(fixed.Q.front().frequency_hz, model.Q.front().frequency_hz, 0.5);
   }
   const DiagnosisReport log_plan = diagnose_plan(logarithmic, 521);
   std::printf("log-spaced plan: cause %s, %.2f sigma, %zu folds, %zu advice\n",

@@ -97,6 +97,10 @@ TEST(Nuisances, ADistortedDriveIsModelledNotNamed) {
               r.baseline.heldout_rms);
   EXPECT_EQ(r.cause, "none") << r.summary;
   EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
+  bool said = false;
+  for (const auto& note : r.notes)
+    said = said || test::contains(note, "174 had a distorted drive (THD above 0.1 %), modelled");
+  EXPECT_TRUE(said);
 }
 
 // Entrained air under a drift through the test moves the fixed point Q to 6.5 Hz (fn 13.8): the
@@ -104,6 +108,21 @@ TEST(Nuisances, ADistortedDriveIsModelledNotNamed) {
 // at all (reduced chi-square 6.6e5), so nothing could be named. A start from the curves (fn
 // from the peak of k') takes over where the fit is that far off: the air is named, the drift
 // kept in its model.
+// A load cell's 5 N offset creeping 2 N over each dwell: taken out of K* dwell by dwell (it moved
+// k' by 0.1 % at 0.05 mm), and the report says how many dwells it touched.
+TEST(Nuisances, AForceCreepIsTakenOutAndSaid) {
+  study::RigSetup setup{sample1(), 0, {}};
+  setup = study::with_nuisance(setup, "force_offset_drift", 1);
+  const DiagnosisReport r = diagnose(study::rig_input(setup, 57));
+  EXPECT_EQ(r.cause, "none") << r.summary;
+  EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
+  bool said = false;
+  for (const auto& note : r.notes)
+    said = said || (test::contains(note, "drifted within the dwell (a force creep of up to 2") &&
+                    test::contains(note, "fitted and removed from K*"));
+  EXPECT_TRUE(said);
+}
+
 TEST(Nuisances, AStartTheFixedPointsMisleadIsTakenFromTheCurves) {
   study::RigSetup setup{sample1(), 0, {}};
   setup = study::with_nuisance(setup, "test_drift", 1);
