@@ -184,12 +184,11 @@ std::string magnitude_text(const ModelScore& m) {
 // noise is in each point's sigma already; and the dwells flagged for other reasons.
 std::optional<std::string> dwell_quality_note(std::span<const FrfPoint> points) {
   std::size_t drifting = 0, distorted = 0, other = 0;
-  double largest_drift = 0;
+  std::vector<double> creeps;
   for (const auto& p : points) {
     const bool drift = std::find(p.flags.begin(), p.flags.end(), "drift") != p.flags.end();
     drifting += drift;
-    if (drift && p.force_drift_n)
-      largest_drift = std::max(largest_drift, std::abs(*p.force_drift_n));
+    if (drift && p.force_drift_n) creeps.push_back(std::abs(*p.force_drift_n));
     distorted += !p.drive_harmonics.empty();
     other += std::any_of(p.flags.begin(), p.flags.end(),
                          [](const std::string& f) { return f != "drift"; });
@@ -198,9 +197,14 @@ std::optional<std::string> dwell_quality_note(std::span<const FrfPoint> points) 
   std::string s = "The dwells: ";
   std::vector<std::string> parts;
   if (drifting) {
+    std::string creep;
+    if (!creeps.empty()) {
+      std::sort(creeps.begin(), creeps.end());
+      creep = " (the force creeping " + general(creeps[creeps.size() / 2], 2) +
+              " N over a dwell, the median of those)";
+    }
     parts.push_back(std::to_string(drifting) + " of " + std::to_string(points.size()) +
-                    " drifted within the dwell (a force creep of up to " +
-                    general(largest_drift, 3) + " N), fitted and removed from K*");
+                    " drifted within the dwell" + creep + ", fitted and removed from K*");
   }
   if (distorted) {
     parts.push_back(std::to_string(distorted) +

@@ -31,8 +31,8 @@ namespace {
 
 using Cov2 = std::array<std::array<double, 2>, 2>;  // covariance of (Re X, Im X)
 
-// A drive whose THD is above this carries its harmonics 2..kDriveHarmonics in the point, for the
-// model of the dwell (FrfPoint::drive_harmonics).
+// A drive whose distortion above the noise (harmonics 2..kDriveHarmonics) exceeds this carries
+// those harmonics in the point, for the model of the dwell (FrfPoint::drive_harmonics).
 constexpr double kDriveHarmonicsThd = 1e-3;
 constexpr std::size_t kDriveHarmonics = 5;
 
@@ -491,9 +491,19 @@ DwellEstimate estimate_dwell(const DwellSignals& dwell, const DwellEstimationOpt
   point.displacement_thd = thd(displacement.harmonics);
   // y = Re(X1 e^{j w t}) + ... = |X1| sin(w t'), w t' = w t + arg X1 + pi / 2, so harmonic h is
   // Im(c_h |X1| e^{j h w t'}) with c_h = j X_h e^{-j h (arg X1 + pi / 2)} / |X1|.
-  if (*point.displacement_thd > kDriveHarmonicsThd) {
+  // Only harmonics above the noise count: white noise of RMS s puts about 2 s / sqrt(N) in every
+  // bin, so 1 % noise alone gave a THD of 0.1 % (9 harmonics) and claimed a distorted drive in
+  // 161 of 174 clean dwells. A harmonic counts above 4 times that.
+  const double bin_noise =
+      2 * displacement.noise_rms / std::sqrt(static_cast<double>(summary.samples_used));
+  const std::size_t last = std::min<std::size_t>(displacement.harmonics.size(), kDriveHarmonics);
+  double distortion = 0;
+  for (std::size_t h = 2; h <= last; ++h) {
+    const double size = std::abs(displacement.harmonics[h - 1]);
+    if (size > 4 * bin_noise) distortion += size * size;
+  }
+  if (std::sqrt(distortion) > kDriveHarmonicsThd * std::abs(y1)) {
     const double shift = std::arg(y1) + std::numbers::pi / 2;
-    const std::size_t last = std::min<std::size_t>(displacement.harmonics.size(), kDriveHarmonics);
     for (std::size_t h = 2; h <= last; ++h) {
       point.drive_harmonics.push_back(std::complex<double>(0, 1) * displacement.harmonics[h - 1] *
                                       std::polar(1.0, -static_cast<double>(h) * shift) /

@@ -117,9 +117,12 @@ TEST(Nuisances, AForceCreepIsTakenOutAndSaid) {
   EXPECT_EQ(r.cause, "none") << r.summary;
   EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
   bool said = false;
-  for (const auto& note : r.notes)
-    said = said || (test::contains(note, "drifted within the dwell (a force creep of up to 2") &&
+  for (const auto& note : r.notes) {
+    said = said || (test::contains(note, "drifted within the dwell (the force creeping 2 N") &&
                     test::contains(note, "fitted and removed from K*"));
+    // A clean drive under 1 % noise is not called distorted.
+    EXPECT_FALSE(test::contains(note, "had a distorted drive")) << note;
+  }
   EXPECT_TRUE(said);
 }
 

@@ -31,8 +31,9 @@ struct FrfPoint {
   std::optional<double> displacement_thd;        // ...of the displacement (the drive's distortion)
   std::optional<double> force_drift_n;           // change of the force's mean over the dwell
   // The drive's harmonics 2, 3, ... relative to its fundamental, in the time-domain model's form
-  // (DriveHarmonic: y = Y1 Im(e^{j w t} + sum c_h e^{j h w t})), where the displacement's THD
-  // is above 0.1 %: the model of this dwell is then driven as it was (empty: a pure sine).
+  // (DriveHarmonic: y = Y1 Im(e^{j w t} + sum c_h e^{j h w t})), where the displacement's
+  // harmonics 2-5 above its noise make more than 0.1 % of its fundamental: the model of this
+  // dwell is then driven as it was (empty: a pure sine).
   std::vector<std::complex<double>> drive_harmonics;
   std::optional<double> n_periods;  // periods the point was taken over
   // Where in its test the dwell was measured: -1/2 the first dwell, 1/2 the last (the diagnosis
