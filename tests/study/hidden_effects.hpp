@@ -11,6 +11,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -72,6 +73,12 @@ inline DiagnosisInput rig_input(const MountParams& truth, std::uint64_t seed, bo
 // for that effect, as the paper's method does.
 inline bool needs_rubber(const std::string& id) {
   return id == "lower_chamber_compliance";
+}
+
+// Whether one of the report's notes contains `text`.
+inline bool has_note(const DiagnosisReport& r, std::string_view text) {
+  return std::any_of(r.notes.begin(), r.notes.end(),
+                     [&](const std::string& note) { return note.find(text) != std::string::npos; });
 }
 
 // Rank (0 = first) of an effect in the report's ranking, or the ranking's size if absent.

@@ -38,9 +38,7 @@ std::optional<BestStart> best_start(const EffectCandidate& candidate,
       p.br_ns_per_m = start.params.br_ns_per_m;
     }
     candidate.add(p, context, static_cast<int>(variant));
-    auto all_free = start.base_free;
-    for (auto& f : candidate.parameters(p))
-      all_free.push_back(std::move(f));
+    auto all_free = with_parameters_of(start.base_free, candidate, p);
     try {
       ModelFitOptions start_options = options.fit;
       start_options.max_iterations = std::min(start_options.max_iterations, 25);

@@ -64,10 +64,10 @@ std::vector<DetectionLimit> detection_limits(const DiagnosisInput& input, const 
     const auto& f = base_free[j];
     MountParams p = base.params;
     double& value = f.field(p);
-    const double step = f.log_scale ? 1e-4 * std::abs(value) : 1e-4 * f.typical;
-    value += step == 0 ? 1e-4 : step;
-    jacobian.col(static_cast<Eigen::Index>(j)) =
-        (prediction(p) - at_base) / (step == 0 ? 1e-4 : step);
+    const double relative = f.log_scale ? 1e-4 * std::abs(value) : 1e-4 * f.typical;
+    const double step = relative == 0 ? 1e-4 : relative;
+    value += step;
+    jacobian.col(static_cast<Eigen::Index>(j)) = (prediction(p) - at_base) / step;
   }
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(jacobian);
   const Eigen::MatrixXd q =

@@ -83,10 +83,9 @@ DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& op
   // The limits of these data against the model named (the baseline when none is): what else
   // would have been seen.
   std::vector<FreeParameter> named_free = start.base_free;
-  for (const auto& id : report.causes) {
-    for (auto& f : effect_candidate(id).parameters(report.extended.params))
-      named_free.push_back(std::move(f));
-  }
+  for (const auto& id : report.causes)
+    named_free =
+        with_parameters_of(std::move(named_free), effect_candidate(id), report.extended.params);
   report.detection_limits = detection_limits(input, report.extended, named_free, options);
   report.plan_advice = plan_advice(input, report);
   write_report(report, input, options);

@@ -75,6 +75,11 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
 std::vector<FreeParameter> base_free_parameters(const PartialMountParams& known,
                                                 const MountParams& start, bool orifice);
 
+// `free` and then the parameters of `effect` (present in `params`).
+std::vector<FreeParameter> with_parameters_of(std::vector<FreeParameter> free,
+                                              const EffectCandidate& effect,
+                                              const MountParams& params);
+
 // Whether `a` explains the data significantly better than `b`: its BIC lower by the margin, and
 // either its held-out chi-square and RMS lower (the minimum gain of the options) or, no worse
 // on held-out points, the tension with the rubber part lower (rubber_part_tension_chi2).

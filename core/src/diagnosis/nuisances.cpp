@@ -6,6 +6,24 @@
 
 namespace hem::diagnosis_stages {
 
+namespace {
+
+// `on`'s model with `nuisance` added, fitted with `free` and the nuisance's parameters
+// (returned in `free`) and scored against `on`. Throws where the fit fails.
+ModelScore with_nuisance(Problem& problem, const EffectCandidate& nuisance,
+                         const CandidateContext& context, const ModelScore& on,
+                         std::vector<FreeParameter>& free) {
+  ModelScore model;
+  MountParams p = on.params;
+  nuisance.add(p, context, 0);
+  free = with_parameters_of(std::move(free), nuisance, p);
+  model.correction = on.correction;
+  score(problem, model, p, free, &on);
+  return model;
+}
+
+}  // namespace
+
 std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& input, Start& start,
                                       ModelScore& base) {
   const auto& options = *problem.options;
@@ -14,24 +32,20 @@ std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& in
   for (const auto& nuisance : nuisance_candidates()) {
     const auto t = Clock::now();
     ModelScore model;
-    model.effect = std::string(nuisance.id);
-    model.magnitude_name = std::string(nuisance.magnitude_name);
-    MountParams p = base.params;
-    nuisance.add(p, context, 0);
     auto free = start.base_free;
-    for (auto& f : nuisance.parameters(p))
-      free.push_back(std::move(f));
     try {
-      model.correction = base.correction;
-      score(problem, model, p, free, &base);
+      model = with_nuisance(problem, nuisance, context, base, free);
       model.identifiable = effect_parameters_identified(model, start.base_free.size());
       model.magnitude = nuisance.magnitude(model.params);
     } catch (const Error& e) {
       model.identifiable = false;
       model.note = std::string("the fit failed: ") + e.what();
       model.params = base.params;
+      model.correction = base.correction;
       take_heldout(model, base);
     }
+    model.effect = std::string(nuisance.id);
+    model.magnitude_name = std::string(nuisance.magnitude_name);
     model.gain = model.heldout_rms > 0 ? base.heldout_rms / model.heldout_rms : 1.0;
     model.significant = model.identifiable && better_than(model, base, options);
     model.seconds = seconds_since(t);
@@ -64,24 +78,15 @@ void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, cons
   const CandidateContext context = candidate_context(input);
   const EffectCandidate& cause = effect_candidate(leader.effect);
   // The leader's model frees what it freed: the base parameters and the effect's.
-  std::vector<FreeParameter> leader_free = start.base_free;
-  for (auto& f : cause.parameters(leader.params))
-    leader_free.push_back(std::move(f));
+  const auto leader_free = with_parameters_of(start.base_free, cause, leader.params);
   for (auto& found : nuisances) {
     if (found.significant) continue;
     const auto t = Clock::now();
     const auto& nuisance = candidate_or_nuisance(found.effect);
     ModelScore model;
-    model.effect = leader.effect;
-    model.magnitude_name = leader.magnitude_name;
-    MountParams p = leader.params;
-    nuisance.add(p, context, 0);
-    auto free = leader_free;
-    for (auto& f : nuisance.parameters(p))
-      free.push_back(std::move(f));
     try {
-      model.correction = leader.correction;
-      score(problem, model, p, free, &leader);
+      auto free = leader_free;
+      model = with_nuisance(problem, nuisance, context, leader, free);
       // As on the baseline: kept only where the two bring the held-out RMS to about the noise
       // (a 15 % "drift" once took up part of a misfit that neither explained).
       if (!effect_parameters_identified(model, leader_free.size()) ||
@@ -93,6 +98,7 @@ void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, cons
       continue;  // the leader's model stays as it is
     }
     found.significant = true;
+    found.kept_with_cause = true;
     found.params = model.params;
     found.magnitude = nuisance.magnitude(model.params);
     found.gain = model.heldout_rms > 0 ? leader.heldout_rms / model.heldout_rms : 1.0;
@@ -100,6 +106,8 @@ void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, cons
                  "'s model it lowers the held-out RMS from " + fixed(leader.heldout_rms, 2) +
                  " to " + fixed(model.heldout_rms, 2) + " sigma";
     found.seconds += seconds_since(t);
+    model.effect = leader.effect;
+    model.magnitude_name = leader.magnitude_name;
     model.magnitude = cause.magnitude(model.params);
     model.gain = leader.gain;  // the cause's own
     model.significant = leader.significant;

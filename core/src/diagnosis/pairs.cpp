@@ -67,11 +67,7 @@ std::vector<Trial> fit_trials(
     add_effects(p.effects, second->params.effects);
     Trial trial;
     trial.first = first;
-    trial.free = start.base_free;
-    for (auto& f : a.parameters(p))
-      trial.free.push_back(std::move(f));
-    for (auto& f : b.parameters(p))
-      trial.free.push_back(std::move(f));
+    trial.free = with_parameters_of(with_parameters_of(start.base_free, a, p), b, p);
     trial.score.effect = std::string(a.id) + "+" + std::string(b.id);
     try {
       ModelFitOptions pair_options = options.fit;

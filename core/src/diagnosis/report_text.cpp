@@ -220,16 +220,11 @@ std::optional<std::string> dwell_quality_note(std::span<const FrfPoint> points) 
   return s + ".";
 }
 
-// A nuisance kept in the cause's model, not in the baseline (fit_nuisances_on_cause).
-bool on_top_of_cause(const ModelScore& nuisance) {
-  return nuisance.significant && nuisance.note.rfind("kept on top of the cause", 0) == 0;
-}
-
 // ", with the nuisances the data carry (...)" for the nuisances kept in the baseline, or "".
 std::string kept_nuisances_text(const DiagnosisReport& r) {
   std::string s;
   for (const auto& n : r.nuisances) {
-    if (!n.significant || on_top_of_cause(n)) continue;
+    if (!n.significant || n.kept_with_cause) continue;
     const auto& describe = candidate_or_nuisance(n.effect).describe;
     s += std::string(s.empty() ? "" : "; ") +
          (describe ? describe(n.params) : n.effect + " " + magnitude_text(n));
@@ -379,7 +374,7 @@ void write_report(DiagnosisReport& report, const DiagnosisInput& input,
   if (auto note = q_drift_note(input.points)) report.notes.push_back(*note);
   for (const auto& nuisance : report.nuisances) {
     if (!nuisance.significant) continue;
-    std::string note = std::string(on_top_of_cause(nuisance)
+    std::string note = std::string(nuisance.kept_with_cause
                                        ? "A nuisance, kept in the cause's model and not a cause: "
                                        : "A nuisance, kept in the baseline and not a cause: ") +
                        nuisance.effect + " (" + std::string(effect_info(nuisance.effect).summary) +

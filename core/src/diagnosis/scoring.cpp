@@ -215,6 +215,14 @@ std::vector<FreeParameter> base_free_parameters(const PartialMountParams& known,
   return free;
 }
 
+std::vector<FreeParameter> with_parameters_of(std::vector<FreeParameter> free,
+                                              const EffectCandidate& effect,
+                                              const MountParams& params) {
+  for (auto& f : effect.parameters(params))
+    free.push_back(std::move(f));
+  return free;
+}
+
 double rubber_part_tension(const ModelScore& model) {
   return model.fit.rubber_part ? model.fit.rubber_part->tension_chi2 : 0.0;
 }

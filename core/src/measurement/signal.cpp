@@ -6,7 +6,6 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
-#include <optional>
 #include <sstream>
 
 #include "hem/io/frf_csv.hpp"

@@ -117,10 +117,7 @@ TEST(Diagnosis, ItsDetectionLimitsHoldInInjections) {
     return DetectionLimit{};
   };
   EXPECT_EQ(null.detection_limits.size(), effect_candidates().size() - 1);  // less the bellow's
-  bool noted = false;
-  for (const auto& note : null.notes)
-    noted = noted || test::contains(note, "What these data would have named");
-  EXPECT_TRUE(noted);
+  EXPECT_TRUE(study::has_note(null, "What these data would have named"));
   const DetectionLimit mass = limit_of("drive_point_mass"), lag = limit_of("force_sensor_lag");
   std::printf("limits: mass %.3g kg, lag %.3g s\n", mass.limit, lag.limit);
   EXPECT_GT(mass.limit, 1e-4);
@@ -214,10 +211,7 @@ TEST(Diagnosis, AnyTestPlanAndAdviceOnIt) {
   EXPECT_FALSE(advises(table3, "No three amplitudes"));
   EXPECT_TRUE(advises(table3, "no dwell is repeated"));
   EXPECT_FALSE(advises(table3, "Without the main-rubber-only mount"));
-  bool noted = false;
-  for (const auto& note : table3.notes)
-    noted = noted || test::contains(note, "On the test plan: ");
-  EXPECT_TRUE(noted);
+  EXPECT_TRUE(study::has_note(table3, "On the test plan: "));
 }
 
 TEST(Diagnosis, NamesTheLowerChamberWithTheRubberOnlyMount) {
@@ -231,10 +225,7 @@ TEST(Diagnosis, TheLowerChambersLimitFollowsThePartToPartScatter) {
   std::printf("Kl level 1, scatter 0.03: cause %s, tension %.1f sigma\n", r.cause.c_str(),
               std::sqrt(r.baseline.fit.rubber_part->tension_chi2));
   EXPECT_EQ(r.cause, "none") << r.summary;
-  bool limit_stated = false;
-  for (const auto& note : r.notes)
-    limit_stated = limit_stated || test::contains(note, "What only the rubber part shows");
-  EXPECT_TRUE(limit_stated);
+  EXPECT_TRUE(study::has_note(r, "What only the rubber part shows"));
   // ... but named where the lab knows its parts to 1 %.
   expect_named_by_the_rubber_part(1, 0.01);
 }
@@ -329,10 +320,7 @@ TEST(Diagnosis, TheLowerChamberIsABlindSpotWithoutTheRubberOnlyMount) {
   EXPECT_EQ(r.cause, "none");
   EXPECT_FALSE(r.ranking.front().identifiable);
   EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
-  bool said = false;
-  for (const auto& note : r.notes)
-    said = said || note.find("rubber") != std::string::npos;
-  EXPECT_TRUE(said);
+  EXPECT_TRUE(study::has_note(r, "rubber"));
 }
 
 // "Within the noise" only when the reduced chi-square is inside its 99 % band: the same null

@@ -45,10 +45,7 @@ TEST(Nuisances, RubberSofteningIsKeptInTheBaselineNotNamed) {
   // The baseline carries it, and explains the data to within their noise.
   EXPECT_TRUE(r.baseline.params.effects.rubber_amplitude_softening.has_value());
   EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
-  bool reported = false;
-  for (const auto& note : r.notes)
-    reported = reported || test::contains(note, "A nuisance, kept in the baseline and not a cause");
-  EXPECT_TRUE(reported);
+  EXPECT_TRUE(study::has_note(r, "A nuisance, kept in the baseline and not a cause"));
 }
 
 TEST(Nuisances, NullDataKeepNone) {
@@ -97,17 +94,9 @@ TEST(Nuisances, ADistortedDriveIsModelledNotNamed) {
               r.baseline.heldout_rms);
   EXPECT_EQ(r.cause, "none") << r.summary;
   EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.3);
-  bool said = false;
-  for (const auto& note : r.notes)
-    said = said || test::contains(note, "174 had a distorted drive (THD above 0.1 %), modelled");
-  EXPECT_TRUE(said);
+  EXPECT_TRUE(study::has_note(r, "174 had a distorted drive (THD above 0.1 %), modelled"));
 }
 
-// Entrained air under a drift through the test moves the fixed point Q to 6.5 Hz (fn 13.8): the
-// paper's method started the fit with Df 207 and a sixth of Ku, and the fit ended with no fluid
-// at all (reduced chi-square 6.6e5), so nothing could be named. A start from the curves (fn
-// from the peak of k') takes over where the fit is that far off: the air is named, the drift
-// kept in its model.
 // A load cell's 5 N offset creeping 2 N over each dwell: taken out of K* dwell by dwell (it moved
 // k' by 0.1 % at 0.05 mm), and the report says how many dwells it touched.
 TEST(Nuisances, AForceCreepIsTakenOutAndSaid) {
@@ -126,6 +115,11 @@ TEST(Nuisances, AForceCreepIsTakenOutAndSaid) {
   EXPECT_TRUE(said);
 }
 
+// Entrained air under a drift through the test moves the fixed point Q to 6.5 Hz (fn 13.8): the
+// paper's method started the fit with Df 207 and a sixth of Ku, and the fit ended with no fluid
+// at all (reduced chi-square 6.6e5), so nothing could be named. A start from the curves (fn
+// from the peak of k') takes over where the fit is that far off: the air is named, the drift
+// kept in its model.
 TEST(Nuisances, AStartTheFixedPointsMisleadIsTakenFromTheCurves) {
   study::RigSetup setup{sample1(), 0, {}};
   setup = study::with_nuisance(setup, "test_drift", 1);
@@ -155,10 +149,7 @@ TEST(Nuisances, AMassUnderADriftIsStillNamedAndSized) {
   EXPECT_NEAR(r.extended.heldout_rms, 1.0, 0.3);
   ASSERT_NE(nuisance_named(r, "test_drift"), nullptr);
   EXPECT_TRUE(nuisance_named(r, "test_drift")->significant);
-  bool reported = false;
-  for (const auto& note : r.notes)
-    reported = reported || test::contains(note, "A nuisance, kept in the cause's model");
-  EXPECT_TRUE(reported);
+  EXPECT_TRUE(study::has_note(r, "A nuisance, kept in the cause's model"));
   ASSERT_TRUE(r.extended.magnitude.has_value());
   EXPECT_NEAR(*r.extended.magnitude / study::hidden_magnitude(truth, "drive_point_mass"), 1.0, 0.1);
 }

@@ -100,7 +100,9 @@ struct ModelScore {
   bool identifiable = true;         // its effect parameters were determined by the data
   std::optional<double> magnitude;  // the effect's size (single effects)
   std::string magnitude_name;
-  std::string note;                              // why not identifiable, or other remarks
+  std::string note;  // why not identifiable, or other remarks
+  // A nuisance kept in the cause's model rather than in the baseline (fit on top of a leader).
+  bool kept_with_cause = false;
   double seconds = 0;                            // time spent on this model
   std::vector<std::complex<double>> correction;  // describing-function correction used
 };
