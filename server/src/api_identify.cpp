@@ -19,6 +19,8 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
   std::optional<long long> rubber_id;
   std::vector<long long> track_ids;
   bool global_fit = true;
+  std::optional<bool> decoupler;
+  std::optional<long long> type1_model_id;
   if (!req.body.empty()) {
     const nlohmann::json request_json = json_body(req);
     JsonObjectReader body(request_json, "request body");
@@ -28,6 +30,8 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
       track_ids.insert(track_ids.end(), several->begin(), several->end());
     }
     global_fit = body.optional_boolean("global_fit").value_or(true);
+    decoupler = body.optional_boolean("decoupler");
+    type1_model_id = body.optional_integer("type1_model_id");
     body.finish();
   }
   services::IdentificationRequest request;
@@ -38,6 +42,16 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     request.name = stored.name;
     request.known = stored.geometry;
     request.points = store->frf_points_of_sample(id);
+    // A type 2 or 3 sample gets its decoupler fitted unless the body says otherwise.
+    request.fit_decoupler = decoupler.value_or(stored.kind == MountKind::track_decoupler ||
+                                               stored.kind == MountKind::track_decoupler_plate) ||
+                            type1_model_id.has_value();
+    if (type1_model_id) {
+      const db::Model type1 = store->model(*type1_model_id);
+      request.type1 = params_from_json(nlohmann::json::parse(type1.params_json),
+                                       "model " + std::to_string(*type1_model_id))
+                          .params.complete();
+    }
     if (rubber_id) request.rubber_points = store->frf_points_of_sample(*rubber_id);
     for (const long long track_id : track_ids) {
       const db::Sample stored_track = store->sample(track_id);
@@ -56,14 +70,12 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
   // Data the paper's method cannot take (no Q crossing, a high band below kr) are the caller's
   // data, not the server's failure: NotIdentifiable, 422 with the reason.
   const services::IdentificationOutcome outcome = services::identify_measurement(request);
-  const IdentificationReport& report = outcome.report;
   nlohmann::json result = outcome.json;
   auto store = context.stores.lease();
   const db::Identification identification =
       store->add_identification(id, {global_fit ? "pim+global-fit" : "pim", result.dump()});
-  const db::Model model =
-      store->add_model(id, {"identified (" + report.samples.back().best_source + ")",
-                            params_to_json(report.samples.back().best).dump(), identification.id});
+  const db::Model model = store->add_model(
+      id, {outcome.best_label, params_to_json(outcome.best).dump(), identification.id});
   result["identification_id"] = identification.id;
   result["model_id"] = model.id;
   send_json(res, result, 201);
@@ -93,10 +105,13 @@ void register_identify_routes(ApiRoutes& routes, ApiContext& context) {
              {.summary = "the paper's PIM and the global fit; body may name rubber_sample_id (kr, "
                          "br from it), track_sample_id or track_sample_ids (Ku and Ap from those "
                          "inertia-track samples, averaged: the paper's way for an orifice), "
-                         "global_fit",
+                         "global_fit, decoupler (also fit a decoupler membrane; default for a "
+                         "track_decoupler(_plate) sample), type1_model_id (a stored model: the "
+                         "type 1 parameters the membrane sits on)",
               .success = "as hem identify --json",
               .success_status = 201,
-              .request_body = "{rubber_sample_id, track_sample_ids, global_fit}"},
+              .request_body = "{rubber_sample_id, track_sample_ids, global_fit, decoupler, "
+                              "type1_model_id}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                identify_sample(context, req, res);
              });

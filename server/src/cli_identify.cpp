@@ -33,7 +33,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 8> kIdentifyOptions{{
+constexpr std::array<OptionSpec, 10> kIdentifyOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
@@ -43,6 +43,12 @@ constexpr std::array<OptionSpec, 8> kIdentifyOptions{{
      "from them, averaged (the paper's way for an orifice; needs --track-geometry)"},
     {"track-geometry", true,
      "hem-params JSON of each --track mount (Ai, li, di, rho, mu), comma-separated"},
+    {"decoupler", false,
+     "also fit a decoupler membrane (a type 2 or 3 mount: Ad, ld, gap, kd, xi) on top of the "
+     "type 1 parameters (--type1, else the first --track, else this sample's own)"},
+    {"type1", true,
+     "hem-params JSON of the type 1 mount (the same track, rubber and chamber without the "
+     "decoupler): the parameters the membrane sits on; implies --decoupler"},
     {"json", false, "print JSON (the default output is a short summary)"},
     {"no-fit", false, "skip the global fit"},
     {"no-time-domain", false,
@@ -59,7 +65,9 @@ constexpr std::string_view kIdentifyUsage =
     "a global least-squares fit with parameter covariance. DATA.csv: hem-frf v1 or\n"
     "hem-timeseries v1. With Ku_n_per_m5 and Ap_m2 in G.json the sample is an orifice and li_m\n"
     "(if given) its physical length; with --track, Ku and Ap come from the identified track\n"
-    "mounts (their average). Without --rubber, kr and br come from G.json or are fitted.\n";
+    "mounts (their average). Without --rubber, kr and br come from G.json or are fitted.\n"
+    "With --decoupler (or --type1 P.json) a decoupler membrane is fitted as well, with the\n"
+    "uncertainty of each of its parameters and whether the data determine it.\n";
 
 void print_summary(std::ostream& out, const json& j) {
   const auto& u = j["uncertainty"];
@@ -97,6 +105,25 @@ void print_summary(std::ostream& out, const json& j) {
     out << "  global fit: " << j["global_fit"]["termination"].get<std::string>()
         << ", reduced chi2 " << value(j["global_fit"]["reduced_chi2"], 1, 4) << '\n';
   }
+  if (const auto& d = j["decoupler"]; d.is_object()) {
+    out << "  decoupler (on the type 1 parameters of " << d["type1_source"].get<std::string>()
+        << "): reduced chi2 " << value(d["reduced_chi2"], 1, 4) << " (type 1 alone "
+        << value(d["type1_reduced_chi2"], 1, 4) << "), membrane resonance "
+        << value(d["membrane_resonance_hz"], 1, 4) << " Hz\n";
+    constexpr std::array<std::array<const char*, 4>, 6> kRows{{{"Ad_m2", "Ad", "1e6", "mm^2"},
+                                                               {"ld_m", "ld", "1e3", "mm"},
+                                                               {"gap_m", "half-gap", "1e3", "mm"},
+                                                               {"kd_n_per_m", "kd", "1e-3", "N/mm"},
+                                                               {"kc_n_per_m", "kc", "1e-3", "N/mm"},
+                                                               {"xi", "xi", "1", ""}}};
+    for (const auto& [key, name, scale, unit] : kRows) {
+      const auto& p = d["parameters"][key];
+      out << "    " << name << " = " << value(p["value"], std::stod(scale), 5) << " +- "
+          << value(p["uncertainty"], std::stod(scale), 2) << ' ' << unit;
+      if (p["note"].is_string()) out << "  (" << p["note"].get<std::string>() << ')';
+      out << '\n';
+    }
+  }
 }
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -129,6 +156,9 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
     request.rubber_points = read_nonempty_frf_points(*path, err, "identify");
   request.global_fit = !args.has("no-fit");
   request.describing_function_correction = !args.has("no-time-domain");
+  request.fit_decoupler = args.has("decoupler") || args.has("type1");
+  if (const auto path = args.value("type1"))
+    request.type1 = load_params_file(*path).params.complete();
   // --track A.csv,B.csv with --track-geometry GA.json,GB.json: one geometry per track file.
   if (const auto paths = args.value("track")) {
     const auto files = split_list(*paths);

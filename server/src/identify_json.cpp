@@ -163,4 +163,29 @@ json identification_json(const SampleIdentification& s, const IdentificationRepo
   return out;
 }
 
+json decoupler_json(const DecouplerIdentification& fit, const std::string& type1_source) {
+  // NaN (held, or at a bound) has no JSON form: null.
+  const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json parameters = json::object();
+  for (const auto& p : fit.parameters) {
+    parameters[p.key] = {{"value", p.value},
+                         {"uncertainty", number(p.uncertainty)},
+                         {"fitted", p.fitted},
+                         {"determined", p.determined},
+                         {"note", p.note.empty() ? json(nullptr) : json(p.note)}};
+  }
+  return {{"parameters", parameters},
+          {"membrane_resonance_hz", fit.membrane_resonance_hz},
+          {"reduced_chi2", fit.reduced_chi2},
+          {"type1_reduced_chi2", fit.type1_reduced_chi2},
+          {"points", fit.points},
+          {"correction_passes", fit.correction_passes},
+          {"type1_source", type1_source},
+          {"termination", fit.summary.termination},
+          {"usable", fit.summary.usable},
+          {"covariance_ok", fit.summary.covariance_ok},
+          {"correlation", {{"keys", fit.correlation_keys}, {"matrix", fit.correlation}}},
+          {"params", params_to_json(fit.params)}};
+}
+
 }  // namespace hem::server

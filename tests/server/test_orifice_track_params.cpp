@@ -11,7 +11,7 @@
 #include "hem/measurement/rig.hpp"
 #include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
-#include "http_test_server.hpp"
+#include "rig_samples.hpp"
 
 namespace hem::server {
 namespace {
@@ -19,18 +19,6 @@ namespace {
 using nlohmann::json;
 using test::json_of;
 using test::TestServer;
-
-std::string write_rig_run(const std::filesystem::path& path, const std::string& preset_name,
-                          std::uint64_t seed) {
-  RigOptions options;
-  options.noise_rel = 0.01;
-  options.scatter_rel = 0.02;
-  options.seed = seed;
-  const auto run = run_rig(preset(preset_name).params, protocol("paper-table3"), options);
-  std::ofstream out(path, std::ios::binary);
-  write_timeseries_csv(out, run.dwells);
-  return path.string();
-}
 
 // What the demo stores of a sample: geometry and fluid (li: the track's, or the orifice's
 // equivalent length of the preset).
@@ -40,20 +28,6 @@ json geometry(const std::string& preset_name) {
   for (const char* key : {"Ai_m2", "li_m", "di_m", "rho_kg_per_m3", "mu_pa_s"})
     g[key] = all[key];
   return g;
-}
-
-long long upload(httplib::Client& c, const std::string& name, const std::string& kind,
-                 const json& g, const std::string& csv_path) {
-  const json body{{"name", name}, {"kind", kind}, {"geometry", g}};
-  const auto created = c.Post("/api/samples", body.dump(), "application/json");
-  EXPECT_EQ(created->status, 201) << created->body;
-  const long long id = json_of(created)["id"].get<long long>();
-  std::ifstream in(csv_path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto run =
-      c.Post("/api/samples/" + std::to_string(id) + "/runs?file_name=run.csv", text, "text/csv");
-  EXPECT_EQ(run->status, 201) << run->body;
-  return id;
 }
 
 TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
@@ -67,8 +41,8 @@ TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
   for (const auto& [name, seed] :
        {std::pair{"inertia-track-216", 1}, std::pair{"inertia-track-121", 9},
         std::pair{"inertia-track-76", 11}}) {
-    const auto csv = write_rig_run(dir / (std::string(name) + ".csv"), name, seed);
-    track = upload(c, name, "inertia_track", geometry(name), csv);
+    const auto csv = test::write_rig_run(dir / (std::string(name) + ".csv"), name, seed);
+    track = test::upload_sample(c, name, "inertia_track", geometry(name), csv);
     track_ids.push_back(track);
     const auto g = dir / (std::string(name) + ".json");
     test::write_file(g, geometry(name).dump());
@@ -91,8 +65,8 @@ TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
   for (const auto& o : orifices) {
     SCOPED_TRACE(o.preset);
     const double Df = preset(o.preset).params.Df;
-    const auto csv = write_rig_run(dir / (std::string(o.preset) + ".csv"), o.preset, o.seed);
-    const long long id = upload(c, o.preset, o.kind, geometry(o.preset), csv);
+    const auto csv = test::write_rig_run(dir / (std::string(o.preset) + ".csv"), o.preset, o.seed);
+    const long long id = test::upload_sample(c, o.preset, o.kind, geometry(o.preset), csv);
     const std::string path = "/api/samples/" + std::to_string(id) + "/identify";
 
     // Without the track: the PIM gives no Ap or Df, and says why.

@@ -104,3 +104,38 @@ export function identificationNotes(result) {
   }
   return h('ul', { class: 'notes' }, notes.map((n) => h('li', {}, n)));
 }
+
+// The decoupler membrane of a type 2 or 3 sample (the `decoupler` section), fitted on the type 1
+// parameters: each value ± σ, and whether the data determine it.
+const membraneRows = [
+  { key: 'Ad_m2', label: 'Ad (membrane area)', unit: 'mm²', scale: 1e6 },
+  { key: 'ld_m', label: 'ld (fluid length)', unit: 'mm', scale: 1e3 },
+  { key: 'gap_m', label: 'h (half-gap)', unit: 'mm', scale: 1e3 },
+  { key: 'kd_n_per_m', label: 'kd (membrane)', unit: 'N/mm', scale: 1e-3 },
+  { key: 'kc_n_per_m', label: 'kc (cage)', unit: 'N/mm', scale: 1e-3 },
+  { key: 'xi', label: 'ξ (loss)', unit: '–', scale: 1 },
+  { key: 'kr_n_per_m', label: 'kr (this sample)', unit: 'N/mm', scale: 1e-3 },
+  { key: 'Ap_m2', label: 'Ap (this sample)', unit: 'mm²', scale: 1e6 },
+  { key: 'Ku_n_per_m5', label: 'Ku (this sample)', unit: 'GN/m⁵', scale: 1e-9 },
+  { key: 'Df', label: 'Df (this sample)', unit: '–', scale: 1 },
+];
+
+const type1Sources = { type1_params: 'the given type 1 parameters', track_sample: 'the type 1 (track) sample', this_sample: "this sample's own identification" };
+
+export function decouplerTable(result) {
+  const d = result.decoupler;
+  if (!d) return null;
+  const body = membraneRows.filter((row) => d.parameters[row.key]).map((row) => {
+    const p = d.parameters[row.key];
+    const sigma = p.uncertainty === null ? NaN : p.uncertainty * row.scale;
+    const status = !p.fitted ? 'held' : p.determined ? 'determined' : 'not determined';
+    return [row.label, row.unit, withUncertainty(p.value * row.scale, sigma), h('span', { title: p.note || '' }, status)];
+  });
+  const caption = `Decoupler: χ²/dof ${sig(d.reduced_chi2, 3)} with the membrane, ${sig(d.type1_reduced_chi2, 3)} with the type 1 model alone; membrane resonance ${sig(d.membrane_resonance_hz, 4)} Hz; on ${type1Sources[d.type1_source] || d.type1_source}.`;
+  const notes = d.parameters ? Object.values(d.parameters).filter((p) => p.note).map((p) => p.note) : [];
+  return h('div', { class: 'decoupler' }, [
+    h('h4', {}, 'Decoupler membrane'),
+    table(['parameter', 'unit', 'value', 'by the data'], body, { className: 'numeric decoupler' }),
+    h('ul', { class: 'notes' }, [caption, ...new Set(notes)].map((n) => h('li', {}, n))),
+  ]);
+}

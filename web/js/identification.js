@@ -5,7 +5,7 @@ import { postJson } from './api.js';
 import { h } from './dom.js';
 import { csvButton } from './export.js';
 import { slug } from './format.js';
-import { identificationNotes, identificationTable } from './identification-table.js';
+import { decouplerTable, identificationNotes, identificationTable } from './identification-table.js';
 
 export function identificationCard(sample, rubber, track, { onModelChanged }) {
   const status = h('p', { class: 'status', role: 'status' });
@@ -30,7 +30,7 @@ export function identificationCard(sample, rubber, track, { onModelChanged }) {
     status.textContent = 'Identifying…';
     try {
       const report = await postJson(`/api/samples/${sample.id}/identify`, { ...rubber.body(), ...track.body() });
-      result.replaceChildren(identificationTable(report), identificationNotes(report));
+      result.replaceChildren(...[identificationTable(report), identificationNotes(report), decouplerTable(report)].filter(Boolean));
       status.textContent = `Identified; the plots now overlay this model (model ${report.model_id}).`;
       onModelChanged();
     } catch (error) {

@@ -6,11 +6,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hem/identification/decoupler_fit.hpp"
 #include "hem/identification/identify.hpp"
 
 namespace hem::server {
 
 nlohmann::json identification_json(const SampleIdentification& sample,
                                    const IdentificationReport& report);
+
+// The `decoupler` section: the membrane's parameters (value, uncertainty, fitted, determined,
+// note), its resonance, the chi-square with and without it, and where the type 1 parameters
+// came from (`type1_source`: "type1_params", "track_sample" or "this_sample").
+nlohmann::json decoupler_json(const DecouplerIdentification& fit, const std::string& type1_source);
 
 }  // namespace hem::server

@@ -4,9 +4,11 @@
 // which points, is decided here once.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hem/identification/decoupler_fit.hpp"
 #include "hem/identification/identify.hpp"
 #include "hem/measurement/measurement.hpp"
 #include "hem/model/params.hpp"
@@ -25,12 +27,21 @@ struct IdentificationRequest {
   // The describing-function correction of the global fit (`hem identify --no-time-domain`
   // turns it off).
   bool describing_function_correction = true;
+  // Also fit a decoupler membrane (a type 2 or 3 mount) on top of the type 1 parameters: those
+  // in `type1` when the lab has them, else the first track's identification, else the sample's
+  // own.
+  bool fit_decoupler = false;
+  std::optional<MountParams> type1;
 };
 
 struct IdentificationOutcome {
   IdentificationReport report;  // with tracks: the tracks first, the sample last
   nlohmann::json json;          // the sample's, as `hem identify --json` prints it
   std::size_t point_count = 0;  // after averaging
+  std::optional<DecouplerIdentification> decoupler;  // with fit_decoupler
+  // The model to store: the decoupler fit's where there is one, else the sample's best.
+  MountParams best;
+  std::string best_label;  // "identified (global_fit)", "identified (decoupler fit)", ...
 };
 
 // Throws InvalidInput for missing data or geometry, NotIdentifiable (with the method's reason)

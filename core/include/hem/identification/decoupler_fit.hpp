@@ -1,0 +1,78 @@
+#pragma once
+// The decoupler membrane of a type 2 or type 3 mount (the paper's Section 2.2.3-2.2.4)
+// identified from the mount's measured dynamic stiffness: the membrane's area Ad, the length ld
+// of the fluid slug through it, the half-gap h of its cage, its stiffness kd and the loss ξ
+// across it, fitted by least squares with the sample's own kr, br, Ap and Ku (another part
+// than the type 1 mount: part-to-part scatter) and the rest of the mount held at the type 1 mount's
+// parameters (the same track and chamber: the lab's identified type 1 mount, or the sample's own
+// PIM where there is none). The model is the harmonic balance times the time-domain model's
+// correction (model_fit.hpp), refreshed after each pass: the membrane's contact on its cage is far
+// from one harmonic. Each parameter is said to be determined by the data or not, from its standard
+// uncertainty.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hem/identification/fit_summary.hpp"
+#include "hem/identification/model_fit.hpp"
+#include "hem/measurement/measurement.hpp"
+#include "hem/model/params.hpp"
+
+namespace hem {
+
+struct DecouplerParameter {
+  std::string key;  // "Ad_m2", "ld_m", "gap_m", "kd_n_per_m", "kc_n_per_m", "xi"
+  double value = 0;
+  // One standard deviation, SI; NaN when held or pinned at a bound of its physical range.
+  double uncertainty = 0;
+  bool fitted = true;       // false: held at its start (the cage's kc)
+  bool determined = false;  // fitted, and its relative uncertainty within the option's limit
+  std::string note;         // why it is held or not determined; empty when determined
+};
+
+struct DecouplerIdentification {
+  MountParams params;  // the type 1 parameters with the fitted membrane
+  // The membrane's, in the order of `keys` above, then the sample's own kr_n_per_m,
+  // br_ns_per_m, Ap_m2 and Ku_n_per_m5 (fitted with it: another part than the type 1 mount).
+  std::vector<DecouplerParameter> parameters;
+  // Correlation of the fitted parameters, in the order of their keys here.
+  std::vector<std::string> correlation_keys;
+  std::vector<std::vector<double>> correlation;
+  // The membrane's fluid resonance against the upper chamber, sqrt((kd + Ku Ad²) / (ρ ld Ad)).
+  double membrane_resonance_hz = 0;
+  // χ² per degree of freedom with the membrane, and of the type 1 model alone at the same points
+  // (the time-domain correction included in both): what the membrane explains.
+  double reduced_chi2 = 0, type1_reduced_chi2 = 0;
+  int points = 0;
+  int correction_passes = 0;  // time-domain corrections taken
+  FitSummary summary;
+};
+
+struct DecouplerFitOptions {
+  // A fitted parameter is determined when its relative standard uncertainty is at most this.
+  double determined_max_relative = 0.25;
+  // Above this χ² per degree of freedom the fitted model does not describe the data and no
+  // parameter is called determined, whatever its uncertainty: on the rig's data of the presets'
+  // membranes the fit reaches 9-11 (what the time-domain correction leaves at 1 % noise); a
+  // membrane that rattles on its cage, whose periodic state the rig and the model may find on
+  // different branches, left 470.
+  double determined_max_reduced_chi2 = 30;
+  // Passes of the time-domain correction after the harmonic-balance fit (0: none).
+  int correction_passes = 4;
+  ModelFitOptions fit;
+};
+
+// Fits the membrane, kr, br, Ap and Ku to `points` with everything else held at `type1` (the type 1
+// mount of the same track and chamber). Starts from the presets' type 2 and type 3 membranes, each
+// with its fluid length set for a resonance at the data's second peak of |K*|, and keeps the
+// better. Throws InvalidInput when `type1` already has a decoupler or there are fewer points
+// than parameters, NumericalFailure when no start can be fitted.
+DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
+                                           const MountParams& type1,
+                                           const DecouplerFitOptions& options = {});
+
+// The membrane's fluid resonance (see DecouplerIdentification), Hz; 0 without a decoupler.
+double membrane_resonance_hz(const MountParams& params);
+
+}  // namespace hem

@@ -1,0 +1,235 @@
+#include "hem/identification/decoupler_fit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+
+#include "hem/model/equivalent_linear.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
+#include "hem/support/thread_pool.hpp"
+#include "hem/support/units.hpp"
+
+namespace hem {
+namespace {
+
+// The membrane's parameters in the order of DecouplerParameter::key, with the physical range a
+// fit keeps them in (a membrane of 5-60 mm, a slug of 1-200 mm, a half-gap of 0.02-3 mm).
+struct MembraneField {
+  const char* key;
+  double Decoupler::*member;
+  double lower, upper;
+};
+constexpr MembraneField kMembraneFields[] = {
+    {"Ad_m2", &Decoupler::Ad_m2, 20e-6, 3e-3},
+    {"ld_m", &Decoupler::ld_m, 1e-3, 0.2},
+    {"gap_m", &Decoupler::gap_m, 0.02e-3, 3e-3},
+    {"kd_n_per_m", &Decoupler::kd_n_per_m, 1, 1e6},
+    {"kc_n_per_m", &Decoupler::kc_n_per_m, 1e3, 1e8},
+    {"xi", &Decoupler::xi, 0.05, 500},
+};
+// kc is held: the cage's stiffness shows only once the membrane is pressed into it, and there
+// the data see the seated membrane's gap, not how hard the cage is (it trades with the gap).
+// The sample's own rubber and chamber: another part than the type 1 mount (part-to-part
+// scatter of a few per cent), fitted with the membrane; the track (li, di, Df) is the type 1's.
+constexpr std::array<const char*, 5> kOwnKeys{"kr_n_per_m", "br_ns_per_m", "Ap_m2", "Ku_n_per_m5",
+                                              "Df"};
+constexpr bool fitted(std::string_view key) {
+  return key != "kc_n_per_m";
+}
+
+std::vector<FreeParameter> membrane_parameters() {
+  std::vector<FreeParameter> out;
+  for (const auto& f : kMembraneFields) {
+    if (!fitted(f.key)) continue;
+    const auto member = f.member;
+    out.push_back({std::string("decoupler.") + f.key,
+                   [member](MountParams& p) -> double& { return (*p.effects.decoupler).*member; },
+                   true, 1, f.lower, f.upper});
+  }
+  return out;
+}
+
+// The frequency of the largest |K*| above the track's band at the smallest amplitude measured
+// there: the membrane's resonance shows as the second peak (the paper's 180 and 170 Hz).
+double second_peak_hz(std::span<const FrfPoint> points, double fn_hz) {
+  const double from = std::max(60.0, 2.5 * fn_hz);
+  double amplitude = std::numeric_limits<double>::infinity();
+  for (const auto& p : points)
+    if (p.frequency_hz >= from) amplitude = std::min(amplitude, p.amplitude_m);
+  double best_hz = 200, best = 0;
+  for (const auto& p : points) {
+    if (p.frequency_hz < from || std::abs(p.amplitude_m - amplitude) > 1e-3 * amplitude) continue;
+    if (std::abs(p.stiffness_n_per_m) > best) {
+      best = std::abs(p.stiffness_n_per_m);
+      best_hz = p.frequency_hz;
+    }
+  }
+  return best_hz;
+}
+
+// A preset's membrane with its fluid length set for a resonance at `hz` against `type1`'s
+// chamber.
+Decoupler membrane_for(const MountParams& type1, std::string_view preset_name, double hz) {
+  Decoupler d = *preset(preset_name).params.effects.decoupler;
+  const double w = 2 * units::kPi * hz;
+  d.ld_m = (type1.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) /
+           (type1.rho_kg_per_m3 * d.Ad_m2 * w * w);
+  d.ld_m = std::clamp(d.ld_m, 1.5e-3, 0.15);
+  return d;
+}
+
+double reduced_chi2_of(const MountParams& params, std::span<const FrfPoint> points,
+                       std::span<const std::complex<double>> correction, std::size_t free,
+                       double fallback) {
+  const auto model = predict(params, points, correction);
+  double chi2 = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto [uk, uk2] = point_uncertainties(points[i], fallback);
+    const auto r = model[i] - points[i].stiffness_n_per_m;
+    chi2 += std::pow(r.real() / uk, 2) + std::pow(r.imag() / uk2, 2);
+  }
+  const double dof = 2.0 * static_cast<double>(points.size()) - static_cast<double>(free);
+  return chi2 / std::max(dof, 1.0);
+}
+
+// ", correlated 0.98 with ld_m" for the fitted parameter most correlated with parameter i,
+// where that correlation exceeds 0.9 (what the data cannot tell it from); empty otherwise.
+std::string most_correlated(const ModelFitResult& fit, std::size_t i) {
+  std::size_t best = i;
+  for (std::size_t j = 0; j < fit.keys.size(); ++j) {
+    if (j != i &&
+        (best == i || std::abs(fit.correlation[i][j]) > std::abs(fit.correlation[i][best])))
+      best = j;
+  }
+  if (best == i || !(std::abs(fit.correlation[i][best]) > 0.9)) return "";
+  char text[16];
+  std::snprintf(text, sizeof text, "%.2f", fit.correlation[i][best]);
+  return ", correlated " + std::string(text) + " with " +
+         fit.keys[best].substr(fit.keys[best].find('.') + 1);
+}
+
+}  // namespace
+
+double membrane_resonance_hz(const MountParams& p) {
+  if (!p.effects.decoupler) return 0;
+  const auto& d = *p.effects.decoupler;
+  return std::sqrt((p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) /
+                   (p.rho_kg_per_m3 * d.ld_m * d.Ad_m2)) /
+         (2 * units::kPi);
+}
+
+DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
+                                           const MountParams& type1,
+                                           const DecouplerFitOptions& options) {
+  if (type1.effects.decoupler) {
+    throw InvalidInput(
+        "decoupler fit: the type 1 parameters already hold a decoupler (give the mount "
+        "without one: the track, rubber and chamber)");
+  }
+  // The sample's own main rubber is another part than the type 1 mount's: its kr and br are
+  // fitted with the membrane (the large-amplitude dwells, membrane seated, pin them).
+  auto free = membrane_parameters();
+  for (const char* key : kOwnKeys)
+    free.push_back(base_parameter(key, type1));
+  if (2 * points.size() <= free.size()) {
+    throw InvalidInput("decoupler fit: " + std::to_string(points.size()) +
+                       " points cannot determine " + std::to_string(free.size()) +
+                       " membrane parameters");
+  }
+  const double peak_hz = second_peak_hz(points, natural_frequency_hz(type1));
+  const std::array<std::string_view, 2> presets{"track-decoupler", "track-decoupler-plate"};
+  std::array<std::optional<ModelFitResult>, 2> starts;
+  parallel_for(presets.size(), [&](std::size_t i) {
+    MountParams p = type1;
+    p.effects.decoupler = membrane_for(type1, presets[i], peak_hz);
+    try {
+      starts[i] = fit_model({points, {}, {}}, p, free, options.fit);
+    } catch (const Error&) {
+      // a start the model cannot take: the other decides
+    }
+  });
+  std::optional<ModelFitResult> fit;
+  for (auto& s : starts)
+    if (s && s->summary.usable && (!fit || s->chi2 < fit->chi2)) fit = std::move(s);
+  if (!fit) throw NumericalFailure("decoupler fit: no start could be fitted");
+
+  DecouplerIdentification out;
+  std::vector<std::complex<double>> correction;
+  for (int pass = 0; pass < options.correction_passes; ++pass) {
+    correction = describing_function_correction(fit->params, points);
+    auto again = fit_model({points, correction, {}}, fit->params, free, options.fit);
+    if (!again.summary.usable) break;
+    fit = std::move(again);
+    out.correction_passes = pass + 1;
+  }
+  // The type 1 model alone, with its own correction, at the same points.
+  const auto type1_correction = describing_function_correction(type1, points);
+  out.type1_reduced_chi2 = reduced_chi2_of(type1, points, type1_correction, 0,
+                                           options.fit.fallback_relative_uncertainty);
+
+  out.params = fit->params;
+  out.summary = fit->summary;
+  out.reduced_chi2 = fit->reduced_chi2;
+  out.points = static_cast<int>(points.size());
+  out.membrane_resonance_hz = membrane_resonance_hz(out.params);
+  out.correlation = fit->correlation;
+  const bool describes = out.reduced_chi2 <= options.determined_max_reduced_chi2;
+  char misfit[96];
+  std::snprintf(misfit, sizeof misfit,
+                "not determined: the fitted model misses these data (chi2 per dof %.3g)",
+                out.reduced_chi2);
+  const auto& d = *out.params.effects.decoupler;
+  for (const auto& f : kMembraneFields) {
+    DecouplerParameter parameter;
+    parameter.key = f.key;
+    parameter.value = d.*f.member;
+    const std::string key = std::string("decoupler.") + f.key;
+    const auto at = std::find(fit->keys.begin(), fit->keys.end(), key);
+    if (at == fit->keys.end()) {
+      parameter.fitted = false;
+      parameter.uncertainty = std::numeric_limits<double>::quiet_NaN();
+      parameter.note =
+          "held at the preset's value: the data see the seated membrane's gap, not "
+          "how hard its cage is";
+    } else {
+      const auto i = static_cast<std::size_t>(at - fit->keys.begin());
+      out.correlation_keys.push_back(f.key);
+      parameter.uncertainty = fit->uncertainties[i];
+      const double relative = parameter.uncertainty / std::abs(parameter.value);
+      if (!describes) {
+        parameter.note = misfit;
+      } else if (std::isnan(parameter.uncertainty)) {
+        parameter.note = "at the bound of its physical range: the data push it out";
+      } else if (!std::isfinite(relative) || relative > options.determined_max_relative) {
+        parameter.note =
+            "not determined by these data (relative uncertainty " +
+            (std::isfinite(relative) ? std::to_string(std::lround(100 * relative)) + " %"
+                                     : std::string("unbounded")) +
+            most_correlated(*fit, i) + ")";
+      } else {
+        parameter.determined = true;
+      }
+    }
+    out.parameters.push_back(std::move(parameter));
+  }
+  for (const char* key : kOwnKeys) {
+    const auto i = static_cast<std::size_t>(std::find(fit->keys.begin(), fit->keys.end(), key) -
+                                            fit->keys.begin());
+    DecouplerParameter parameter;
+    parameter.key = key;
+    parameter.value = fit->values[i];
+    parameter.uncertainty = fit->uncertainties[i];
+    parameter.determined = describes && std::abs(parameter.uncertainty / parameter.value) <=
+                                            options.determined_max_relative;
+    if (!parameter.determined) parameter.note = describes ? "not determined by these data" : misfit;
+    out.correlation_keys.push_back(key);
+    out.parameters.push_back(std::move(parameter));
+  }
+  return out;
+}
+
+}  // namespace hem

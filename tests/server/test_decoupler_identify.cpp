@@ -1,0 +1,121 @@
+// A type 2 mount's decoupler identified from its data (issue 17, item 2): the sample's runs and
+// an identified type 1 mount of the same track (REST `track_sample_ids`, CLI `--track`), the
+// membrane fitted with the sample's own kr, br, Ap and Ku (a different part: 2 % scatter), each
+// parameter with its uncertainty and whether the data determine it; the two faces give the same
+// numbers, and bad input is refused without touching what is stored.
+
+#include <fstream>
+#include <string>
+
+#include "hem/io/timeseries_csv.hpp"
+#include "hem/measurement/rig.hpp"
+#include "hem/model/presets.hpp"
+#include "hem_server/params_json.hpp"
+#include "rig_samples.hpp"
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+using test::json_of;
+using test::TestServer;
+
+json track_geometry() {
+  const json all = params_to_json(preset("inertia-track-216").params);
+  json g;
+  for (const char* key : {"Ai_m2", "li_m", "di_m", "rho_kg_per_m3", "mu_pa_s"})
+    g[key] = all[key];
+  return g;
+}
+
+TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
+  const auto dir = test::scratch_dir();
+  TestServer server(test::options_at(dir / "hem.sqlite"));
+  auto c = server.client();
+  const auto track_csv = test::write_rig_run(dir / "track.csv", "inertia-track-216", 1);
+  const auto type2_csv = test::write_rig_run(dir / "type2.csv", "track-decoupler", 3);
+  const long long track =
+      test::upload_sample(c, "type 1", "inertia_track", track_geometry(), track_csv);
+  const long long type2 =
+      test::upload_sample(c, "type 2", "track_decoupler", track_geometry(), type2_csv);
+  const std::string path = "/api/samples/" + std::to_string(type2) + "/identify";
+
+  const json body{{"track_sample_ids", {track}}, {"global_fit", false}};
+  const auto response = c.Post(path, body.dump(), "application/json");
+  ASSERT_EQ(response->status, 201) << response->body;
+  const json r = json_of(response);
+  ASSERT_TRUE(r["decoupler"].is_object()) << r.dump(2);
+  const json& d = r["decoupler"];
+  EXPECT_EQ(d["type1_source"], "track_sample");
+  // Measured: chi2/dof 8.9 with the membrane, 2.2e6 with the type 1 model alone.
+  EXPECT_LT(d["reduced_chi2"].get<double>(), 20);
+  EXPECT_GT(d["type1_reduced_chi2"].get<double>(), 1e4);
+  // The preset's membrane (the rig scatters kr, br, Ap, Ku and Df, not the membrane). Measured:
+  // Ad +0.7 %, ld +0.7 %, gap -0.6 %, kd +1.4 %, xi +1.5 %, the resonance 210.8 Hz.
+  const Decoupler truth = *preset("track-decoupler").params.effects.decoupler;
+  const struct {
+    const char* key;
+    double value, tolerance_rel;
+  } expected[] = {{"Ad_m2", truth.Ad_m2, 0.03},
+                  {"ld_m", truth.ld_m, 0.03},
+                  {"gap_m", truth.gap_m, 0.03},
+                  {"kd_n_per_m", truth.kd_n_per_m, 0.06},
+                  {"xi", truth.xi, 0.06}};
+  for (const auto& e : expected) {
+    SCOPED_TRACE(e.key);
+    const json& p = d["parameters"][e.key];
+    EXPECT_TRUE(test::near_rel(p["value"].get<double>(), e.value, e.tolerance_rel)) << p;
+    EXPECT_TRUE(p["fitted"].get<bool>());
+    EXPECT_TRUE(p["determined"].get<bool>()) << p;
+    EXPECT_GT(p["uncertainty"].get<double>(), 0);
+    EXPECT_LT(p["uncertainty"].get<double>(), 0.05 * p["value"].get<double>());
+  }
+  EXPECT_FALSE(d["parameters"]["kc_n_per_m"]["fitted"].get<bool>());
+  EXPECT_TRUE(d["parameters"]["kc_n_per_m"]["uncertainty"].is_null());
+  EXPECT_TRUE(d["parameters"]["kc_n_per_m"]["note"].is_string());
+  EXPECT_TRUE(test::near_rel(d["membrane_resonance_hz"].get<double>(), 213.0, 0.03));
+
+  // The stored model is the mount with its membrane.
+  const auto models = c.Get("/api/samples/" + std::to_string(type2) + "/models");
+  ASSERT_EQ(models->status, 200) << models->body;
+  const json m = json_of(models)["models"].back();
+  EXPECT_EQ(m["id"], r["model_id"]);
+  EXPECT_EQ(m["label"], "identified (decoupler fit)");
+  EXPECT_TRUE(test::near_rel(m["params"]["effects"]["decoupler"]["Ad_m2"].get<double>(),
+                             d["parameters"]["Ad_m2"]["value"].get<double>(), 1e-12));
+
+  // The command line on the same files: the same numbers.
+  test::write_file(dir / "geometry.json", track_geometry().dump());
+  const auto g = (dir / "geometry.json").string();
+  const auto cli =
+      test::run_hem("identify " + type2_csv + " --geometry " + g + " --track " + track_csv +
+                    " --track-geometry " + g + " --decoupler --no-fit --json");
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const json j = json::parse(cli.out);
+  for (const auto& [key, value] : d["parameters"].items()) {
+    SCOPED_TRACE(key);
+    EXPECT_TRUE(test::near_rel(j["decoupler"]["parameters"][key]["value"].get<double>(),
+                               value["value"].get<double>(), 1e-9));
+  }
+
+  // A type 1 sample gets no decoupler unless asked.
+  const auto plain = c.Post("/api/samples/" + std::to_string(track) + "/identify",
+                            R"({"global_fit": false})", "application/json");
+  ASSERT_EQ(plain->status, 201) << plain->body;
+  EXPECT_TRUE(json_of(plain)["decoupler"].is_null());
+
+  // Bad input: an unknown type 1 model (404), a type 1 that already holds a decoupler (the CLI:
+  // exit 2, the message names it); the sample's identifications stay as they were.
+  const auto before = json_of(c.Get(path + "s"))["identifications"].size();
+  EXPECT_EQ(c.Post(path, R"({"type1_model_id": 999})", "application/json")->status, 404);
+  test::write_file(dir / "with-decoupler.json",
+                   params_to_json(preset("track-decoupler").params).dump());
+  const auto refused = test::run_hem("identify " + type2_csv + " --geometry " + g + " --type1 " +
+                                     (dir / "with-decoupler.json").string() + " --no-fit");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_TRUE(test::contains(refused.err, "already hold a decoupler")) << refused.err;
+  EXPECT_EQ(json_of(c.Get(path + "s"))["identifications"].size(), before);
+}
+
+}  // namespace
+}  // namespace hem::server
