@@ -109,6 +109,10 @@ MountParams with(const Decoupler& d) {
 
 // The time-domain model's K* at every (frequency, amplitude) the targets read, computed on two
 // threads first (a dwell takes 0.1-0.5 s) and then looked up.
+// Periods a dwell may take to settle in the fit (a membrane that rattles on its cage never
+// settles: it is refused after this many instead of 20000; --max-settle).
+int g_max_settle_periods = 20000;
+
 hem::test::StiffnessModel time_domain_table(const MountParams& p, bool with_loss_angle) {
   std::vector<std::pair<double, double>> dwells;
   for (int f = 20; f <= 205; f += 5)
@@ -127,7 +131,9 @@ hem::test::StiffnessModel time_domain_table(const MountParams& p, bool with_loss
   for (int w = 0; w < 2; ++w) {
     workers.emplace_back([&] {
       for (std::size_t i; (i = next++) < dwells.size();) {
-        const auto r = hem::simulate_dwell(p, dwells[i].first, dwells[i].second);
+        hem::TimeDomainOptions options;
+        options.max_settle_periods = g_max_settle_periods;
+        const auto r = hem::simulate_dwell(p, dwells[i].first, dwells[i].second, options);
         results[i] = {r.stiffness_n_per_m, r.summary.converged};
       }
     });
@@ -336,6 +342,8 @@ int main(int argc, char** argv) {
       direct_step = std::stod(value);
     } else if (option == "--restarts") {
       restarts = static_cast<std::size_t>(std::stoi(value));
+    } else if (option == "--max-settle") {
+      g_max_settle_periods = std::stoi(value);
     } else if (option == "--passes") {
       passes = std::stoi(value);
     } else if (option == "--start") {

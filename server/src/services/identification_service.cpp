@@ -76,7 +76,13 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
                                     : identify_with_track(request.tracks, sample, rubber, options);
     });
   } catch (const NotIdentifiable& e) {
-    if (!request.fit_decoupler || (!type1 && request.tracks.empty())) throw;
+    if (!request.fit_decoupler) throw;
+    if (!type1 && request.tracks.empty()) {
+      throw NotIdentifiable(std::string(e.what()) +
+                            "; a decoupler sample is fitted on its type 1 mount: give that "
+                            "inertia-track sample (track_sample_id, --track) or its parameters "
+                            "(type1_model_id, --type1)");
+    }
     if (!type1) {
       outcome.report = run([&] { return identify(request.tracks, rubber, options); });
       type1 = outcome.report.samples.front().best;

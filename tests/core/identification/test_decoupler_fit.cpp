@@ -1,0 +1,69 @@
+// The decoupler membrane's fit (decoupler_fit.hpp) where it must not claim a result: a membrane
+// that rattles on its cage (the rig and the model find its periodic state on different
+// branches) leaves a misfit far beyond the noise, and then no parameter is called determined,
+// however small its formal uncertainty; bad input is refused. The fit that recovers a membrane
+// is tested end to end (tests/server/test_decoupler_identify.cpp).
+
+#include "hem/identification/decoupler_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "hem/measurement/rig.hpp"
+#include "hem/measurement/signal.hpp"
+#include "hem/model/presets.hpp"
+#include "hem/support/error.hpp"
+#include "hem_test.hpp"
+
+namespace hem {
+namespace {
+
+TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
+  // A wider membrane than the presets', lightly damped: at 0.1 mm it strikes its cage near
+  // its 199 Hz resonance.
+  MountParams truth = preset("track-decoupler").params;
+  truth.effects.decoupler = Decoupler{.Ad_m2 = 650e-6,
+                                      .ld_m = 20e-3,
+                                      .gap_m = 0.9e-3,
+                                      .kd_n_per_m = 3000,
+                                      .kc_n_per_m = 3.927e5,
+                                      .xi = 30};
+  RigOptions options;
+  options.noise_rel = 0.01;
+  options.seed = 4;
+  const auto points = estimate_frf(run_rig(truth, protocol("paper-table3"), options).dwells);
+  const auto fit = identify_decoupler(points, preset("inertia-track-216").params);
+  // Measured: chi2/dof 471 (the presets' membranes: 9-11), the resonance right (199.1 Hz).
+  EXPECT_GT(fit.reduced_chi2, 100);
+  EXPECT_GT(fit.type1_reduced_chi2, 1e5);
+  EXPECT_NEAR(fit.membrane_resonance_hz, 199.1, 2.0);
+  ASSERT_EQ(fit.parameters.size(), 11u);
+  for (const auto& p : fit.parameters) {
+    SCOPED_TRACE(p.key);
+    EXPECT_FALSE(p.determined);
+    if (p.fitted) {
+      EXPECT_TRUE(test::contains(p.note, "misses these data")) << p.note;
+    }
+  }
+}
+
+TEST(DecouplerFit, RefusesATypeOneWithADecouplerAndTooFewPoints) {
+  const MountParams type2 = preset("track-decoupler").params;
+  FrfPoint point;
+  point.amplitude_m = 0.05e-3;
+  point.frequency_hz = 150;
+  point.stiffness_n_per_m = {3e5, 1e5};
+  const std::vector<FrfPoint> one{point};
+  EXPECT_TRUE(
+      test::contains(test::invalid_input_message([&] { (void)identify_decoupler(one, type2); }),
+                     "already hold a decoupler"));
+  EXPECT_TRUE(test::contains(test::invalid_input_message([&] {
+                               (void)identify_decoupler(one, preset("inertia-track-216").params);
+                             }),
+                             "cannot determine"));
+}
+
+}  // namespace
+}  // namespace hem
