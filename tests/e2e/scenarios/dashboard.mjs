@@ -53,6 +53,26 @@ export const scenarios = [
     },
   },
   {
+    name: 'decoupler sample: the membrane identified on the type 1 mount the picker offers, each parameter determined or not',
+    async run(page, { url, shot }) {
+      await page.goto(`${url}#/samples/3`);
+      await page.locator('h2#sample-title', { hasText: 'sample 3 (track-decoupler)' }).waitFor();
+      // The picker's default: the first inertia-track sample (sample 1: the same track).
+      const picker = page.locator('label', { hasText: 'Type 1 mount under the decoupler' }).locator('select');
+      assert.equal(await picker.locator('option:checked').textContent(), 'sample 1 (inertia-track-216)');
+      await page.getByRole('button', { name: 'Identify' }).click();
+      const membrane = page.locator('table.decoupler');
+      await membrane.waitFor({ timeout: 60000 });
+      const rows = await membrane.locator('tbody tr').allTextContents();
+      assert.ok(rows.some((r) => r.startsWith('Ad (membrane area)mm²') && r.includes('±') && r.endsWith('determined')), rows.join('\n'));
+      assert.ok(rows.some((r) => r.startsWith('kc (cage)') && r.endsWith('held')), rows.join('\n'));
+      const card = await page.locator('div.decoupler').textContent();
+      assert.match(card, /with the type 1 model alone; membrane resonance \d+(\.\d+)? Hz; on the type 1 \(track\) sample/);
+      assert.doesNotMatch(card, /\[object Object\]|undefined|NaN/);
+      await shot(page, 'dashboard-04b-decoupler-identified', null, { fullPage: true });
+    },
+  },
+  {
     name: 'sample: five property plots with curves per amplitude, fixed points, hover read-outs and the identified model',
     async run(page, { url, shot }) {
       await page.goto(`${url}#/samples/1`);
