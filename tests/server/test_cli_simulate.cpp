@@ -48,6 +48,25 @@ TEST(CliSimulate, PresetAndTimeDomain) {
   EXPECT_NE(r.err.find("largest describing-function error"), std::string::npos) << r.err;
 }
 
+// A decoupler mount (the paper's types 2 and 3) simulates by the default method too: the
+// equivalent-linear model holds its membrane (by the harmonic balance), within a few per cent
+// of the time domain at the Case 2 amplitude (measured: 1.3 % at most at 100-200 Hz).
+TEST(CliSimulate, ADecouplerMountWithoutTheTimeDomain) {
+  test::scratch_dir();
+  const std::string grid = " --amplitude-mm 0.05 --freq-hz 100:200:50";
+  const auto linear = run_hem("simulate --preset track-decoupler" + grid);
+  ASSERT_EQ(linear.exit_code, 0) << linear.err;
+  const auto td = run_hem("simulate --preset track-decoupler --method time-domain" + grid);
+  ASSERT_EQ(td.exit_code, 0) << td.err;
+  const auto a = test::parse_csv_text(linear.out), b = test::parse_csv_text(td.out);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(a[i].at("frequency_hz"));
+    EXPECT_TRUE(test::near_rel(a[i].at("modulus_n_per_mm"), b[i].at("modulus_n_per_mm"), 0.03));
+  }
+}
+
 TEST(CliSimulate, HelpVersionAndPresets) {
   test::scratch_dir();
   auto r = run_hem("simulate --help");
