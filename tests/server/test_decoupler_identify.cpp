@@ -47,6 +47,14 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   ASSERT_TRUE(r["decoupler"].is_object()) << r.dump(2);
   const json& d = r["decoupler"];
   EXPECT_EQ(d["type1_source"], "track_sample");
+  // The values hem reports are the decoupler fit's (the sample's own rubber and chamber).
+  EXPECT_EQ(r["source"], "decoupler_fit");
+  EXPECT_EQ(r["route"], "decoupler");
+  for (const char* key : {"kr_n_per_m", "Ap_m2", "Ku_n_per_m5", "Df"}) {
+    SCOPED_TRACE(key);
+    EXPECT_EQ(r[key], d["parameters"][key]["value"]);
+    EXPECT_EQ(r["uncertainty"][key], d["parameters"][key]["uncertainty"]);
+  }
   // Measured: chi2/dof 8.9 with the membrane, 2.2e6 with the type 1 model alone.
   EXPECT_LT(d["reduced_chi2"].get<double>(), 20);
   EXPECT_GT(d["type1_reduced_chi2"].get<double>(), 1e4);

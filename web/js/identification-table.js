@@ -16,7 +16,9 @@ const rows = [
   { key: 'li_equivalent_m', label: 'li (equivalent)', unit: 'mm', scale: 1e3 },
 ];
 
-const sourceNames = { pim: "paper's PIM", pim_corrected: 'PIM, bias-corrected', global_fit: 'global fit' };
+const sourceNames = {
+  pim: "paper's PIM", pim_corrected: 'PIM, bias-corrected', global_fit: 'global fit', decoupler_fit: 'decoupler fit', type1: 'type 1 mount',
+};
 
 const kInf = (p) => (p && p.kr_n_per_m !== undefined && p.Ap_m2 !== undefined && p.Ku_n_per_m5 !== undefined
   ? p.kr_n_per_m + p.Ap_m2 * p.Ap_m2 * p.Ku_n_per_m5 : undefined);

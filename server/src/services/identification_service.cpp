@@ -1,5 +1,6 @@
 #include "services/identification_service.hpp"
 
+#include <cmath>
 #include <span>
 
 #include "hem/model/equivalent_linear.hpp"
@@ -34,6 +35,40 @@ SampleIdentification held_type1(const std::string& name, const MountParams& type
   s.best = type1;
   s.best_source = "type1";
   return s;
+}
+
+// The values hem reports of a sample whose membrane was fitted are that fit's: its own kr, br,
+// Ap, Ku and Df with their uncertainties, the track's length held (source "decoupler_fit").
+void report_decoupler_fit(nlohmann::json& out, const DecouplerIdentification& fit) {
+  const MountParams& p = fit.params;
+  const auto sigma = [&](const char* key) {
+    for (const auto& parameter : fit.parameters)
+      if (parameter.key == key) return parameter.uncertainty;
+    return 0.0;
+  };
+  const double u_kr = sigma("kr_n_per_m"), u_Ap = sigma("Ap_m2"), u_Ku = sigma("Ku_n_per_m5");
+  const double fn = natural_frequency_hz(p);
+  out["source"] = "decoupler_fit";
+  out["route"] = "decoupler";
+  out["fn_hz"] = fn;
+  out["Ku_n_per_m5"] = p.Ku_n_per_m5;
+  out["Ap_m2"] = p.Ap_m2;
+  out["kr_n_per_m"] = p.kr_n_per_m;
+  out["br_ns_per_m"] = p.br_ns_per_m;
+  out["k_inf_n_per_m"] = p.kr_n_per_m + p.Ap_m2 * p.Ap_m2 * p.Ku_n_per_m5;  // Eq. (30)
+  out["Df"] = p.Df;
+  out["li_equivalent_m"] = p.li_m;
+  out["uncertainty"] = {
+      {"fn_hz", 0.5 * fn * u_Ku / p.Ku_n_per_m5},  // fn^2 proportional to Ku (Eq. 18), li held
+      {"Ku_n_per_m5", u_Ku},
+      {"Ap_m2", u_Ap},
+      {"kr_n_per_m", u_kr},
+      {"br_ns_per_m", sigma("br_ns_per_m")},
+      {"k_inf_n_per_m", std::sqrt(u_kr * u_kr + std::pow(2 * p.Ap_m2 * p.Ku_n_per_m5 * u_Ap, 2) +
+                                  std::pow(p.Ap_m2 * p.Ap_m2 * u_Ku, 2))},
+      {"Df", sigma("Df")},
+      {"li_equivalent_m", 0.0},
+  };
 }
 
 }  // namespace
@@ -110,6 +145,7 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
     outcome.decoupler =
         run([&] { return identify_decoupler(sample.points, base, decoupler_options); });
     outcome.json["decoupler"] = decoupler_json(*outcome.decoupler, type1_source);
+    report_decoupler_fit(outcome.json, *outcome.decoupler);
     outcome.best = outcome.decoupler->params;
     outcome.best_label = "identified (decoupler fit)";
   }
