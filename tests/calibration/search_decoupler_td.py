@@ -17,7 +17,7 @@ far the membrane short-circuits the chamber: the level below the dip is kr + Ku 
 kc / (Ku Ad^2), the loss xi, and a factor on the chamber's Ku (the type 1 mount's 40.1 GN/m^5).
 
   /usr/bin/python3 tests/calibration/search_decoupler_td.py type2|type3 START.json ITERATIONS \
-      [FREE] [--hem build/release/hem] [--step 0.2]
+      [FREE] [--hem build/release/hem] [--step 0.2] [--margin 1.0]
 
 START.json: a list of starts, each [Ad_m2, fp_hz, gap_m, r, kc_over_KuAd2, xi, Ku_factor];
 FREE: the indices moved (a JSON list; default all). Nelder-Mead from each start; every
@@ -40,8 +40,10 @@ TARGETS = {
 
 
 class Search:
-    def __init__(self, hem, kind):
-        self.hem, self.kind = hem, kind
+    def __init__(self, hem, kind, margin=1.0):
+        # margin < 1 aims inside the tolerances (0.75: 3 % and 4.5 Hz), so that the
+        # result still meets them after rounding or a small change of the model.
+        self.hem, self.kind, self.margin = hem, kind, margin
         out = subprocess.run([hem, "presets", "track-decoupler"], capture_output=True, text=True,
                              check=True)
         self.base = json.loads(out.stdout)
@@ -85,9 +87,10 @@ class Search:
         band = [i for i in range(len(f)) if (f[i] < 160 if self.kind == "type2" else f[i] <= 200)]
         mean = sum(k[i] for i in band) / len(band)
         t = TARGETS[self.kind]
-        misses = [(mi[0] - t["minK"]) / (0.04 * t["minK"]), (mi[1] - t["minf"]) / 6,
-                  (pk[0] - t["peakK"]) / (0.04 * t["peakK"]), (pk[1] - t["peakf"]) / 6,
-                  (mean - t["mean"]) / (0.04 * t["mean"])]
+        value, hz = 0.04 * self.margin, 6 * self.margin
+        misses = [(mi[0] - t["minK"]) / (value * t["minK"]), (mi[1] - t["minf"]) / hz,
+                  (pk[0] - t["peakK"]) / (value * t["peakK"]), (pk[1] - t["peakf"]) / hz,
+                  (mean - t["mean"]) / (value * t["mean"])]
         c = sum(m * m + (10 * (abs(m) - 1) if abs(m) > 1 else 0) for m in misses)
         return c + (0 if inside else 50), (mi, pk[:2], mean, inside)
 
@@ -140,8 +143,9 @@ def main():
     parser.add_argument("free", nargs="?", default="[0,1,2,3,4,5,6]")
     parser.add_argument("--hem", default="build/release/hem")
     parser.add_argument("--step", type=float, default=0.2, help="the first simplex, in the logs")
+    parser.add_argument("--margin", type=float, default=1.0, help="aim within this x the tolerances")
     a = parser.parse_args()
-    search = Search(a.hem, a.kind)
+    search = Search(a.hem, a.kind, a.margin)
     free = json.loads(a.free)
     with open(a.starts) as f:
         starts = json.load(f)
