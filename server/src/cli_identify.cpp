@@ -47,7 +47,7 @@ constexpr std::array<OptionSpec, 10> kIdentifyOptions{{
      "also fit a decoupler membrane (a type 2 or 3 mount: Ad, ld, gap, kd, xi) on top of the "
      "type 1 parameters (--type1, else the first --track, else this sample's own)"},
     {"type1", true,
-     "hem-params JSON of the type 1 mount (the same track, rubber and chamber without the "
+     "hem-params JSON of the type 1 mount (the same track and chamber, without the "
      "decoupler): the parameters the membrane sits on; implies --decoupler"},
     {"json", false, "print JSON (the default output is a short summary)"},
     {"no-fit", false, "skip the global fit"},

@@ -19,7 +19,8 @@ kc / (Ku Ad^2), the loss xi, and a factor on the chamber's Ku (the type 1 mount'
   /usr/bin/python3 tests/calibration/search_decoupler_td.py type2|type3 START.json ITERATIONS \
       [FREE] [--hem build/release/hem] [--step 0.2] [--margin 1.0]
 
-START.json: a list of starts, each [Ad_m2, fp_hz, gap_m, r, kc_over_KuAd2, xi, Ku_factor];
+START.json: a list of starts, each [Ad_m2, fp_hz, gap_m, r, kc_over_KuAd2, xi, Ku_factor] and
+optionally kr_factor (the sample's own rubber, against type 1's 217.84 N/mm);
 FREE: the indices moved (a JSON list; default all). Nelder-Mead from each start; every
 improvement is printed with its decoupler as JSON and the four numbers
 ((min K, f), (peak K, f), mean, peak inside the grid). What it found is in docs/decoupler.md.
@@ -49,9 +50,10 @@ class Search:
         self.base = json.loads(out.stdout)
         self.best = (math.inf, None)
 
-    def params(self, Ad, fp, gap, r, kc_ratio, xi, ku_factor=1.0):
+    def params(self, Ad, fp, gap, r, kc_ratio, xi, ku_factor=1.0, kr_factor=1.0):
         p = json.loads(json.dumps(self.base))
         Ku = p["Ku_n_per_m5"] * ku_factor
+        p["kr_n_per_m"] *= kr_factor
         kd = Ku * Ad * Ad / r
         mass = (kd + Ku * Ad * Ad) / (2 * math.pi * fp) ** 2
         p["Ku_n_per_m5"] = Ku
@@ -140,16 +142,16 @@ def main():
     parser.add_argument("kind", choices=sorted(TARGETS))
     parser.add_argument("starts")
     parser.add_argument("iterations", type=int)
-    parser.add_argument("free", nargs="?", default="[0,1,2,3,4,5,6]")
+    parser.add_argument("free", nargs="?", default=None, help="default: every coordinate")
     parser.add_argument("--hem", default="build/release/hem")
     parser.add_argument("--step", type=float, default=0.2, help="the first simplex, in the logs")
     parser.add_argument("--margin", type=float, default=1.0, help="aim within this x the tolerances")
     a = parser.parse_args()
     search = Search(a.hem, a.kind, a.margin)
-    free = json.loads(a.free)
     with open(a.starts) as f:
         starts = json.load(f)
     for start in starts:
+        free = json.loads(a.free) if a.free else list(range(len(start)))
         print("START", start, flush=True)
         full = np.log(np.array(start, float))
         nelder_mead(lambda z: search(full, free, z), full[free], a.step, a.iterations)

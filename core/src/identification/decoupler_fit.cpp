@@ -128,17 +128,17 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
   if (type1.effects.decoupler) {
     throw InvalidInput(
         "decoupler fit: the type 1 parameters already hold a decoupler (give the mount "
-        "without one: the track, rubber and chamber)");
+        "without one: the same track and chamber)");
   }
-  // The sample's own main rubber is another part than the type 1 mount's: its kr and br are
-  // fitted with the membrane (the large-amplitude dwells, membrane seated, pin them).
+  // The sample is another part than the type 1 mount: its own kr, br, Ap, Ku and Df are fitted
+  // with the membrane (kOwnKeys; the large-amplitude dwells, membrane seated, pin them).
   auto free = membrane_parameters();
   for (const char* key : kOwnKeys)
     free.push_back(base_parameter(key, type1));
   if (2 * points.size() <= free.size()) {
     throw InvalidInput("decoupler fit: " + std::to_string(points.size()) +
                        " points cannot determine " + std::to_string(free.size()) +
-                       " membrane parameters");
+                       " parameters (the membrane's and the sample's own)");
   }
   const double peak_hz = second_peak_hz(points, natural_frequency_hz(type1));
   const std::array<std::string_view, 2> presets{"track-decoupler", "track-decoupler-plate"};
