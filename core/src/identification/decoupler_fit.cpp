@@ -178,6 +178,11 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
   out.membrane_resonance_hz = membrane_resonance_hz(out.params);
   out.correlation = fit->correlation;
   const bool describes = out.reduced_chi2 <= options.determined_max_reduced_chi2;
+  // The misfit the model leaves beyond the noise (the correction's approximation, the part's own
+  // nuisances) counts as noise: the uncertainties are scaled by sqrt(chi2 / dof) where that
+  // exceeds 1 (the Birge ratio). On type 3 rig data (chi2/dof 4-6) the unscaled sigma of
+  // about 1-2 % sat about 4 sigma from the truth; scaled, 1.2-1.6 sigma.
+  const double birge = std::sqrt(std::max(1.0, out.reduced_chi2));
   char misfit[96];
   std::snprintf(misfit, sizeof misfit,
                 "not determined: the fitted model misses these data (chi2 per dof %.3g)",
@@ -198,7 +203,7 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
     } else {
       const auto i = static_cast<std::size_t>(at - fit->keys.begin());
       out.correlation_keys.push_back(f.key);
-      parameter.uncertainty = fit->uncertainties[i];
+      parameter.uncertainty = birge * fit->uncertainties[i];
       const double relative = parameter.uncertainty / std::abs(parameter.value);
       if (!describes) {
         parameter.note = misfit;
@@ -222,7 +227,7 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
     DecouplerParameter parameter;
     parameter.key = key;
     parameter.value = fit->values[i];
-    parameter.uncertainty = fit->uncertainties[i];
+    parameter.uncertainty = birge * fit->uncertainties[i];
     parameter.determined = describes && std::abs(parameter.uncertainty / parameter.value) <=
                                             options.determined_max_relative;
     if (!parameter.determined) parameter.note = describes ? "not determined by these data" : misfit;

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,37 @@ TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
     if (p.fitted) {
       EXPECT_TRUE(test::contains(p.note, "misses these data")) << p.note;
     }
+  }
+}
+
+// The disturbing plate's membrane (type 3) on a sample 2 % apart from the type 1 mount in kr,
+// br, Ap, Ku and Df: each membrane parameter within 10 % and 2.5 of its sigma of the truth (the
+// sigma scaled by the misfit: chi2/dof 4-6 here).
+TEST(DecouplerFit, TheTypeThreeMembraneWithinItsUncertainty) {
+  const MountParams truth = preset("track-decoupler-plate").params;
+  RigOptions options;
+  options.noise_rel = 0.01;
+  options.scatter_rel = 0.02;
+  options.seed = 5;
+  const auto points = estimate_frf(run_rig(truth, protocol("paper-table3"), options).dwells);
+  const auto fit = identify_decoupler(points, preset("inertia-track-216").params);
+  std::cout << "[ type 3 ] chi2/dof " << fit.reduced_chi2 << "\n";
+  EXPECT_LT(fit.reduced_chi2, 30);
+  const Decoupler& d = *truth.effects.decoupler;
+  const std::pair<const char*, double> expected[] = {{"Ad_m2", d.Ad_m2},
+                                                     {"ld_m", d.ld_m},
+                                                     {"gap_m", d.gap_m},
+                                                     {"kd_n_per_m", d.kd_n_per_m},
+                                                     {"xi", d.xi}};
+  for (const auto& [key, value] : expected) {
+    SCOPED_TRACE(key);
+    const auto& p = *std::find_if(fit.parameters.begin(), fit.parameters.end(),
+                                  [&](const DecouplerParameter& q) { return q.key == key; });
+    std::cout << "[ type 3 ] " << key << " " << p.value << " +- " << p.uncertainty << " (true "
+              << value << ")\n";
+    EXPECT_TRUE(p.determined) << p.note;
+    EXPECT_TRUE(test::near_rel(p.value, value, 0.10));
+    EXPECT_LT(std::abs(p.value - value), 2.5 * p.uncertainty);
   }
 }
 

@@ -24,7 +24,8 @@ namespace hem {
 struct DecouplerParameter {
   std::string key;  // "Ad_m2", "ld_m", "gap_m", "kd_n_per_m", "kc_n_per_m", "xi"
   double value = 0;
-  // One standard deviation, SI; NaN when held or pinned at a bound of its physical range.
+  // One standard deviation, SI, scaled by sqrt(chi2 / dof) where the fit's misfit exceeds the
+  // noise; NaN when held or pinned at a bound of its physical range.
   double uncertainty = 0;
   bool fitted = true;       // false: held at its start (the cage's kc)
   bool determined = false;  // fitted, and its relative uncertainty within the option's limit
