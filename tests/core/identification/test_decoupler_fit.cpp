@@ -22,6 +22,9 @@
 namespace hem {
 namespace {
 
+#if !HEM_TESTS_SANITIZED
+// Numerical claims, checked in the release build (each a rig run and a fit: 20-56 s under the
+// sanitizers); the sanitizer run keeps the refusals below and the server test's fit.
 TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
   // A wider membrane than the presets', lightly damped: at 0.1 mm it strikes its cage near
   // its 199 Hz resonance.
@@ -81,6 +84,8 @@ TEST(DecouplerFit, TheTypeThreeMembraneWithinItsUncertainty) {
     EXPECT_LT(std::abs(p.value - value), 2.5 * p.uncertainty);
   }
 }
+
+#endif  // !HEM_TESTS_SANITIZED
 
 TEST(DecouplerFit, RefusesATypeOneWithADecouplerAndTooFewPoints) {
   const MountParams type2 = preset("track-decoupler").params;
