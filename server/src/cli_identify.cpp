@@ -110,16 +110,18 @@ void print_summary(std::ostream& out, const json& j) {
         << "): reduced chi2 " << value(d["reduced_chi2"], 1, 4) << " (type 1 alone "
         << value(d["type1_reduced_chi2"], 1, 4) << "), membrane resonance "
         << value(d["membrane_resonance_hz"], 1, 4) << " Hz\n";
-    constexpr std::array<std::array<const char*, 4>, 6> kRows{{{"Ad_m2", "Ad", "1e6", "mm^2"},
-                                                               {"ld_m", "ld", "1e3", "mm"},
-                                                               {"gap_m", "half-gap", "1e3", "mm"},
-                                                               {"kd_n_per_m", "kd", "1e-3", "N/mm"},
-                                                               {"kc_n_per_m", "kc", "1e-3", "N/mm"},
-                                                               {"xi", "xi", "1", ""}}};
-    for (const auto& [key, name, scale, unit] : kRows) {
-      const auto& p = d["parameters"][key];
-      out << "    " << name << " = " << value(p["value"], std::stod(scale), 5) << " +- "
-          << value(p["uncertainty"], std::stod(scale), 2) << ' ' << unit;
+    struct Row {
+      const char *key, *name;
+      double scale;
+      const char* unit;
+    };
+    constexpr Row kRows[] = {{"Ad_m2", "Ad", 1e6, "mm^2"},       {"ld_m", "ld", 1e3, "mm"},
+                             {"gap_m", "half-gap", 1e3, "mm"},   {"kd_n_per_m", "kd", 1e-3, "N/mm"},
+                             {"kc_n_per_m", "kc", 1e-3, "N/mm"}, {"xi", "xi", 1, ""}};
+    for (const auto& row : kRows) {
+      const auto& p = d["parameters"][row.key];
+      out << "    " << row.name << " = " << value(p["value"], row.scale, 5) << " +- "
+          << value(p["uncertainty"], row.scale, 2) << ' ' << row.unit;
       if (p["note"].is_string()) out << "  (" << p["note"].get<std::string>() << ')';
       out << '\n';
     }

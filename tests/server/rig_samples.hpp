@@ -1,7 +1,7 @@
 #pragma once
 // Samples made on the virtual rig and stored over REST, for the server tests: the paper's
 // Table 3 protocol with 1 % noise and 2 % scatter (the demo's data), written as
-// hem-timeseries v1 and uploaded as a sample's run.
+// hem-timeseries v1 and uploaded as a sample's run, with the geometry the demo stores.
 
 #include <filesystem>
 #include <fstream>
@@ -10,20 +10,32 @@
 #include "hem/io/timeseries_csv.hpp"
 #include "hem/measurement/rig.hpp"
 #include "hem/model/presets.hpp"
+#include "hem_server/params_json.hpp"
 #include "http_test_server.hpp"
 
 namespace hem::test {
 
+// `scatter`: the sample-to-sample scatter of kr, br, Ap, Ku and Df (the demo's 2 %).
 inline std::string write_rig_run(const std::filesystem::path& path, const std::string& preset_name,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed, double scatter = 0.02) {
   RigOptions options;
   options.noise_rel = 0.01;
-  options.scatter_rel = 0.02;
+  options.scatter_rel = scatter;
   options.seed = seed;
   const auto run = run_rig(preset(preset_name).params, protocol("paper-table3"), options);
   std::ofstream out(path, std::ios::binary);
   write_timeseries_csv(out, run.dwells);
   return path.string();
+}
+
+// What the demo stores of a sample: geometry and fluid (li: the track's, or the orifice's
+// equivalent length of the preset).
+inline nlohmann::json demo_geometry(const std::string& preset_name) {
+  const nlohmann::json all = server::params_to_json(preset(preset_name).params);
+  nlohmann::json g;
+  for (const char* key : {"Ai_m2", "li_m", "di_m", "rho_kg_per_m3", "mu_pa_s"})
+    g[key] = all[key];
+  return g;
 }
 
 // A new sample with the run in `csv_path`; its id.

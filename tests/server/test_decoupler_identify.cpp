@@ -1,14 +1,11 @@
 // A type 2 mount's decoupler identified from its data (issue 17, item 2): the sample's runs and
 // an identified type 1 mount of the same track (REST `track_sample_ids`, CLI `--track`), the
-// membrane fitted with the sample's own kr, br, Ap and Ku (a different part: 2 % scatter), each
+// membrane fitted with the sample's own kr, br, Ap, Ku and Df (a different part: 2 % scatter), each
 // parameter with its uncertainty and whether the data determine it; the two faces give the same
 // numbers, and bad input is refused without touching what is stored.
 
-#include <fstream>
 #include <string>
 
-#include "hem/io/timeseries_csv.hpp"
-#include "hem/measurement/rig.hpp"
 #include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "rig_samples.hpp"
@@ -20,24 +17,16 @@ using nlohmann::json;
 using test::json_of;
 using test::TestServer;
 
-json track_geometry() {
-  const json all = params_to_json(preset("inertia-track-216").params);
-  json g;
-  for (const char* key : {"Ai_m2", "li_m", "di_m", "rho_kg_per_m3", "mu_pa_s"})
-    g[key] = all[key];
-  return g;
-}
-
 TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   const auto dir = test::scratch_dir();
   TestServer server(test::options_at(dir / "hem.sqlite"));
   auto c = server.client();
   const auto track_csv = test::write_rig_run(dir / "track.csv", "inertia-track-216", 1);
   const auto type2_csv = test::write_rig_run(dir / "type2.csv", "track-decoupler", 3);
-  const long long track =
-      test::upload_sample(c, "type 1", "inertia_track", track_geometry(), track_csv);
-  const long long type2 =
-      test::upload_sample(c, "type 2", "track_decoupler", track_geometry(), type2_csv);
+  const long long track = test::upload_sample(c, "type 1", "inertia_track",
+                                              test::demo_geometry("inertia-track-216"), track_csv);
+  const long long type2 = test::upload_sample(c, "type 2", "track_decoupler",
+                                              test::demo_geometry("inertia-track-216"), type2_csv);
   const std::string path = "/api/samples/" + std::to_string(type2) + "/identify";
 
   const json body{{"track_sample_ids", {track}}, {"global_fit", false}};
@@ -93,7 +82,7 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
                              d["parameters"]["Ad_m2"]["value"].get<double>(), 1e-12));
 
   // The command line on the same files: the same numbers.
-  test::write_file(dir / "geometry.json", track_geometry().dump());
+  test::write_file(dir / "geometry.json", test::demo_geometry("inertia-track-216").dump());
   const auto g = (dir / "geometry.json").string();
   const auto cli =
       test::run_hem("identify " + type2_csv + " --geometry " + g + " --track " + track_csv +
@@ -111,6 +100,20 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
                             R"({"global_fit": false})", "application/json");
   ASSERT_EQ(plain->status, 201) << plain->body;
   EXPECT_TRUE(json_of(plain)["decoupler"].is_null());
+
+  // A sample the paper's method cannot take (no scatter: its membrane short-circuits the
+  // chamber so far that k_inf falls to kr) keeps the given type 1 values, says why, and gets its
+  // membrane all the same.
+  const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", "track-decoupler", 3, 0.0);
+  test::write_file(dir / "type1.json", params_to_json(preset("inertia-track-216").params).dump());
+  const auto held = test::run_hem("identify " + exact_csv + " --geometry " + g + " --type1 " +
+                                  (dir / "type1.json").string() + " --no-fit --json");
+  ASSERT_EQ(held.exit_code, 0) << held.err;
+  const json h = json::parse(held.out);
+  EXPECT_TRUE(test::contains(h["pim"]["untrusted_reason"], "held from type1_params"));
+  EXPECT_EQ(h["decoupler"]["type1_source"], "type1_params");
+  EXPECT_TRUE(test::near_rel(h["decoupler"]["parameters"]["Ad_m2"]["value"].get<double>(),
+                             truth.Ad_m2, 0.03));
 
   // Bad input: an unknown type 1 model (404), a type 1 that already holds a decoupler (the CLI:
   // exit 2, the message names it); the sample's identifications stay as they were.

@@ -4,13 +4,9 @@
 // (fn inside the 50-200 Hz band it reads k_inf from) instead of printing numbers several times
 // off. The data are the demo's: the paper's Table 3 protocol, 1 % noise, 2 % scatter.
 
-#include <fstream>
 #include <string>
 
-#include "hem/io/timeseries_csv.hpp"
-#include "hem/measurement/rig.hpp"
 #include "hem/model/presets.hpp"
-#include "hem_server/params_json.hpp"
 #include "rig_samples.hpp"
 
 namespace hem::server {
@@ -19,16 +15,6 @@ namespace {
 using nlohmann::json;
 using test::json_of;
 using test::TestServer;
-
-// What the demo stores of a sample: geometry and fluid (li: the track's, or the orifice's
-// equivalent length of the preset).
-json geometry(const std::string& preset_name) {
-  const json all = params_to_json(preset(preset_name).params);
-  json g;
-  for (const char* key : {"Ai_m2", "li_m", "di_m", "rho_kg_per_m3", "mu_pa_s"})
-    g[key] = all[key];
-  return g;
-}
 
 TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
   const auto dir = test::scratch_dir();
@@ -42,10 +28,10 @@ TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
        {std::pair{"inertia-track-216", 1}, std::pair{"inertia-track-121", 9},
         std::pair{"inertia-track-76", 11}}) {
     const auto csv = test::write_rig_run(dir / (std::string(name) + ".csv"), name, seed);
-    track = test::upload_sample(c, name, "inertia_track", geometry(name), csv);
+    track = test::upload_sample(c, name, "inertia_track", test::demo_geometry(name), csv);
     track_ids.push_back(track);
     const auto g = dir / (std::string(name) + ".json");
-    test::write_file(g, geometry(name).dump());
+    test::write_file(g, test::demo_geometry(name).dump());
     if (!track_files.empty()) {
       track_files.push_back(',');
       track_geometries.push_back(',');
@@ -66,7 +52,8 @@ TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
     SCOPED_TRACE(o.preset);
     const double Df = preset(o.preset).params.Df;
     const auto csv = test::write_rig_run(dir / (std::string(o.preset) + ".csv"), o.preset, o.seed);
-    const long long id = test::upload_sample(c, o.preset, o.kind, geometry(o.preset), csv);
+    const long long id =
+        test::upload_sample(c, o.preset, o.kind, test::demo_geometry(o.preset), csv);
     const std::string path = "/api/samples/" + std::to_string(id) + "/identify";
 
     // Without the track: the PIM gives no Ap or Df, and says why.
@@ -91,7 +78,7 @@ TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
     EXPECT_TRUE(test::near_rel(w["pim"]["Df"].get<double>(), Df, o.Df_tolerance));
 
     // The CLI on the same files: the same numbers.
-    test::write_file(dir / "orifice.json", geometry(o.preset).dump());
+    test::write_file(dir / "orifice.json", test::demo_geometry(o.preset).dump());
     const auto cli = test::run_hem("identify " + csv + " --geometry " +
                                    (dir / "orifice.json").string() + " --track " + track_files +
                                    " --track-geometry " + track_geometries + " --no-fit --json");

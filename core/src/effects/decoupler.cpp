@@ -1,6 +1,7 @@
 // A second fluid path through a free membrane in a cage (the paper's types 2 and 3).
 #include <array>
 
+#include "hem/model/decoupler.hpp"
 #include "hem/model/presets.hpp"
 #include "term_support.hpp"
 #include "terms.hpp"
@@ -35,20 +36,6 @@ constexpr EffectInfo kInfo{
     "209 N/mm at 132 Hz, peak 789 N/mm at 180 Hz); at large amplitude none",
     kParameters,
 };
-
-// The fluid resonance of a decoupler membrane alone against the upper chamber, Hz.
-double decoupler_resonance_hz(const MountParams& p) {
-  const auto& d = *p.effects.decoupler;
-  return std::sqrt((p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) /
-                   (p.rho_kg_per_m3 * d.ld_m * d.Ad_m2)) /
-         (2 * kPi);
-}
-
-// The membrane's fluid length for a resonance at `hz`, at its area and stiffness.
-double decoupler_length_for(const MountParams& p, const Decoupler& d, double hz) {
-  const double w = 2 * kPi * hz;
-  return (p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) / (p.rho_kg_per_m3 * d.Ad_m2 * w * w);
-}
 
 EffectCandidate make_candidate() {
   EffectCandidate c;
@@ -125,3 +112,20 @@ const ModelTerm& decoupler_term() {
 }
 
 }  // namespace hem::effects
+
+namespace hem {
+
+double decoupler_resonance_hz(const MountParams& p) {
+  if (!p.effects.decoupler) return 0;
+  const auto& d = *p.effects.decoupler;
+  return std::sqrt((p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) /
+                   (p.rho_kg_per_m3 * d.ld_m * d.Ad_m2)) /
+         (2 * units::kPi);
+}
+
+double decoupler_length_for(const MountParams& p, const Decoupler& d, double hz) {
+  const double w = 2 * units::kPi * hz;
+  return (p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) / (p.rho_kg_per_m3 * d.Ad_m2 * w * w);
+}
+
+}  // namespace hem

@@ -7,11 +7,11 @@
 #include <limits>
 #include <optional>
 
+#include "hem/model/decoupler.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/thread_pool.hpp"
-#include "hem/support/units.hpp"
 
 namespace hem {
 namespace {
@@ -33,8 +33,9 @@ constexpr MembraneField kMembraneFields[] = {
 };
 // kc is held: the cage's stiffness shows only once the membrane is pressed into it, and there
 // the data see the seated membrane's gap, not how hard the cage is (it trades with the gap).
-// The sample's own rubber and chamber: another part than the type 1 mount (part-to-part
-// scatter of a few per cent), fitted with the membrane; the track (li, di, Df) is the type 1's.
+// The sample's own rubber, chamber and track loss: another part than the type 1 mount
+// (part-to-part scatter of a few per cent), fitted with the membrane; the track's li and di are
+// the type 1's.
 constexpr std::array<const char*, 5> kOwnKeys{"kr_n_per_m", "br_ns_per_m", "Ap_m2", "Ku_n_per_m5",
                                               "Df"};
 constexpr bool fitted(std::string_view key) {
@@ -75,10 +76,7 @@ double second_peak_hz(std::span<const FrfPoint> points, double fn_hz) {
 // chamber.
 Decoupler membrane_for(const MountParams& type1, std::string_view preset_name, double hz) {
   Decoupler d = *preset(preset_name).params.effects.decoupler;
-  const double w = 2 * units::kPi * hz;
-  d.ld_m = (type1.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) /
-           (type1.rho_kg_per_m3 * d.Ad_m2 * w * w);
-  d.ld_m = std::clamp(d.ld_m, 1.5e-3, 0.15);
+  d.ld_m = std::clamp(decoupler_length_for(type1, d, hz), 1.5e-3, 0.15);
   return d;
 }
 
@@ -113,14 +111,6 @@ std::string most_correlated(const ModelFitResult& fit, std::size_t i) {
 }
 
 }  // namespace
-
-double membrane_resonance_hz(const MountParams& p) {
-  if (!p.effects.decoupler) return 0;
-  const auto& d = *p.effects.decoupler;
-  return std::sqrt((p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) /
-                   (p.rho_kg_per_m3 * d.ld_m * d.Ad_m2)) /
-         (2 * units::kPi);
-}
 
 DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
                                            const MountParams& type1,
@@ -175,7 +165,7 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
   out.summary = fit->summary;
   out.reduced_chi2 = fit->reduced_chi2;
   out.points = static_cast<int>(points.size());
-  out.membrane_resonance_hz = membrane_resonance_hz(out.params);
+  out.membrane_resonance_hz = decoupler_resonance_hz(out.params);
   out.correlation = fit->correlation;
   const bool describes = out.reduced_chi2 <= options.determined_max_reduced_chi2;
   // The misfit the model leaves beyond the noise (the correction's approximation, the part's own

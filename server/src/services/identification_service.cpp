@@ -102,7 +102,8 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
     }
   };
   IdentificationOutcome outcome;
-  // The type 1 mount a decoupler sits on, when the lab has it: given, or the first track.
+  // The type 1 mount a decoupler sits on, when the lab has it: given, or the first track (the
+  // same track and chamber: the paper's types 2 and 3 are its type 1 with a decoupler).
   std::optional<MountParams> type1 = request.type1;
   std::string type1_source = request.type1 ? "type1_params" : "this_sample";
   try {
@@ -118,12 +119,10 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
                             "inertia-track sample (track_sample_id, --track) or its parameters "
                             "(type1_model_id, --type1)");
     }
-    if (!type1) {
-      outcome.report = run([&] { return identify(request.tracks, rubber, options); });
-      type1 = outcome.report.samples.front().best;
-      type1_source = "track_sample";
-    }
-    outcome.report.samples.push_back(held_type1(sample.name, *type1, type1_source, e.what()));
+    if (!type1) outcome.report = run([&] { return identify(request.tracks, rubber, options); });
+    const MountParams held = type1.value_or(outcome.report.samples.front().best);
+    outcome.report.samples.push_back(held_type1(
+        sample.name, held, type1 ? type1_source : std::string("track_sample"), e.what()));
   }
   if (!type1 && !request.tracks.empty()) {
     type1 = outcome.report.samples.front().best;
@@ -135,11 +134,9 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
   outcome.best_label = "identified (" + outcome.report.samples.back().best_source + ")";
   outcome.json["decoupler"] = nullptr;
   if (request.fit_decoupler) {
-    // The type 1 mount: the lab's parameters, else the first track (the same track, rubber and
-    // chamber: the paper's types 2 and 3 are its type 1 with a decoupler), else this sample's
-    // own identification (from its large-amplitude dwells, where the membrane is seated).
-    MountParams base = type1.value_or(outcome.report.samples.back().best);
-    base.effects.decoupler.reset();
+    // Without the lab's type 1 or a track, this sample's own identification (from its
+    // large-amplitude dwells, where the membrane is seated).
+    const MountParams base = type1.value_or(outcome.report.samples.back().best);
     DecouplerFitOptions decoupler_options;
     if (!request.describing_function_correction) decoupler_options.correction_passes = 0;
     outcome.decoupler =

@@ -40,7 +40,7 @@ struct DecouplerIdentification {
   // Correlation of the fitted parameters, in the order of their keys here.
   std::vector<std::string> correlation_keys;
   std::vector<std::vector<double>> correlation;
-  // The membrane's fluid resonance against the upper chamber, sqrt((kd + Ku Ad²) / (ρ ld Ad)).
+  // The membrane's fluid resonance against the upper chamber (decoupler_resonance_hz).
   double membrane_resonance_hz = 0;
   // χ² per degree of freedom with the membrane, and of the type 1 model alone at the same points
   // (the time-domain correction included in both): what the membrane explains.
@@ -72,8 +72,5 @@ struct DecouplerFitOptions {
 DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
                                            const MountParams& type1,
                                            const DecouplerFitOptions& options = {});
-
-// The membrane's fluid resonance (see DecouplerIdentification), Hz; 0 without a decoupler.
-double membrane_resonance_hz(const MountParams& params);
 
 }  // namespace hem
