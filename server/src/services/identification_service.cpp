@@ -120,7 +120,8 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
                             "(type1_model_id, --type1)");
     }
     if (!type1) outcome.report = run([&] { return identify(request.tracks, rubber, options); });
-    const MountParams held = type1.value_or(outcome.report.samples.front().best);
+    // (not value_or: its argument is evaluated, and without tracks there is no front())
+    const MountParams held = type1 ? *type1 : outcome.report.samples.front().best;
     outcome.report.samples.push_back(held_type1(
         sample.name, held, type1 ? type1_source : std::string("track_sample"), e.what()));
   }
