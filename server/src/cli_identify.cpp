@@ -125,6 +125,10 @@ void print_summary(std::ostream& out, const json& j) {
       if (p["note"].is_string()) out << "  (" << p["note"].get<std::string>() << ')';
       out << '\n';
     }
+    for (const auto& n : d["nuisances"]) {
+      out << "    nuisance " << n["id"].get<std::string>() << (n["kept"].get<bool>() ? ": " : " ")
+          << n["note"].get<std::string>() << '\n';
+    }
   }
 }
 

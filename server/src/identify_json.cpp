@@ -174,7 +174,18 @@ json decoupler_json(const DecouplerIdentification& fit, const std::string& type1
                          {"determined", p.determined},
                          {"note", p.note.empty() ? json(nullptr) : json(p.note)}};
   }
+  json nuisances = json::array();
+  for (const auto& n : fit.nuisances) {
+    nuisances.push_back({{"id", n.id},
+                         {"kept", n.kept},
+                         {"magnitude", n.magnitude},
+                         {"magnitude_name", n.magnitude_name},
+                         {"reduced_chi2", n.reduced_chi2},
+                         {"reduced_chi2_without", n.chi2_without},
+                         {"note", n.note}});
+  }
   return {{"parameters", parameters},
+          {"nuisances", nuisances},
           {"membrane_resonance_hz", fit.membrane_resonance_hz},
           {"reduced_chi2", fit.reduced_chi2},
           {"type1_reduced_chi2", fit.type1_reduced_chi2},

@@ -70,6 +70,13 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   EXPECT_FALSE(d["parameters"]["kc_n_per_m"]["fitted"].get<bool>());
   EXPECT_TRUE(d["parameters"]["kc_n_per_m"]["uncertainty"].is_null());
   EXPECT_TRUE(d["parameters"]["kc_n_per_m"]["note"].is_string());
+  // The nuisances tried with the membrane: neither is kept on these data (no drift, no softening).
+  ASSERT_EQ(d["nuisances"].size(), 2u);
+  for (const auto& n : d["nuisances"]) {
+    EXPECT_FALSE(n["kept"].get<bool>()) << n;
+    EXPECT_TRUE(test::contains(n["note"].get<std::string>(), "not kept")) << n;
+    EXPECT_GT(n["reduced_chi2"].get<double>(), 0);
+  }
   EXPECT_TRUE(test::near_rel(d["membrane_resonance_hz"].get<double>(), 213.0, 0.03));
 
   // The stored model is the mount with its membrane.
@@ -93,6 +100,12 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
     SCOPED_TRACE(key);
     EXPECT_TRUE(test::near_rel(j["decoupler"]["parameters"][key]["value"].get<double>(),
                                value["value"].get<double>(), 1e-9));
+  }
+  ASSERT_EQ(j["decoupler"]["nuisances"].size(), d["nuisances"].size());
+  for (std::size_t i = 0; i < d["nuisances"].size(); ++i) {
+    EXPECT_EQ(j["decoupler"]["nuisances"][i]["id"], d["nuisances"][i]["id"]);
+    EXPECT_EQ(j["decoupler"]["nuisances"][i]["kept"], d["nuisances"][i]["kept"]);
+    EXPECT_EQ(j["decoupler"]["nuisances"][i]["note"], d["nuisances"][i]["note"]);
   }
 
   // A type 1 sample gets no decoupler unless asked.

@@ -135,9 +135,11 @@ export function decouplerTable(result) {
   });
   const caption = `Decoupler: χ²/dof ${sig(d.reduced_chi2, 3)} with the membrane, ${sig(d.type1_reduced_chi2, 3)} with the type 1 model alone; membrane resonance ${sig(d.membrane_resonance_hz, 4)} Hz; on ${type1Sources[d.type1_source] || d.type1_source}.`;
   const notes = d.parameters ? Object.values(d.parameters).filter((p) => p.note).map((p) => p.note) : [];
+  // The nuisances tried with the membrane: those kept say what they amount to.
+  const nuisances = (d.nuisances || []).map((n) => `${n.kept ? 'Fitted with it' : 'Tried'}: ${n.id.replaceAll('_', ' ')}, ${n.note}.`);
   return h('div', { class: 'decoupler' }, [
     h('h4', {}, 'Decoupler membrane'),
     table(['parameter', 'unit', 'value', 'by the data'], body, { className: 'numeric decoupler' }),
-    h('ul', { class: 'notes' }, [caption, ...new Set(notes)].map((n) => h('li', {}, n))),
+    h('ul', { class: 'notes' }, [caption, ...new Set(notes), ...nuisances].map((n) => h('li', {}, n))),
   ]);
 }

@@ -13,29 +13,15 @@ double seconds_since(Clock::time_point start) {
 
 }  // namespace diagnosis_stages
 
-namespace {
-
-// The points in the order they were measured, which is the order they are given in: each gets
-// its position in the test (-1/2 first, 1/2 last) where it has none, for the drift through the
-// test (a nuisance).
-DiagnosisInput with_test_positions(const DiagnosisInput& given) {
-  DiagnosisInput input = given;
-  const std::size_t n = input.points.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    auto& position = input.points[i].test_position;
-    if (!position) position = n > 1 ? static_cast<double>(i) / static_cast<double>(n - 1) - 0.5 : 0;
-  }
-  return input;
-}
-
-}  // namespace
-
 // The flow: the paper's method, the baseline, every candidate, the pairs, the decision, the
 // report. The stages are in diagnosis_stages.hpp, each in a file of its own.
 DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& options) {
   using namespace diagnosis_stages;
   const auto started = Clock::now();
-  const DiagnosisInput input = with_test_positions(given);
+  // The points get their positions in the test from their order (the drift through the test, a
+  // nuisance).
+  DiagnosisInput input = given;
+  input.points = with_test_positions(std::move(input.points));
   const Progress progress = [&](double fraction, const std::string& stage) {
     if (options.progress) options.progress(fraction, stage);
   };

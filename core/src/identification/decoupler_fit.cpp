@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/model/decoupler.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
@@ -110,11 +111,161 @@ std::string most_correlated(const ModelFitResult& fit, std::size_t i) {
          fit.keys[best].substr(fit.keys[best].find('.') + 1);
 }
 
+// The model of `fit` with the nuisances of `subset` (indices into nuisance_candidates()) added
+// and fitted with `free` and their parameters (returned in `subset_free`); nullopt where that
+// fit fails or is not usable.
+std::optional<ModelFitResult> fit_with(std::span<const FrfPoint> points,
+                                       std::span<const std::complex<double>> correction,
+                                       const std::vector<FreeParameter>& free,
+                                       const ModelFitResult& fit,
+                                       std::span<const std::size_t> subset,
+                                       const ModelFitOptions& options,
+                                       std::vector<FreeParameter>& subset_free) {
+  CandidateContext context;
+  for (const auto& p : points) {
+    context.largest_amplitude_m = std::max(context.largest_amplitude_m, p.amplitude_m);
+    context.highest_frequency_hz = std::max(context.highest_frequency_hz, p.frequency_hz);
+  }
+  MountParams start = fit.params;
+  subset_free = free;
+  for (const std::size_t i : subset) {
+    const auto& candidate = nuisance_candidates()[i];
+    candidate.add(start, context, 0);
+    for (auto& parameter : candidate.parameters(start))
+      subset_free.push_back(std::move(parameter));
+  }
+  try {
+    auto result = fit_model({points, correction, {}}, start, subset_free, options);
+    if (result.summary.usable) return result;
+  } catch (const Error&) {
+    // a trial the model cannot take: not kept
+  }
+  return std::nullopt;
+}
+
+// "chi2 per dof 9.04 with it, 8.9 without" (`what`: "it", "every nuisance").
+std::string chi2_text(double with, double without, const char* what = "it") {
+  char text[128];
+  std::snprintf(text, sizeof text, "chi2 per dof %.3g with %s, %.3g without", with, what, without);
+  return text;
+}
+
+// Whether `with` explains the data better than a model of χ² `chi2_without` by the option's
+// likelihood ratio: the fall of χ², in units of `with`'s misfit per degree of freedom where that
+// exceeds the noise (the Birge ratio, as the uncertainties are scaled).
+bool explains(const ModelFitResult& with, double chi2_without, const DecouplerFitOptions& options) {
+  return (chi2_without - with.chi2) / std::max(1.0, with.reduced_chi2) >=
+         options.nuisance_min_likelihood_ratio;
+}
+
+// The catalogue's nuisances tried on `fit` (free: `free`, the time-domain correction:
+// `correction`): all of them at once, then each left out. They are kept where all of them
+// explain the data better than none (explains()), and each one whose leaving out makes it
+// worse by as much; the kept ones are then in `fit` and their parameters in `free`. Jointly,
+// since a drift and a softening rubber in the same data may each explain little alone.
+std::vector<DecouplerNuisance> fit_nuisances(std::span<const FrfPoint> points,
+                                             std::span<const std::complex<double>> correction,
+                                             std::vector<FreeParameter>& free, ModelFitResult& fit,
+                                             const DecouplerFitOptions& options) {
+  const auto candidates = nuisance_candidates();
+  std::vector<DecouplerNuisance> out(candidates.size());
+  std::vector<std::size_t> all(candidates.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    all[i] = i;
+    out[i].id = std::string(candidates[i].id);
+    out[i].magnitude_name = std::string(candidates[i].magnitude_name);
+    out[i].chi2_without = fit.reduced_chi2;
+  }
+  std::vector<FreeParameter> all_free;
+  const auto joint = fit_with(points, correction, free, fit, all, options.fit, all_free);
+  if (!joint || !explains(*joint, fit.chi2, options)) {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      out[i].reduced_chi2 = joint ? joint->reduced_chi2 : fit.reduced_chi2;
+      if (joint) out[i].magnitude = candidates[i].magnitude(joint->params);
+      out[i].note =
+          joint ? "not kept: " + chi2_text(joint->reduced_chi2, fit.reduced_chi2, "every nuisance")
+                : std::string("not kept: the fit with the nuisances failed");
+    }
+    return out;
+  }
+  // Each left out of the joint model: kept where that costs the fall.
+  std::vector<std::size_t> kept;
+  std::vector<std::optional<ModelFitResult>> without(candidates.size());
+  std::vector<std::vector<FreeParameter>> without_free(candidates.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    std::vector<std::size_t> others;
+    for (const std::size_t j : all)
+      if (j != i) others.push_back(j);
+    without[i] = fit_with(points, correction, free, fit, others, options.fit, without_free[i]);
+    const double chi2_without = without[i] ? without[i]->reduced_chi2 : fit.reduced_chi2;
+    out[i].chi2_without = chi2_without;
+    if (explains(*joint, without[i] ? without[i]->chi2 : fit.chi2, options)) kept.push_back(i);
+  }
+  // What is kept: all, all but one (that fit is at hand), or, where each can stand in for the
+  // others, the one whose fit alone is the best.
+  std::optional<ModelFitResult> chosen;
+  std::vector<FreeParameter> chosen_free;
+  if (kept.size() == all.size()) {
+    chosen = joint;
+    chosen_free = all_free;
+  } else if (kept.size() + 1 == all.size()) {
+    const std::size_t dropped = [&] {
+      for (const std::size_t i : all)
+        if (std::find(kept.begin(), kept.end(), i) == kept.end()) return i;
+      return all.front();
+    }();
+    chosen = without[dropped];
+    chosen_free = without_free[dropped];
+    if (!chosen) {  // cannot be: a failed fit without it counts as the model without any
+      chosen = joint;
+      chosen_free = all_free;
+      kept = all;
+    }
+  } else {
+    kept.clear();
+    std::vector<FreeParameter> single_free;
+    for (const std::size_t i : all) {
+      const std::array<std::size_t, 1> one{i};
+      auto single = fit_with(points, correction, free, fit, one, options.fit, single_free);
+      if (single && (!chosen || single->reduced_chi2 < chosen->reduced_chi2)) {
+        chosen = std::move(single);
+        chosen_free = single_free;
+        kept = {i};
+      }
+    }
+    if (!chosen || !explains(*chosen, fit.chi2, options)) kept.clear();
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const bool is_kept = std::find(kept.begin(), kept.end(), i) != kept.end();
+    out[i].kept = is_kept;
+    const ModelFitResult& shown = is_kept ? *chosen : *joint;
+    out[i].reduced_chi2 = shown.reduced_chi2;
+    out[i].magnitude = candidates[i].magnitude(joint->params);
+    if (is_kept) {
+      out[i].magnitude = candidates[i].magnitude(chosen->params);
+      out[i].note = (candidates[i].describe ? candidates[i].describe(chosen->params)
+                                            : out[i].magnitude_name) +
+                    " (" + chi2_text(chosen->reduced_chi2, out[i].chi2_without) + ")";
+    } else {
+      out[i].note = "not kept: the others explain as much (" +
+                    chi2_text(joint->reduced_chi2, out[i].chi2_without) + ")";
+    }
+  }
+  if (!kept.empty()) {
+    fit = std::move(*chosen);
+    free = std::move(chosen_free);
+  }
+  return out;
+}
+
 }  // namespace
 
-DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
+DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
                                            const MountParams& type1,
                                            const DecouplerFitOptions& options) {
+  // In the order measured: the drift through the test (a nuisance) is fitted on the positions.
+  const std::vector<FrfPoint> ordered = with_test_positions({measured.begin(), measured.end()});
+  const std::span<const FrfPoint> points = ordered;
   if (type1.effects.decoupler) {
     throw InvalidInput(
         "decoupler fit: the type 1 parameters already hold a decoupler (give the mount "
@@ -149,12 +300,24 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
 
   DecouplerIdentification out;
   std::vector<std::complex<double>> correction;
-  for (int pass = 0; pass < options.correction_passes; ++pass) {
-    correction = describing_function_correction(fit->params, points);
-    auto again = fit_model({points, correction, {}}, fit->params, free, options.fit);
-    if (!again.summary.usable) break;
-    fit = std::move(again);
-    out.correction_passes = pass + 1;
+  // The time-domain correction, refreshed `passes` times, each followed by the fit.
+  const auto refresh = [&](int passes) {
+    for (int pass = 0; pass < passes; ++pass) {
+      correction = describing_function_correction(fit->params, points);
+      auto again = fit_model({points, correction, {}}, fit->params, free, options.fit);
+      if (!again.summary.usable) break;
+      fit = std::move(again);
+      ++out.correction_passes;
+    }
+  };
+  refresh(options.correction_passes);
+  // The nuisances on the corrected fit (earlier, on a stale correction, the misfit it leaves
+  // hides them); where any is kept, the correction is refreshed with it.
+  if (options.fit_nuisances) {
+    out.nuisances = fit_nuisances(points, correction, free, *fit, options);
+    if (std::any_of(out.nuisances.begin(), out.nuisances.end(),
+                    [](const DecouplerNuisance& n) { return n.kept; }))
+      refresh(options.nuisance_passes);
   }
   // The type 1 model alone, with its own correction, at the same points.
   const auto type1_correction = describing_function_correction(type1, points);
@@ -224,6 +387,10 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
     out.correlation_keys.push_back(key);
     out.parameters.push_back(std::move(parameter));
   }
+  // The kept nuisances' parameters, last in the fit's keys.
+  const auto own_end = membrane_parameters().size() + kOwnKeys.size();
+  for (std::size_t i = own_end; i < fit->keys.size(); ++i)
+    out.correlation_keys.push_back(fit->keys[i]);
   return out;
 }
 

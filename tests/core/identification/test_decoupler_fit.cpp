@@ -9,12 +9,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "hem/measurement/rig.hpp"
 #include "hem/measurement/signal.hpp"
+#include "hem/model/model_term.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/error.hpp"
 #include "hem_test.hpp"
@@ -23,6 +25,37 @@ namespace hem {
 namespace {
 
 #if !HEM_TESTS_SANITIZED
+// Each fitted membrane parameter of `fit` determined, within 10 % and 2.5 of its sigma of
+// `truth`'s (printed with `tag`).
+void expect_membrane(const DecouplerIdentification& fit, const Decoupler& truth, const char* tag) {
+  const std::pair<const char*, double> expected[] = {{"Ad_m2", truth.Ad_m2},
+                                                     {"ld_m", truth.ld_m},
+                                                     {"gap_m", truth.gap_m},
+                                                     {"kd_n_per_m", truth.kd_n_per_m},
+                                                     {"xi", truth.xi}};
+  for (const auto& [key, value] : expected) {
+    SCOPED_TRACE(key);
+    const auto& p = *std::find_if(fit.parameters.begin(), fit.parameters.end(),
+                                  [&](const DecouplerParameter& q) { return q.key == key; });
+    std::cout << "[ " << tag << " ] " << key << " " << p.value << " +- " << p.uncertainty
+              << " (true " << value << ")\n";
+    EXPECT_TRUE(p.determined) << p.note;
+    EXPECT_TRUE(test::near_rel(p.value, value, 0.10));
+    EXPECT_LT(std::abs(p.value - value), 2.5 * p.uncertainty);
+  }
+}
+
+// The membrane fitted on the exact type 1 mount from a Table 3 rig run of `truth` (1 % noise, 2 %
+// scatter of kr, br, Ap, Ku and Df).
+DecouplerIdentification fit_on_type1(const MountParams& truth, std::uint64_t seed) {
+  RigOptions options;
+  options.noise_rel = 0.01;
+  options.scatter_rel = 0.02;
+  options.seed = seed;
+  const auto points = estimate_frf(run_rig(truth, protocol("paper-table3"), options).dwells);
+  return identify_decoupler(points, preset("inertia-track-216").params);
+}
+
 // Numerical claims, checked in the release build (each a rig run and a fit: 20-56 s under the
 // sanitizers); the sanitizer run keeps the refusals below and the server test's fit.
 TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
@@ -59,30 +92,41 @@ TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
 // sigma scaled by the misfit: chi2/dof 4-6 here).
 TEST(DecouplerFit, TheTypeThreeMembraneWithinItsUncertainty) {
   const MountParams truth = preset("track-decoupler-plate").params;
-  RigOptions options;
-  options.noise_rel = 0.01;
-  options.scatter_rel = 0.02;
-  options.seed = 5;
-  const auto points = estimate_frf(run_rig(truth, protocol("paper-table3"), options).dwells);
-  const auto fit = identify_decoupler(points, preset("inertia-track-216").params);
+  const auto fit = fit_on_type1(truth, 5);
   std::cout << "[ type 3 ] chi2/dof " << fit.reduced_chi2 << "\n";
   EXPECT_LT(fit.reduced_chi2, 30);
-  const Decoupler& d = *truth.effects.decoupler;
-  const std::pair<const char*, double> expected[] = {{"Ad_m2", d.Ad_m2},
-                                                     {"ld_m", d.ld_m},
-                                                     {"gap_m", d.gap_m},
-                                                     {"kd_n_per_m", d.kd_n_per_m},
-                                                     {"xi", d.xi}};
-  for (const auto& [key, value] : expected) {
-    SCOPED_TRACE(key);
-    const auto& p = *std::find_if(fit.parameters.begin(), fit.parameters.end(),
-                                  [&](const DecouplerParameter& q) { return q.key == key; });
-    std::cout << "[ type 3 ] " << key << " " << p.value << " +- " << p.uncertainty << " (true "
-              << value << ")\n";
-    EXPECT_TRUE(p.determined) << p.note;
-    EXPECT_TRUE(test::near_rel(p.value, value, 0.10));
-    EXPECT_LT(std::abs(p.value - value), 2.5 * p.uncertainty);
+  expect_membrane(fit, *truth.effects.decoupler, "type 3");
+  // Clean data: neither nuisance explains the misfit the correction leaves.
+  ASSERT_EQ(fit.nuisances.size(), 2u);
+  for (const auto& n : fit.nuisances) {
+    std::cout << "[ type 3 ] " << n.id << " chi2/dof " << n.reduced_chi2 << " against "
+              << n.chi2_without << ": " << n.note << "\n";
+    EXPECT_FALSE(n.kept) << n.id << ": " << n.note;
   }
+}
+
+// Real data's nuisances under a type 2 membrane: kr falling 3 % and the viscosity 10 % through
+// the test (the mount warms), and a rubber that softens 4 % with amplitude (corner 0.2 mm). With
+// neither fitted the membrane came out 12-50 % off (docs/decoupler.md); fitted with it, each is
+// found and the membrane is within 10 % and 2.5 sigma.
+TEST(DecouplerFit, TheTypeTwoMembraneUnderADriftAndASofteningRubber) {
+  MountParams truth = preset("track-decoupler").params;
+  model_term("test_drift").add_example(truth, 1);
+  model_term("rubber_amplitude_softening").add_example(truth, 1);
+  const auto fit = fit_on_type1(truth, 6);
+  std::cout << "[ type 2, nuisances ] chi2/dof " << fit.reduced_chi2 << "\n";
+  ASSERT_EQ(fit.nuisances.size(), 2u);
+  for (const auto& n : fit.nuisances) {
+    std::cout << "[ type 2, nuisances ] " << n.id << " " << n.magnitude << " chi2/dof "
+              << n.reduced_chi2 << " against " << n.chi2_without << ": " << n.note << "\n";
+    EXPECT_TRUE(n.kept) << n.id << ": " << n.note;
+  }
+  ASSERT_TRUE(fit.params.effects.test_drift.has_value());
+  EXPECT_NEAR(fit.params.effects.test_drift->stiffness_fall, 0.03, 0.01);
+  ASSERT_TRUE(fit.params.effects.rubber_amplitude_softening.has_value());
+  EXPECT_LT(fit.reduced_chi2, 30);
+  expect_membrane(fit, *truth.effects.decoupler, "type 2, nuisances");
+  EXPECT_EQ(fit.correlation_keys.size(), fit.correlation.size());
 }
 
 #endif  // !HEM_TESTS_SANITIZED

@@ -68,6 +68,9 @@ export const scenarios = [
       assert.ok(rows.some((r) => r.startsWith('kc (cage)') && r.endsWith('held')), rows.join('\n'));
       const card = await page.locator('div.decoupler').textContent();
       assert.match(card, /with the type 1 model alone; membrane resonance \d+(\.\d+)? Hz; on the type 1 \(track\) sample/);
+      // The nuisances tried with the membrane, each said kept or not, with its chi2.
+      assert.match(card, /(Tried|Fitted with it): test drift, .*chi2 per dof [\d.]+ with (it|every nuisance), [\d.]+ without/);
+      assert.match(card, /(Tried|Fitted with it): rubber amplitude softening, /);
       assert.doesNotMatch(card, /\[object Object\]|undefined|NaN/);
       await shot(page, 'dashboard-04b-decoupler-identified', null, { fullPage: true });
     },

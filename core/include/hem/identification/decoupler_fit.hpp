@@ -8,7 +8,8 @@
 // PIM where there is none). The model is the harmonic balance times the time-domain model's
 // correction (model_fit.hpp), refreshed after each pass: the membrane's contact on its cage is far
 // from one harmonic. Each parameter is said to be determined by the data or not, from its standard
-// uncertainty.
+// uncertainty. The nuisances real data carry (rubber that softens with amplitude, a drift through
+// the test) are tried with the membrane and kept where they explain much of the misfit.
 
 #include <span>
 #include <string>
@@ -32,11 +33,27 @@ struct DecouplerParameter {
   std::string note;         // why it is held or not determined; empty when determined
 };
 
+// A nuisance of the catalogue (`hem effects`: rubber_amplitude_softening, test_drift) tried
+// with the membrane.
+struct DecouplerNuisance {
+  std::string id;
+  bool kept = false;        // in the fitted model (DecouplerIdentification::params)
+  // χ² per degree of freedom of the trial with it (and the others kept), and of the trial
+  // without it (the others, or none), on the same correction.
+  double reduced_chi2 = 0, chi2_without = 0;
+  double magnitude = 0;     // its size as one number (`magnitude_name`), as fitted
+  std::string magnitude_name;
+  std::string note;  // what it amounts to where kept; why it was not, otherwise
+};
+
 struct DecouplerIdentification {
   MountParams params;  // the type 1 parameters with the fitted membrane
   // The membrane's, in the order of `keys` above, then the sample's own kr_n_per_m,
   // br_ns_per_m, Ap_m2 and Ku_n_per_m5 (fitted with it: another part than the type 1 mount).
   std::vector<DecouplerParameter> parameters;
+  // Each nuisance tried, in the catalogue's order; those kept are in `params` and their
+  // parameters ("test_drift.stiffness_fall", ...) end `correlation_keys`.
+  std::vector<DecouplerNuisance> nuisances;
   // Correlation of the fitted parameters, in the order of their keys here.
   std::vector<std::string> correlation_keys;
   std::vector<std::vector<double>> correlation;
@@ -61,14 +78,23 @@ struct DecouplerFitOptions {
   double determined_max_reduced_chi2 = 30;
   // Passes of the time-domain correction after the harmonic-balance fit (0: none).
   int correction_passes = 4;
+  // Whether the catalogue's nuisances are tried (after the passes; then `nuisance_passes` more
+  // where one is kept), and the likelihood ratio that keeps one: the fall of χ² it brings, in
+  // units of the misfit per degree of freedom with it (where that exceeds 1). On clean rig data
+  // of the presets' membranes they bring none; a drift of kr by 3 % through the test and a
+  // rubber softening 4 % with amplitude in the same data, 220 and 100.
+  bool fit_nuisances = true;
+  double nuisance_min_likelihood_ratio = 25;
+  int nuisance_passes = 2;
   ModelFitOptions fit;
 };
 
 // Fits the membrane, kr, br, Ap and Ku to `points` with everything else held at `type1` (the type 1
 // mount of the same track and chamber). Starts from the presets' type 2 and type 3 membranes, each
 // with its fluid length set for a resonance at the data's second peak of |K*|, and keeps the
-// better. Throws InvalidInput when `type1` already has a decoupler or there are fewer points
-// than parameters, NumericalFailure when no start can be fitted.
+// better. The points are taken to be in the order they were measured, where they carry no
+// test_position (with_test_positions). Throws InvalidInput when `type1` already has a decoupler or
+// there are fewer points than parameters, NumericalFailure when no start can be fitted.
 DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
                                            const MountParams& type1,
                                            const DecouplerFitOptions& options = {});

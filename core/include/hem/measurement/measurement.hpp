@@ -43,4 +43,16 @@ struct FrfPoint {
   std::map<std::string, double> extra;  // further columns, by column name (unit in name)
 };
 
+// `points`, taken to be in the order they were measured, each given its test_position (-1/2 the
+// first, 1/2 the last) where it has none: the drift through the test (test_drift) is fitted on
+// these positions.
+inline std::vector<FrfPoint> with_test_positions(std::vector<FrfPoint> points) {
+  const std::size_t n = points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& position = points[i].test_position;
+    if (!position) position = n > 1 ? static_cast<double>(i) / static_cast<double>(n - 1) - 0.5 : 0;
+  }
+  return points;
+}
+
 }  // namespace hem
