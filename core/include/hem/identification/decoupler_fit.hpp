@@ -37,11 +37,11 @@ struct DecouplerParameter {
 // with the membrane.
 struct DecouplerNuisance {
   std::string id;
-  bool kept = false;        // in the fitted model (DecouplerIdentification::params)
+  bool kept = false;  // in the fitted model (DecouplerIdentification::params)
   // χ² per degree of freedom of the trial with it (and the others kept), and of the trial
   // without it (the others, or none), on the same correction.
   double reduced_chi2 = 0, chi2_without = 0;
-  double magnitude = 0;     // its size as one number (`magnitude_name`), as fitted
+  double magnitude = 0;  // its size as one number (`magnitude_name`), as fitted
   std::string magnitude_name;
   std::string note;  // what it amounts to where kept; why it was not, otherwise
 };
