@@ -21,6 +21,8 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   const auto dir = test::scratch_dir();
   TestServer server(test::options_at(dir / "hem.sqlite"));
   auto c = server.client();
+  // The membrane's fit (with the nuisances tried) takes 10 s here, 60-80 s under the sanitizers.
+  c.set_read_timeout(300, 0);
   const auto track_csv = test::write_rig_run(dir / "track.csv", "inertia-track-216", 1);
   const auto type2_csv = test::write_rig_run(dir / "type2.csv", "track-decoupler", 3);
   const long long track = test::upload_sample(c, "type 1", "inertia_track",
@@ -31,6 +33,7 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
 
   const json body{{"track_sample_ids", {track}}, {"global_fit", false}};
   const auto response = c.Post(path, body.dump(), "application/json");
+  ASSERT_TRUE(response) << httplib::to_string(response.error());
   ASSERT_EQ(response->status, 201) << response->body;
   const json r = json_of(response);
   ASSERT_TRUE(r["decoupler"].is_object()) << r.dump(2);

@@ -268,6 +268,9 @@ TEST(HttpStore, ManyClientsAtOnce) {
   EXPECT_EQ(tags.size(), runs.size());  // every upload stored exactly once
 }
 
+// Release builds only: the demo's 18 rig runs take 125 s under the sanitizers, and the code they
+// run (the rig, the store's writes) is covered there by the rig's and the uploads' tests.
+#if !HEM_TESTS_SANITIZED
 TEST(HttpStore, DemoDataOnFirstStart) {
   ServerOptions o = options_at(test::scratch_dir() / "hem.sqlite");
   o.seed_demo_data = true;
@@ -279,6 +282,7 @@ TEST(HttpStore, DemoDataOnFirstStart) {
   const auto svg = server.client().Get("/api/samples/1/plots/K.svg");
   EXPECT_EQ(svg->status, 200);
 }
+#endif  // !HEM_TESTS_SANITIZED
 
 }  // namespace
 }  // namespace hem::server
