@@ -94,6 +94,9 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   // The command line on the same files: the same numbers.
   test::write_file(dir / "geometry.json", test::demo_geometry("inertia-track-216").dump());
   const auto g = (dir / "geometry.json").string();
+#if !HEM_TESTS_SANITIZED
+  // (The release build only: a fit of its own, 60-80 s under the sanitizers, which keep the
+  // REST fit above and the held type 1's below.)
   const auto cli =
       test::run_hem("identify " + type2_csv + " --geometry " + g + " --track " + track_csv +
                     " --track-geometry " + g + " --decoupler --no-fit --json");
@@ -110,6 +113,7 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
     EXPECT_EQ(j["decoupler"]["nuisances"][i]["kept"], d["nuisances"][i]["kept"]);
     EXPECT_EQ(j["decoupler"]["nuisances"][i]["note"], d["nuisances"][i]["note"]);
   }
+#endif
 
   // A type 1 sample gets no decoupler unless asked.
   const auto plain = c.Post("/api/samples/" + std::to_string(track) + "/identify",

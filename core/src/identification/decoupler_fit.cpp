@@ -134,8 +134,12 @@ std::optional<ModelFitResult> fit_with(std::span<const FrfPoint> points,
     for (auto& parameter : candidate.parameters(start))
       subset_free.push_back(std::move(parameter));
   }
+  // A trial decides what is kept; the passes after it finish the fit. Bounded as the diagnosis's
+  // starts are: on clean data the unbounded joint trial cost more than the membrane's own fit.
+  ModelFitOptions trial = options;
+  trial.max_iterations = std::min(trial.max_iterations, 25);
   try {
-    auto result = fit_model({points, correction, {}}, start, subset_free, options);
+    auto result = fit_model({points, correction, {}}, start, subset_free, trial);
     if (result.summary.usable) return result;
   } catch (const Error&) {
     // a trial the model cannot take: not kept
