@@ -120,20 +120,11 @@ void fit_candidate(Problem& problem, const DiagnosisInput& input, const Start& s
 
 }  // namespace
 
-CandidateContext candidate_context(const DiagnosisInput& input) {
-  CandidateContext context;
-  for (const auto& p : input.points) {
-    context.largest_amplitude_m = std::max(context.largest_amplitude_m, p.amplitude_m);
-    context.highest_frequency_hz = std::max(context.highest_frequency_hz, p.frequency_hz);
-  }
-  return context;
-}
-
 std::vector<ModelScore> fit_candidates(Problem& problem, const DiagnosisInput& input,
                                        const Start& start, const ModelScore& base,
                                        const std::vector<std::string>& ids, double total_steps,
                                        const Progress& progress) {
-  const CandidateContext context = candidate_context(input);
+  const CandidateContext context = candidate_context(input.points);
   // The candidates are independent given the baseline: each on a core, into its own slot of
   // the ranking (the folds and the starts within a candidate take the idle cores). Progress
   // is reported as candidates start, one report at a time.

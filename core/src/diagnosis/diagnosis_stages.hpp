@@ -119,10 +119,6 @@ void note_unused_folds(const Problem& problem, std::vector<std::string>& notes);
 DescribingFunctionCost describing_function_cost(const ModelScore& base,
                                                 std::span<const FrfPoint> points);
 
-// What a candidate's (or a nuisance's) start values may depend on: the data's largest
-// amplitude and highest frequency (candidates.cpp).
-CandidateContext candidate_context(const DiagnosisInput& input);
-
 // ---- The nuisances (nuisances.cpp) ----
 
 // Every nuisance (nuisance_candidates) fitted on the baseline and scored against it; one that

@@ -1,5 +1,6 @@
 #include "hem/diagnosis/effect_candidates.hpp"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,15 @@
 #include "hem/support/error.hpp"
 
 namespace hem {
+
+CandidateContext candidate_context(std::span<const FrfPoint> points) {
+  CandidateContext context;
+  for (const auto& p : points) {
+    context.largest_amplitude_m = std::max(context.largest_amplitude_m, p.amplitude_m);
+    context.highest_frequency_hz = std::max(context.highest_frequency_hz, p.frequency_hz);
+  }
+  return context;
+}
 
 // Each candidate is written with its term (core/src/effects/<id>.cpp).
 namespace {

@@ -27,7 +27,7 @@ ModelScore with_nuisance(Problem& problem, const EffectCandidate& nuisance,
 std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& input, Start& start,
                                       ModelScore& base) {
   const auto& options = *problem.options;
-  const CandidateContext context = candidate_context(input);
+  const CandidateContext context = candidate_context(input.points);
   std::vector<ModelScore> found;
   for (const auto& nuisance : nuisance_candidates()) {
     const auto t = Clock::now();
@@ -75,7 +75,7 @@ std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& in
 void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, const Start& start,
                              ModelScore& leader, std::vector<ModelScore>& nuisances) {
   const auto& options = *problem.options;
-  const CandidateContext context = candidate_context(input);
+  const CandidateContext context = candidate_context(input.points);
   const EffectCandidate& cause = effect_candidate(leader.effect);
   // The leader's model frees what it freed: the base parameters and the effect's.
   const auto leader_free = with_parameters_of(start.base_free, cause, leader.params);

@@ -121,11 +121,7 @@ std::optional<ModelFitResult> fit_with(std::span<const FrfPoint> points,
                                        std::span<const std::size_t> subset,
                                        const ModelFitOptions& options,
                                        std::vector<FreeParameter>& subset_free) {
-  CandidateContext context;
-  for (const auto& p : points) {
-    context.largest_amplitude_m = std::max(context.largest_amplitude_m, p.amplitude_m);
-    context.highest_frequency_hz = std::max(context.highest_frequency_hz, p.frequency_hz);
-  }
+  const CandidateContext context = candidate_context(points);
   MountParams start = fit.params;
   subset_free = free;
   for (const std::size_t i : subset) {
@@ -241,12 +237,11 @@ std::vector<DecouplerNuisance> fit_nuisances(std::span<const FrfPoint> points,
   }
   for (std::size_t i = 0; i < out.size(); ++i) {
     const bool is_kept = std::find(kept.begin(), kept.end(), i) != kept.end();
-    out[i].kept = is_kept;
     const ModelFitResult& shown = is_kept ? *chosen : *joint;
+    out[i].kept = is_kept;
     out[i].reduced_chi2 = shown.reduced_chi2;
-    out[i].magnitude = candidates[i].magnitude(joint->params);
+    out[i].magnitude = candidates[i].magnitude(shown.params);
     if (is_kept) {
-      out[i].magnitude = candidates[i].magnitude(chosen->params);
       out[i].note = (candidates[i].describe ? candidates[i].describe(chosen->params)
                                             : out[i].magnitude_name) +
                     " (" + chi2_text(chosen->reduced_chi2, out[i].chi2_without) + ")";

@@ -21,6 +21,10 @@ struct CandidateContext {
   double highest_frequency_hz = 0;
 };
 
+// The context of `points` (a mount's measured dynamic stiffness): their largest amplitude and
+// highest frequency.
+CandidateContext candidate_context(std::span<const FrfPoint> points);
+
 struct EffectCandidate {
   std::string_view id;
   std::string_view what;  // the physics in a few words, for a report
