@@ -2,7 +2,9 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "sqlite_error.hpp"
@@ -26,7 +28,7 @@ Connection::Connection(const std::filesystem::path& path, const ConnectionOption
   try {
     // The busy timeout first: switching to WAL takes a lock another process may hold.
     sqlite3_busy_timeout(db_, static_cast<int>(options.busy_timeout.count()));
-    execute("PRAGMA journal_mode = WAL");
+    switch_to_wal(options.busy_timeout);
     // WAL is durable against application crashes with NORMAL; only a power loss may lose the
     // last commits, never corrupt the file.
     execute("PRAGMA synchronous = NORMAL");
@@ -34,6 +36,21 @@ Connection::Connection(const std::filesystem::path& path, const ConnectionOption
   } catch (...) {
     sqlite3_close(db_);
     throw;
+  }
+}
+
+// SQLite answers SQLITE_BUSY at once, without its busy handler, when connections to a new file
+// switch it to WAL together (one of four threads in eight, seen in the Concurrency test): so the
+// switch is tried again until the busy timeout has passed. Once one has switched, the others'
+// PRAGMA finds the file in WAL and succeeds.
+void Connection::switch_to_wal(std::chrono::milliseconds busy_timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + busy_timeout;
+  for (;;) {
+    const int result = sqlite3_exec(db_, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+    if (result == SQLITE_OK) return;
+    if ((result & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() >= deadline)
+      detail::throw_sqlite_error(db_, result, "switching the database to WAL");
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }
 

@@ -48,6 +48,8 @@ class Connection {
   sqlite3* handle() const noexcept { return db_; }
 
  private:
+  void switch_to_wal(std::chrono::milliseconds busy_timeout);
+
   sqlite3* db_ = nullptr;
   std::filesystem::path path_;
 };
