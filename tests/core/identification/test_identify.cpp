@@ -56,32 +56,34 @@ constexpr Config kConfigs[] = {{"inertia-track-216", true}, {"inertia-track-121"
                                {"inertia-track-76", true},  {"orifice-144", false},
                                {"orifice-785", false},      {"orifice-785-plate", false}};
 
-class PaperFlow : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    std::vector<IdentificationSample> samples;
-    std::uint64_t seed = 11;
-    for (const auto& c : kConfigs) {
-      const MountParams& p = preset(c.preset).params;
-      samples.push_back({c.preset, rig_points(p, c.track ? "paper-table3" : "case2", seed++),
-                         geometry(p, c.track)});
-    }
-    rubber_ = new std::vector<FrfPoint>(rig_points(preset("rubber").params, "case1", 99));
-    report_ = new IdentificationReport(identify(samples, *rubber_));
-  }
-  static void TearDownTestSuite() {
-    delete report_;
-    delete rubber_;
-  }
-  static const SampleIdentification& sample(std::string_view name) {
-    for (const auto& s : report_->samples) {
+// The six rig runs of the paper's samples and the rubber's, identified once. One test checks
+// them in four parts: ctest runs each test as a process of its own, so a fixture shared by four
+// tests was computed four times (40 s of the sanitizer run).
+struct PaperFlowData {
+  std::vector<FrfPoint> rubber;
+  IdentificationReport report;
+
+  const SampleIdentification& sample(std::string_view name) const {
+    for (const auto& s : report.samples) {
       if (s.name == name) return s;
     }
     throw std::runtime_error("no sample");
   }
-  static inline IdentificationReport* report_ = nullptr;
-  static inline std::vector<FrfPoint>* rubber_ = nullptr;
 };
+
+PaperFlowData paper_flow() {
+  std::vector<IdentificationSample> samples;
+  std::uint64_t seed = 11;
+  for (const auto& c : kConfigs) {
+    const MountParams& p = preset(c.preset).params;
+    samples.push_back({c.preset, rig_points(p, c.track ? "paper-table3" : "case2", seed++),
+                       geometry(p, c.track)});
+  }
+  PaperFlowData flow;
+  flow.rubber = rig_points(preset("rubber").params, "case1", 99);
+  flow.report = identify(samples, flow.rubber);
+  return flow;
+}
 
 void print(const char* what, const MountParams& p, const MountParams& truth) {
   std::printf(
@@ -93,16 +95,16 @@ void print(const char* what, const MountParams& p, const MountParams& truth) {
       100 * (p.Df / truth.Df - 1));
 }
 
-TEST_F(PaperFlow, RubberGivesKrAndBr) {
+void rubber_gives_kr_and_br(const PaperFlowData& flow) {
   const MountParams& truth = preset("rubber").params;
-  ASSERT_TRUE(report_->rubber);
-  EXPECT_TRUE(test::near_rel(report_->rubber->kr_n_per_m.value, truth.kr_n_per_m, 0.005));
-  EXPECT_TRUE(test::near_rel(report_->rubber->br_ns_per_m.value, truth.br_ns_per_m, 0.02));
+  ASSERT_TRUE(flow.report.rubber);
+  EXPECT_TRUE(test::near_rel(flow.report.rubber->kr_n_per_m.value, truth.kr_n_per_m, 0.005));
+  EXPECT_TRUE(test::near_rel(flow.report.rubber->br_ns_per_m.value, truth.br_ns_per_m, 0.02));
 }
 
-TEST_F(PaperFlow, CorrectedPimMatchesTheRigsTruth) {
+void corrected_pim_matches_the_rigs_truth(const PaperFlowData& flow) {
   for (const auto& c : kConfigs) {
-    const auto& s = sample(c.preset);
+    const auto& s = flow.sample(c.preset);
     const MountParams& truth = preset(c.preset).params;
     std::printf("%s (route %s, fq %.3f Hz, kr from %s)\n", c.preset,
                 s.route == IdentificationRoute::inertia_track ? "track" : "orifice", s.fq_hz,
@@ -139,9 +141,9 @@ TEST_F(PaperFlow, CorrectedPimMatchesTheRigsTruth) {
 }
 
 // The paper's own k_inf (the band mean) biases Ap high; the correction removes it.
-TEST_F(PaperFlow, PaperPimIsBiasedAndTheCorrectionRemovesIt) {
+void paper_pim_is_biased_and_the_correction_removes_it(const PaperFlowData& flow) {
   for (const char* name : {"inertia-track-216", "inertia-track-121", "inertia-track-76"}) {
-    const auto& s = sample(name);
+    const auto& s = flow.sample(name);
     const double truth = preset(name).params.Ap_m2;
     EXPECT_GT(s.pim.Ap_m2.value / truth - 1, 0.01) << name;
     EXPECT_GT(s.pim_corrected.k_inf_bias_n_per_m, 0) << name;
@@ -151,13 +153,13 @@ TEST_F(PaperFlow, PaperPimIsBiasedAndTheCorrectionRemovesIt) {
     ASSERT_TRUE(s.pim_corrected.Ap_m2_from_p_and_q) << name;
     EXPECT_TRUE(test::near_rel(*s.pim_corrected.Ap_m2_from_p_and_q, truth, 0.03)) << name;
   }
-  ASSERT_TRUE(report_->Ku_average_n_per_m5);
-  EXPECT_TRUE(test::near_rel(report_->Ku_average_n_per_m5->value, 38.6e9, 0.01));
+  ASSERT_TRUE(flow.report.Ku_average_n_per_m5);
+  EXPECT_TRUE(test::near_rel(flow.report.Ku_average_n_per_m5->value, 38.6e9, 0.01));
 }
 
-TEST_F(PaperFlow, GlobalFitRunsFromThePim) {
+void global_fit_runs_from_the_pim(const PaperFlowData& flow) {
   for (const auto& c : kConfigs) {
-    const auto& s = sample(c.preset);
+    const auto& s = flow.sample(c.preset);
     ASSERT_TRUE(s.global_fit) << c.preset;
     const auto& fit = *s.global_fit;
     EXPECT_TRUE(fit.summary.usable) << fit.summary.message;
@@ -176,6 +178,26 @@ TEST_F(PaperFlow, GlobalFitRunsFromThePim) {
     EXPECT_NEAR(natural_frequency_hz(fit.params), natural_frequency_hz(truth), 0.1) << c.preset;
     for (const auto parameter : fit.free)
       EXPECT_GT(fit.uncertainty(parameter), 0) << c.preset << " " << params_key(parameter);
+  }
+}
+
+TEST(PaperFlow, IdentifiesTheRubberAndTheSixSamplesThePapersWay) {
+  const PaperFlowData flow = paper_flow();
+  {
+    SCOPED_TRACE("the rubber gives kr and br");
+    rubber_gives_kr_and_br(flow);
+  }
+  {
+    SCOPED_TRACE("the corrected PIM meets the rig's truth");
+    corrected_pim_matches_the_rigs_truth(flow);
+  }
+  {
+    SCOPED_TRACE("the paper's PIM is biased and the correction removes it");
+    paper_pim_is_biased_and_the_correction_removes_it(flow);
+  }
+  {
+    SCOPED_TRACE("the global fit runs from the PIM");
+    global_fit_runs_from_the_pim(flow);
   }
 }
 
