@@ -17,11 +17,14 @@ using nlohmann::json;
 using test::json_of;
 using test::TestServer;
 
+// The release build only: two membrane fits, 100 s under the sanitizers, which run the next test
+// (a held type 1 over REST: the REST face, the path UBSan found a bug in, and bad input, in one).
+#if !HEM_TESTS_SANITIZED
 TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   const auto dir = test::scratch_dir();
   TestServer server(test::options_at(dir / "hem.sqlite"));
   auto c = server.client();
-  // The membrane's fit (with the nuisances tried) takes 10 s here, 60-80 s under the sanitizers.
+  // The membrane's fit (with the nuisances tried) takes 10 s here.
   c.set_read_timeout(300, 0);
   const auto track_csv = test::write_rig_run(dir / "track.csv", "inertia-track-216", 1);
   const auto type2_csv = test::write_rig_run(dir / "type2.csv", "track-decoupler", 3);
@@ -94,9 +97,6 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   // The command line on the same files: the same numbers.
   test::write_file(dir / "geometry.json", test::demo_geometry("inertia-track-216").dump());
   const auto g = (dir / "geometry.json").string();
-#if !HEM_TESTS_SANITIZED
-  // (The release build only: a fit of its own, 60-80 s under the sanitizers, which keep the
-  // REST fit above and the held type 1's below.)
   const auto cli =
       test::run_hem("identify " + type2_csv + " --geometry " + g + " --track " + track_csv +
                     " --track-geometry " + g + " --decoupler --no-fit --json");
@@ -113,11 +113,11 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
     EXPECT_EQ(j["decoupler"]["nuisances"][i]["kept"], d["nuisances"][i]["kept"]);
     EXPECT_EQ(j["decoupler"]["nuisances"][i]["note"], d["nuisances"][i]["note"]);
   }
-#endif
 
   // A type 1 sample gets no decoupler unless asked.
   const auto plain = c.Post("/api/samples/" + std::to_string(track) + "/identify",
                             R"({"global_fit": false})", "application/json");
+  ASSERT_TRUE(plain) << httplib::to_string(plain.error());
   ASSERT_EQ(plain->status, 201) << plain->body;
   EXPECT_TRUE(json_of(plain)["decoupler"].is_null());
 
@@ -134,15 +134,54 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   EXPECT_EQ(h["decoupler"]["type1_source"], "type1_params");
   EXPECT_TRUE(test::near_rel(h["decoupler"]["parameters"]["Ad_m2"]["value"].get<double>(),
                              truth.Ad_m2, 0.03));
+}
+#endif
+
+// A type 2 sample the paper's method cannot take (no scatter: its membrane short-circuits the
+// chamber so far that k_inf falls to kr), identified over REST on a stored type 1 model
+// (`type1_model_id`): it keeps the type 1 values, says why, and gets its membrane all the same.
+// Bad input is refused and leaves the identifications as they were.
+TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
+  const auto dir = test::scratch_dir();
+  TestServer server(test::options_at(dir / "hem.sqlite"));
+  auto c = server.client();
+  // One membrane fit: 40-50 s under the sanitizers.
+  c.set_read_timeout(300, 0);
+  const auto track_csv = test::write_rig_run(dir / "track.csv", "inertia-track-216", 1);
+  const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", "track-decoupler", 3, 0.0);
+  const auto geometry = test::demo_geometry("inertia-track-216");
+  const long long track = test::upload_sample(c, "type 1", "inertia_track", geometry, track_csv);
+  const long long type2 = test::upload_sample(c, "type 2", "track_decoupler", geometry, exact_csv);
+  const auto type1 = c.Post("/api/samples/" + std::to_string(track) + "/identify",
+                            R"({"global_fit": false})", "application/json");
+  ASSERT_TRUE(type1) << httplib::to_string(type1.error());
+  ASSERT_EQ(type1->status, 201) << type1->body;
+  const long long model_id = json_of(type1)["model_id"].get<long long>();
+
+  const std::string path = "/api/samples/" + std::to_string(type2) + "/identify";
+  const json body{{"type1_model_id", model_id}, {"global_fit", false}};
+  const auto response = c.Post(path, body.dump(), "application/json");
+  ASSERT_TRUE(response) << httplib::to_string(response.error());
+  ASSERT_EQ(response->status, 201) << response->body;
+  const json r = json_of(response);
+  EXPECT_TRUE(test::contains(r["pim"]["untrusted_reason"], "held from type1_params")) << r["pim"];
+  ASSERT_TRUE(r["decoupler"].is_object()) << r.dump(2);
+  EXPECT_EQ(r["decoupler"]["type1_source"], "type1_params");
+  const Decoupler truth = *preset("track-decoupler").params.effects.decoupler;
+  EXPECT_TRUE(test::near_rel(r["decoupler"]["parameters"]["Ad_m2"]["value"].get<double>(),
+                             truth.Ad_m2, 0.03));
+  EXPECT_EQ(r["decoupler"]["nuisances"].size(), 2u);
 
   // Bad input: an unknown type 1 model (404), a type 1 that already holds a decoupler (the CLI:
   // exit 2, the message names it); the sample's identifications stay as they were.
   const auto before = json_of(c.Get(path + "s"))["identifications"].size();
   EXPECT_EQ(c.Post(path, R"({"type1_model_id": 999})", "application/json")->status, 404);
+  test::write_file(dir / "geometry.json", geometry.dump());
   test::write_file(dir / "with-decoupler.json",
                    params_to_json(preset("track-decoupler").params).dump());
-  const auto refused = test::run_hem("identify " + type2_csv + " --geometry " + g + " --type1 " +
-                                     (dir / "with-decoupler.json").string() + " --no-fit");
+  const auto refused =
+      test::run_hem("identify " + exact_csv + " --geometry " + (dir / "geometry.json").string() +
+                    " --type1 " + (dir / "with-decoupler.json").string() + " --no-fit");
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_TRUE(test::contains(refused.err, "already hold a decoupler")) << refused.err;
   EXPECT_EQ(json_of(c.Get(path + "s"))["identifications"].size(), before);
