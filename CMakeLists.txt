@@ -37,6 +37,8 @@ if(HEM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(HEM_BUILD_FUZZ)
+# libFuzzer's programs (preset fuzz), or, in the sanitizer build of the tests, the targets
+# replayed on their seeds as tests (tests/fuzz/CMakeLists.txt).
+if(HEM_BUILD_FUZZ OR (HEM_BUILD_TESTS AND HEM_SANITIZE))
   add_subdirectory(tests/fuzz)
 endif()

@@ -3,8 +3,11 @@
 # runs every target of tests/fuzz (or those named) for SECONDS each, HEM_FUZZ_JOBS of them at a
 # time (default 1).
 #
-#   scripts/fuzz.sh [SECONDS] [TARGET...]     SECONDS defaults to 600; scripts/test.sh runs 10,
-#                                             two at a time
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     SECONDS defaults to 600
+#
+# scripts/test.sh does not fuzz: its sanitizer build replays every target on its seeds
+# (<target>_replay, tests/fuzz/replay_main.cpp). Seeds worth keeping go into the corpus
+# below, and so into that replay.
 #
 # Each target starts from its checked-in seeds (tests/fuzz/corpus/<target>, left as they are)
 # and what it has found before (build/fuzz/corpus/<target>, where new inputs go). Crashes,
@@ -27,6 +30,7 @@ targets=("$@")
 
 jobs=${HEM_FUZZ_JOBS:-1}
 
+scripts/setup.sh --fuzz >/dev/null  # clang and libFuzzer, if missing
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 

@@ -4,6 +4,7 @@
 #
 #   scripts/setup.sh            packages to build and run, then the release build
 #   scripts/setup.sh --tests    also the packages the test suite needs
+#   scripts/setup.sh --fuzz     also clang's libFuzzer (scripts/fuzz.sh; not the test suite's)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,13 +21,15 @@ packages=(
 )
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(clang-format)           # the suite checks formatting
-  packages+=(clang libclang-rt-14-dev)  # clang's libFuzzer and sanitizers (preset fuzz)
   packages+=(libxml2-utils)          # xmllint: the plot tests parse every SVG as XML
   packages+=(wrk)                    # HTTP load generator of the REST benchmark
   packages+=(python3-numpy)          # the NumPy peer of the Table 3 sweep (Debian's /usr/bin/python3)
   packages+=(chromium)               # the browser of the end-to-end tests (tests/e2e)
   command -v npm >/dev/null ||       # npm (and Node) for tests/e2e, unless one is there already
     packages+=(npm)                  #   (nodesource's nodejs brings its own npm)
+fi
+if [[ "${1:-}" == "--fuzz" ]]; then
+  packages+=(clang libclang-rt-14-dev)  # clang's libFuzzer and sanitizers (preset fuzz)
 fi
 
 missing=()

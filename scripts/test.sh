@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Sets up, builds the release and the AddressSanitizer + UBSan presets, checks formatting, runs
 # the benchmarks briefly (each printed with its baseline; the Table 3 sweep beside its NumPy
-# peer), every test in both builds, and then each libFuzzer target for 10 s (scripts/fuzz.sh,
-# two at a time; a finding fails the script). Each phase ends with its wall and CPU time.
+# peer) and every test in both builds. The sanitizer build's tests include each fuzz target
+# replayed on its seeds (tests/fuzz); fuzzing itself is scripts/fuzz.sh (clang's libFuzzer),
+# which is not part of this run: clang's build of the libraries was a sixth of its CPU time.
+# Each phase ends with its wall and CPU time.
 #
-# The sanitizer builds (gcc's for the tests, then clang's fuzz targets) run in the background at
-# a low priority while the release phases run: they leave much of the two cores idle
-# (single-threaded benchmarks, the browser tests, the tail of ctest), and the builds take what
-# they leave. Their output is build/asan-build.log, printed if they fail.
+# The sanitizer build runs in the background at a low priority while the release phases run:
+# they leave much of the two cores idle (single-threaded benchmarks, the browser tests, the tail
+# of ctest), and the build takes what they leave. Its output is build/asan-build.log, printed if
+# it fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,12 +23,11 @@ phase() {
 
 phase "setup and the release build" scripts/setup.sh --tests
 
-echo "== the sanitizer builds (background, log build/asan-build.log)"
+echo "== the sanitizer build (background, log build/asan-build.log)"
 mkdir -p build
 # Its own process group (setsid), so that it ends with the script if a release phase fails.
-setsid bash -c 'TIMEFORMAT="== the sanitizer builds: %R s wall, %U s user + %S s sys CPU"
-  time { cmake --preset asan >/dev/null && nice -n 10 cmake --build --preset asan &&
-    cmake --preset fuzz >/dev/null && nice -n 10 cmake --build --preset fuzz; }' \
+setsid bash -c 'TIMEFORMAT="== the sanitizer build: %R s wall, %U s user + %S s sys CPU"
+  time { cmake --preset asan >/dev/null && nice -n 10 cmake --build --preset asan; }' \
   >build/asan-build.log 2>&1 &
 sanitizer_build=$!
 trap 'kill -- -"$sanitizer_build" 2>/dev/null || kill "$sanitizer_build" 2>/dev/null || true' EXIT
@@ -61,15 +62,13 @@ run_tests() {  # preset
 }
 phase "tests (release)" run_tests release
 
-echo "== waiting for the sanitizer builds"
+echo "== waiting for the sanitizer build"
 if ! wait "$sanitizer_build"; then
   grep -E -B2 -A20 'error|FAILED' build/asan-build.log | head -200 || tail -100 build/asan-build.log
-  echo "the sanitizer builds failed; their log: build/asan-build.log"
+  echo "the sanitizer build failed; its log: build/asan-build.log"
   exit 1
 fi
 tail -1 build/asan-build.log
 phase "tests (asan)" run_tests asan
 
-# After the tests, so that a finding does not hide their results; the targets are built.
-phase "fuzz" env HEM_FUZZ_JOBS=2 scripts/fuzz.sh 10
 echo "hem: $total passed, 0 failed"

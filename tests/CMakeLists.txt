@@ -34,6 +34,11 @@ function(hem_add_tests area)
                               <nlohmann/json.hpp> <algorithm> <cmath> <complex> <filesystem>
                               <map> <optional> <string> <vector>)
   endif()
+  if(HEM_SANITIZE)
+    # The tests' own code unoptimised under the sanitizers: its unity batches were the build's
+    # longest steps at -O1 (150 s each), and the work the tests check runs in the libraries.
+    target_compile_options(test_${area} PRIVATE -O0)
+  endif()
   add_dependencies(test_${area} hem)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${area}")
 endfunction()
