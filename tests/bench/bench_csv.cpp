@@ -135,8 +135,8 @@ void BM_WriteTimeseriesCsv(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
 }
 
-BENCHMARK(BM_StreamTimeseriesCsv)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_NaiveGetlineStod)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_StreamTimeseriesCsv)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NaiveGetlineStod)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WriteTimeseriesCsv)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
