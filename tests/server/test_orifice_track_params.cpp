@@ -77,7 +77,9 @@ TEST(OrificeTrackParams, KuAndApFromTheTrackGiveThePapersDfBothWays) {
               << "), equivalent length " << w["pim"]["li_equivalent_m"] << " m\n";
     EXPECT_TRUE(test::near_rel(w["pim"]["Df"].get<double>(), Df, o.Df_tolerance));
 
-    // The CLI on the same files: the same numbers.
+    // The CLI on the same files: the same numbers. (Under the sanitizers for the first orifice
+    // only: each run identifies the three tracks again.)
+    if (HEM_TESTS_SANITIZED && &o != &orifices[0]) continue;
     test::write_file(dir / "orifice.json", test::demo_geometry(o.preset).dump());
     const auto cli = test::run_hem("identify " + csv + " --geometry " +
                                    (dir / "orifice.json").string() + " --track " + track_files +

@@ -96,10 +96,12 @@ TEST(MultiHarmonicBalance, MatchesTheTimeDomainOnTheDecouplerPresets) {
 
 TEST(MultiHarmonicBalance, MatchesTheTimeDomainForEachEffectAtMidSize) {
   const MountParams& sample1 = preset("inertia-track-216").params;
+  // Under the sanitizers every third dwell of each (every dwell took 15 s there).
+  const std::size_t stride = HEM_TESTS_SANITIZED ? 3 : 1;
   for (const auto id : effect_ids()) {
     const std::string name(id);
     worst_against_time_domain(study::with_hidden_effect(sample1, name, 1), name,
-                              name == "decoupler" ? 3 : 1);
+                              name == "decoupler" ? std::size_t{3} : stride);
   }
 }
 

@@ -95,7 +95,11 @@ TEST(ParallelDeterminism, Diagnosis) {
   truth.effects.drive_point_mass = {0.04};
   const DiagnosisInput input = study::rig_input(truth, 21, false);
   DiagnosisOptions options;
-  options.candidates = {"drive_point_mass", "force_sensor_lag", "entrained_air"};
+  // Under the sanitizers one candidate (35 s there with three): the order of the pool's work is
+  // the same, and the numbers' bits do not depend on the build.
+  options.candidates = {"drive_point_mass"};
+  if (!HEM_TESTS_SANITIZED)
+    options.candidates = {"drive_point_mass", "force_sensor_lag", "entrained_air"};
   const auto [one, two] = on_one_and_two_threads([&] { return diagnose(input, options); });
   EXPECT_EQ(one.cause, "drive_point_mass") << one.summary;
   EXPECT_EQ(one.cause, two.cause);

@@ -3,7 +3,6 @@
 
 #include "hem/support/step_budget.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "hem/model/equivalent_linear.hpp"
@@ -99,14 +98,14 @@ TEST(StepBudget, AHopelesslyStiffTrackIsRefusedBeforeAnyStep) {
   // A 1 um track needs 3.3e7 steps a period at 10 Hz: refused at once, not integrated for minutes.
   const MountParams p = narrow_track(1e-6);
   EXPECT_GT(estimated_dwell_steps(p, 10, mm_to_m(1)), 1e9);
-  const auto start = std::chrono::steady_clock::now();
+  // The message is the estimate's, made before the first step (no timing: a timed assertion
+  // would test the machine; an integration would take minutes and give no refusal).
   try {
     (void)simulate_dwell(p, 10, mm_to_m(1));
     FAIL() << "the stiff track was integrated";
   } catch (const TooCostly& e) {
     EXPECT_TRUE(test::contains(e.what(), "steps a period needed at 10 Hz"));
   }
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
 }
 
 }  // namespace
