@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""A compliant membrane for the paper's type 2 and 3 numbers: a study of the linear model (run
+once offline; not a test). What it found is in docs/decoupler.md ("A compliant membrane").
+
+The decoupler path is written as the pressure it needs per volume it passes, Zd(w), so that
+(track and chamber as in hem's one-harmonic balance, the track's local loss left out: it is
+blocked at 100-200 Hz)
+
+    K* = kr + j w br + Ap^2 Ku / (1 + Ku/Zt + Ku/Zd),   Zt = rho li (-w^2 + j w 32 mu/(rho di^2)) / Ai.
+
+  one-dof   Zd = Zs - M w^2 + j w R: hem's membrane (a fluid slug on the membrane's stiffness) with
+            a viscous loss; coordinates Zs/Ku, its resonance on Zs alone (Hz), damping ratio.
+  two-dof   Zd = -M1 w^2 + j w R1 + Kc Zm / (Kc + Zm),  Zm = Zs - Mm w^2 + j w Rm: the fluid in the
+            cage's holes (M1, R1), a compliance Kc between it and the membrane (the membrane's
+            bulging, the fluid between), the membrane on its stiffness (Zs, Mm, Rm); coordinates
+            Zs/Ku, Kc/Ku, sqrt(Ku/M1)/2pi, sqrt(Zs/Mm)/2pi (Hz), the two damping ratios.
+
+Linear, so both Case 2 amplitudes give one curve. Scored on 20-205 Hz in 2 Hz steps (the paper's
+132 Hz is not on a 5 Hz grid), each extremum placed by a parabola through its three points, so
+that the cost is smooth in the parameters (on the 5 Hz grid's points it is flat between steps,
+and Nelder-Mead stalls); each miss in units of the issue's tolerance (4 %, 6 Hz), squared, with a
+wall beyond it, a peak at the grid's end penalised. Checked against hem's equivalent-linear
+model: the one-dof path with the preset's membrane (its loss and contact off) equals it within
+3e-6 at 60-180 Hz (the track's local loss, left out here, is the difference).
+
+  /usr/bin/python3 tests/calibration/search_compliant_membrane.py type2|type3 one-dof|two-dof \
+      [--starts 8] [--seed 1] [--hem build/release/hem]
+"""
+import argparse
+import json
+import math
+import subprocess
+
+import numpy as np
+
+TARGETS = {
+    "type2": dict(minK=209.29, minf=132, peakK=789.11, peakf=180, mean=260.00),
+    "type3": dict(minK=316.03, minf=132, peakK=402.38, peakf=170, mean=341.57),
+}
+GRID = np.arange(20, 206, 2.0)
+
+
+def stiffness(p, f, Zd):
+    w = 2 * math.pi * f
+    rho, Ku, Ai, Ap = p["rho_kg_per_m3"], p["Ku_n_per_m5"], p["Ai_m2"], p["Ap_m2"]
+    friction = 32 * p["mu_pa_s"] / (rho * p["di_m"] ** 2)
+    Zt = rho * p["li_m"] * (-w * w + 1j * w * friction) / Ai
+    return p["kr_n_per_m"] + 1j * w * p["br_ns_per_m"] + Ap * Ap * Ku / (1 + Ku / Zt + Ku / Zd(w))
+
+
+def one_dof(Ku, x):
+    s, f0, zeta = np.exp(x)
+    Zs = s * Ku
+    M = Zs / (2 * math.pi * f0) ** 2
+    R = 2 * zeta * math.sqrt(Zs * M)
+    return lambda w: Zs - M * w * w + 1j * w * R
+
+
+def two_dof(Ku, x):
+    s, c, f1, fm, zeta1, zetam = np.exp(x)
+    Zs, Kc = s * Ku, c * Ku
+    M1, Mm = Ku / (2 * math.pi * f1) ** 2, Zs / (2 * math.pi * fm) ** 2
+    R1, Rm = 2 * zeta1 * math.sqrt(Ku * M1), 2 * zetam * math.sqrt(Zs * Mm)
+
+    def Zd(w):
+        Zm = Zs - Mm * w * w + 1j * w * Rm
+        return -M1 * w * w + 1j * w * R1 + Kc * Zm / (Kc + Zm)
+
+    return Zd
+
+
+def numbers(K, kind):
+    """(min K, its f, peak K, its f, mean, peak inside the grid), the extrema by a parabola."""
+    def vertex(i):
+        if not 0 < i < len(GRID) - 1:
+            return GRID[i], K[i]
+        y0, y1, y2 = K[i - 1 : i + 2]
+        den = y0 - 2 * y1 + y2
+        d = 0.5 * (y0 - y2) / den if den != 0 else 0.0
+        return GRID[i] + d * (GRID[1] - GRID[0]), y1 - 0.25 * (y0 - y2) * d
+
+    low = (GRID >= 100) & (GRID <= 160)
+    band = (GRID >= 100) & (GRID <= 200)
+    i = int(np.argmin(np.where(low, K, np.inf)))
+    j = int(np.argmax(np.where(band, K, -np.inf)))
+    (mf, mK), (pf, pK) = vertex(i), vertex(j)
+    mean = K[GRID < 160].mean() if kind == "type2" else K[GRID <= 200].mean()
+    return mK, mf, pK, pf, mean, GRID[j] < 200 and K[j] > K[j + 1]
+
+
+def cost(p, path, x, kind, margin=1.0):
+    Zd = path(p["Ku_n_per_m5"], x)
+    K = np.array([abs(stiffness(p, f, Zd)) / 1e3 for f in GRID])
+    mK, mf, pK, pf, mean, inside = numbers(K, kind)
+    t = TARGETS[kind]
+    e = [(mK / t["minK"] - 1) / 0.04, (mf - t["minf"]) / 6, (pK / t["peakK"] - 1) / 0.04,
+         (pf - t["peakf"]) / 6, (mean / t["mean"] - 1) / 0.04]
+    e = [v / margin for v in e]
+    value = sum(v * v for v in e) + sum(100 * (abs(v) - 1) ** 2 for v in e if abs(v) > 1)
+    return value + (0 if inside else 50), (mK, mf, pK, pf, mean)
+
+
+def nelder_mead(f, x0, step=0.3, iterations=800):
+    simplex = [np.array(x0, float)] + [np.array(x0, float) + step * np.eye(len(x0))[i]
+                                       for i in range(len(x0))]
+    values = [f(x) for x in simplex]
+    for _ in range(iterations):
+        order = np.argsort(values)
+        simplex, values = [simplex[i] for i in order], [values[i] for i in order]
+        centre = np.mean(simplex[:-1], axis=0)
+        reflected = centre + (centre - simplex[-1])
+        fr = f(reflected)
+        if fr < values[0]:
+            expanded = centre + 2 * (centre - simplex[-1])
+            fe = f(expanded)
+            simplex[-1], values[-1] = (expanded, fe) if fe < fr else (reflected, fr)
+        elif fr < values[-2]:
+            simplex[-1], values[-1] = reflected, fr
+        else:
+            contracted = centre + 0.5 * (simplex[-1] - centre)
+            fc = f(contracted)
+            if fc < values[-1]:
+                simplex[-1], values[-1] = contracted, fc
+            else:
+                simplex = [simplex[0] + 0.5 * (x - simplex[0]) for x in simplex]
+                values = [f(x) for x in simplex]
+    best = int(np.argmin(values))
+    return simplex[best], values[best]
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("kind", choices=TARGETS)
+    parser.add_argument("path", choices=["one-dof", "two-dof"])
+    parser.add_argument("--starts", type=int, default=8)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--hem", default="build/release/hem")
+    a = parser.parse_args()
+    out = subprocess.run([a.hem, "presets", "inertia-track-216"], capture_output=True, text=True,
+                         check=True)
+    p = json.loads(out.stdout)  # type 1's chamber, track and rubber
+    rng = np.random.default_rng(a.seed)
+    path = one_dof if a.path == "one-dof" else two_dof
+    for start in range(a.starts):
+        if a.path == "one-dof":
+            x0 = [rng.uniform(0.05, 0.4), rng.uniform(40, 120), rng.uniform(0.02, 0.4)]
+        else:
+            x0 = [rng.uniform(0.05, 0.4), rng.uniform(0.3, 5), rng.uniform(60, 200),
+                  rng.uniform(150, 400), rng.uniform(0.02, 0.3), rng.uniform(0.02, 0.3)]
+        # Aimed within 0.75 x the tolerances, reported against them.
+        x, _ = nelder_mead(lambda x: cost(p, path, x, a.kind, 0.75)[0], np.log(x0))
+        value, (mK, mf, pK, pf, mean) = cost(p, path, x, a.kind)
+        print(f"start {start}: cost {value:.3g}  min {mK:.1f} N/mm at {mf:.1f} Hz, "
+              f"peak {pK:.1f} at {pf:.1f}, mean {mean:.1f};  coordinates "
+              f"{[round(v, 4) for v in np.exp(x)]}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
