@@ -29,14 +29,16 @@ model: the one-dof path with the preset's membrane (its loss and contact off) eq
 import argparse
 import json
 import math
+import os
 import subprocess
+import sys
 
 import numpy as np
 
-TARGETS = {
-    "type2": dict(minK=209.29, minf=132, peakK=789.11, peakf=180, mean=260.00),
-    "type3": dict(minK=316.03, minf=132, peakK=402.38, peakf=170, mean=341.57),
-}
+# The targets and the Nelder-Mead of the time-domain search, beside this file.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from search_decoupler_td import TARGETS, nelder_mead  # noqa: E402
+
 GRID = np.arange(20, 206, 2.0)
 
 
@@ -100,34 +102,6 @@ def cost(p, path, x, kind, margin=1.0):
     return value + (0 if inside else 50), (mK, mf, pK, pf, mean)
 
 
-def nelder_mead(f, x0, step=0.3, iterations=800):
-    simplex = [np.array(x0, float)] + [np.array(x0, float) + step * np.eye(len(x0))[i]
-                                       for i in range(len(x0))]
-    values = [f(x) for x in simplex]
-    for _ in range(iterations):
-        order = np.argsort(values)
-        simplex, values = [simplex[i] for i in order], [values[i] for i in order]
-        centre = np.mean(simplex[:-1], axis=0)
-        reflected = centre + (centre - simplex[-1])
-        fr = f(reflected)
-        if fr < values[0]:
-            expanded = centre + 2 * (centre - simplex[-1])
-            fe = f(expanded)
-            simplex[-1], values[-1] = (expanded, fe) if fe < fr else (reflected, fr)
-        elif fr < values[-2]:
-            simplex[-1], values[-1] = reflected, fr
-        else:
-            contracted = centre + 0.5 * (simplex[-1] - centre)
-            fc = f(contracted)
-            if fc < values[-1]:
-                simplex[-1], values[-1] = contracted, fc
-            else:
-                simplex = [simplex[0] + 0.5 * (x - simplex[0]) for x in simplex]
-                values = [f(x) for x in simplex]
-    best = int(np.argmin(values))
-    return simplex[best], values[best]
-
-
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("kind", choices=TARGETS)
@@ -148,7 +122,7 @@ def main():
             x0 = [rng.uniform(0.05, 0.4), rng.uniform(0.3, 5), rng.uniform(60, 200),
                   rng.uniform(150, 400), rng.uniform(0.02, 0.3), rng.uniform(0.02, 0.3)]
         # Aimed within 0.75 x the tolerances, reported against them.
-        x, _ = nelder_mead(lambda x: cost(p, path, x, a.kind, 0.75)[0], np.log(x0))
+        x = nelder_mead(lambda x: cost(p, path, x, a.kind, 0.75)[0], np.log(x0), 0.3, 800)
         value, (mK, mf, pK, pf, mean) = cost(p, path, x, a.kind)
         print(f"start {start}: cost {value:.3g}  min {mK:.1f} N/mm at {mf:.1f} Hz, "
               f"peak {pK:.1f} at {pf:.1f}, mean {mean:.1f};  coordinates "
