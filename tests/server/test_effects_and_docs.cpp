@@ -149,7 +149,8 @@ TEST(HttpHelp, EffectsAndDocsAreServed) {
   EXPECT_EQ(json::parse(all->body), server::effect_catalogue_to_json());
   const auto one = client.Get("/api/effects/decoupler");
   ASSERT_TRUE(one);
-  EXPECT_EQ(json::parse(one->body)["parameters"].size(), 6u);
+  // Six of the rigid membrane, four more of the compliant one (optional).
+  EXPECT_EQ(json::parse(one->body)["parameters"].size(), 10u);
   const auto missing = client.Get("/api/effects/air");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);

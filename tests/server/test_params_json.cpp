@@ -133,7 +133,16 @@ TEST(ParamsJson, ADeeplyNestedFileIsRefusedWithoutRecursing) {
 TEST(ParamsJson, EffectsRoundTripAndAreStrict) {
   MountParams p = preset("sample1").params;
   p.effects.rubber_viscoelasticity = RubberViscoelasticity{{{3e4, 2e-3}, {2e4, 5e-4}}};
-  p.effects.decoupler = Decoupler{5e-4, 0.025, 5e-4, 1.4e3, 1e5, 30};
+  p.effects.decoupler = Decoupler{.Ad_m2 = 5e-4,
+                                  .ld_m = 0.025,
+                                  .gap_m = 5e-4,
+                                  .kd_n_per_m = 1.4e3,
+                                  .kc_n_per_m = 1e5,
+                                  .xi = 30,
+                                  .cb_m_per_n = 0,
+                                  .mm_kg = 0,
+                                  .cf_ns_per_m = 0,
+                                  .cm_ns_per_m = 0};
   p.effects.force_sensor_lag = ForceSensorLag{1e-4};
   const json j = params_to_json(p);
   const auto back = params_from_json(j, "memory").params.complete();
@@ -141,6 +150,22 @@ TEST(ParamsJson, EffectsRoundTripAndAreStrict) {
   ASSERT_TRUE(back.effects.rubber_viscoelasticity.has_value());
   EXPECT_EQ(back.effects.rubber_viscoelasticity->elements[1].tau_s, 5e-4);
   EXPECT_EQ(back.effects.decoupler->xi, 30);
+  // A rigid membrane's params carry none of the compliant one's fields; a compliant one's
+  // round-trip with them.
+  EXPECT_FALSE(j["effects"]["decoupler"].contains("cb_m_per_n"));
+  p.effects.decoupler->cb_m_per_n = 1.4e-4;
+  p.effects.decoupler->mm_kg = 0.05;
+  p.effects.decoupler->cm_ns_per_m = 6;
+  const json compliant = params_to_json(p);
+  EXPECT_EQ(compliant["effects"]["decoupler"]["mm_kg"], 0.05);
+  EXPECT_FALSE(compliant["effects"]["decoupler"].contains("cf_ns_per_m"));
+  EXPECT_EQ(params_to_json(params_from_json(compliant, "memory").params.complete()), compliant);
+  auto massless = compliant;
+  massless["effects"]["decoupler"].erase("mm_kg");
+  EXPECT_EQ(error_of(massless).rfind("P.json: effect decoupler: mm_kg must be positive for a "
+                                     "compliant membrane",
+                                     0),
+            0u);
   EXPECT_EQ(error_of(json{{"effects", {{"bubbles", json::object()}}}})
                 .rfind("P.json: unknown effect 'bubbles'", 0),
             0u);

@@ -110,11 +110,12 @@ class OneHarmonicBalance {
     }
   }
 
-  // The linear solve at given amplitudes a = (track |Y2|, membrane |Xd|, volume |V|).
+  // The linear solve at given amplitudes a = (track |Y2|, decoupler fluid |Xd|, volume |V|,
+  // compliant membrane |Xm|).
   struct Linear {
-    Complex Y2, Xd, V, P1;
+    Complex Y2, Xd, V, P1, Xm;
   };
-  Linear solve_linear(const std::array<double, 3>& a) const {
+  Linear solve_linear(const std::array<double, 4>& a) const {
     const double w = c_.omega, rho = p_.rho_kg_per_m3;
     double Ku = p_.Ku_n_per_m5;
     if (t_.air_volume_m3) Ku *= entrained_air_gain(a[2] / *t_.air_volume_m3);
@@ -126,16 +127,29 @@ class OneHarmonicBalance {
     const Complex track = rho * p_.li_m * Complex(-w * w, w * friction) + bulk * p_.Ai_m2;
     const Complex load = Ku_star * p_.Ap_m2 * Y1_;
     Linear s;
+    Complex follows = 1.0;  // Xm / Xd
     if (const auto& d = t_.decoupler) {
-      const Complex membrane(
-          -rho * d->ld_m * w * w + (d->kd_n_per_m + contact_gain(*d, a[1])) / d->Ad_m2,
-          w * 0.5 * rho * d->xi * kQuadraticGain * w * a[1]);
+      // The membrane's force per displacement of xd (effects.hpp): rigid, the membrane with the
+      // fluid; compliant, the compliance kb in series with the membrane, Xm = kb Xd / (kb + own).
+      const Complex own(
+          d->kd_n_per_m + contact_gain(*d, a[d->compliant() ? 3 : 1]) - d->mm_kg * w * w,
+          w * d->cm_ns_per_m);
+      Complex link = own + Complex(0, w * d->cf_ns_per_m);
+      if (d->compliant()) {
+        const double kb = 1.0 / d->cb_m_per_n;
+        follows = kb / (kb + own);
+        link = Complex(0, w * d->cf_ns_per_m) + own * follows;
+      }
+      const Complex membrane =
+          Complex(-rho * d->ld_m * w * w, w * 0.5 * rho * d->xi * kQuadraticGain * w * a[1]) +
+          link / d->Ad_m2;
       // [track, bulk Ad; bulk Ai, membrane + bulk Ad] [Y2; Xd] = load [1; 1]
       const Complex a11 = track, a12 = bulk * d->Ad_m2, a21 = bulk * p_.Ai_m2,
                     a22 = membrane + bulk * d->Ad_m2;
       const Complex det = a11 * a22 - a12 * a21;
       s.Y2 = load * (a22 - a12) / det;
       s.Xd = load * (a11 - a21) / det;
+      s.Xm = follows * s.Xd;
     } else {
       s.Y2 = load / track;
     }
@@ -145,25 +159,26 @@ class OneHarmonicBalance {
     return s;
   }
 
-  HarmonicBalanceSolution solve(const std::array<double, 3>* start) const {
+  HarmonicBalanceSolution solve(const std::array<double, 4>* start) const {
     const bool decoupler = t_.decoupler.has_value();
     const bool air = t_.air_volume_m3.has_value();
+    const bool compliant = decoupler && t_.decoupler->compliant();
     // Amplitude scales: the static fluid displacement and the piston's volume.
     const double bulk = p_.Ku_n_per_m5 + c_.Kl;
     const double fluid_scale = p_.Ap_m2 * p_.Ku_n_per_m5 / (p_.Ai_m2 * bulk) * Y1_;
-    const std::array<double, 3> scale{
-        fluid_scale, decoupler ? p_.Ap_m2 * Y1_ / t_.decoupler->Ad_m2 : 1.0, p_.Ap_m2 * Y1_};
-    std::array<bool, 3> active{true, decoupler, air};
-    auto map = [&](const std::array<double, 3>& a) {
+    const double membrane_scale = decoupler ? p_.Ap_m2 * Y1_ / t_.decoupler->Ad_m2 : 1.0;
+    const std::array<double, 4> scale{fluid_scale, membrane_scale, p_.Ap_m2 * Y1_, membrane_scale};
+    std::array<bool, 4> active{true, decoupler, air, compliant};
+    auto map = [&](const std::array<double, 4>& a) {
       const Linear s = solve_linear(a);
-      return std::array<double, 3>{std::abs(s.Y2), decoupler ? std::abs(s.Xd) : 0.0,
-                                   air ? std::abs(s.V) : 0.0};
+      return std::array<double, 4>{std::abs(s.Y2), decoupler ? std::abs(s.Xd) : 0.0,
+                                   air ? std::abs(s.V) : 0.0, compliant ? std::abs(s.Xm) : 0.0};
     };
     std::vector<std::size_t> dims;
-    for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t k = 0; k < 4; ++k)
       if (active[k]) dims.push_back(k);
     const auto n = static_cast<Eigen::Index>(dims.size());
-    auto residual = [&](const std::array<double, 3>& x) {
+    auto residual = [&](const std::array<double, 4>& x) {
       const auto m = map(x);
       Eigen::VectorXd r(n);
       for (Eigen::Index i = 0; i < n; ++i) {
@@ -174,7 +189,7 @@ class OneHarmonicBalance {
     };
     HarmonicBalanceSolution out;
     // Newton on r(a) = map(a) - a in the active amplitudes, scaled, with backtracking.
-    auto newton = [&](std::array<double, 3>& x) {
+    auto newton = [&](std::array<double, 4>& x) {
       Eigen::VectorXd r = residual(x);
       for (int iteration = 0; iteration < 60; ++iteration) {
         if (r.norm() < 1e-13) return true;
@@ -211,15 +226,15 @@ class OneHarmonicBalance {
     // Relaxed fixed-point steps from the solution without amplitude terms: a start in Newton's
     // basin; where the contact makes the map stiff (the membrane bottoming), longer and slower.
     auto relaxed = [&](int steps, double relax) {
-      std::array<double, 3> x = map({0, 0, 0});
+      std::array<double, 4> x = map({0, 0, 0, 0});
       for (int i = 0; i < steps; ++i) {
         const auto next = map(x);
-        for (std::size_t k = 0; k < 3; ++k)
+        for (std::size_t k = 0; k < 4; ++k)
           x[k] += relax * (next[k] - x[k]);
       }
       return x;
     };
-    std::array<double, 3> a{};
+    std::array<double, 4> a{};
     bool converged = false;
     if (start != nullptr) {
       a = *start;
@@ -242,6 +257,7 @@ class OneHarmonicBalance {
     out.stiffness_n_per_m = k;
     out.fluid_amplitude_m = s.Y2;
     out.decoupler_amplitude_m = s.Xd;
+    out.membrane_amplitude_m = s.Xm;
     return out;
   }
 
@@ -285,7 +301,7 @@ HarmonicBalanceModel::HarmonicBalanceModel(const MountParams& params)
 }
 
 HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double amplitude_m,
-                                                    const std::array<double, 3>* start) const {
+                                                    const std::array<double, 4>* start) const {
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
     throw InvalidInput("frequency must be positive and finite, got " +
                        std::to_string(frequency_hz) + " Hz");

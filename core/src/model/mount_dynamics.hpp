@@ -15,21 +15,46 @@
 
 namespace hem::detail {
 
-// y2, y2' (track) and xd, xd' (decoupler fluid; 0 without a decoupler).
+// y2, y2' (track), xd, xd' (decoupler fluid; 0 without a decoupler) and xm, xm' (a compliant
+// membrane's own displacement; 0 for a rigid one, which moves with xd).
 struct FluidState {
-  double y2 = 0, y2_rate = 0, xd = 0, xd_rate = 0;
+  double y2 = 0, y2_rate = 0, xd = 0, xd_rate = 0, xm = 0, xm_rate = 0;
 };
 
-// The decoupler membrane's free oscillation on its cage (contact stiffness kc), in Hz: the
-// model's fastest motion when the decoupler is present (0 without one).
-inline double contact_frequency_hz(const MountParams& p) {
-  const TermContributions terms = contributions(p.effects);
+// The second derivatives of the coordinates of FluidState.
+struct FluidAccelerations {
+  double track = 0, decoupler = 0, membrane = 0;
+};
+
+// The decoupler's free oscillations against the chambers (the track blocked), squared, (rad/s)²:
+// `fluid` of the holes' fluid (with a rigid membrane, of the two as one) inside the gap, `contact`
+// the fastest with the membrane on its cage (kc added).
+struct DecouplerOscillations {
+  double fluid = 0, contact = 0;
+};
+inline DecouplerOscillations decoupler_oscillations(const MountParams& p,
+                                                    const TermContributions& terms) {
   const auto& d = terms.decoupler;
-  if (!d) return 0;
+  if (!d) return {};
   const double Kl = p.Kl_n_per_m5 + terms.lower_compliance_n_per_m5;
-  const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
-  const double free2 = ((p.Ku_n_per_m5 + Kl) * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;
-  return std::sqrt(free2 + d->kc_n_per_m / mass) / (2.0 * units::kPi);
+  const double chamber = (p.Ku_n_per_m5 + Kl) * d->Ad_m2 * d->Ad_m2;
+  const double fluid_mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
+  if (!d->compliant()) {
+    const double mass = fluid_mass + d->mm_kg;
+    return {(chamber + d->kd_n_per_m) / mass, (chamber + d->kd_n_per_m + d->kc_n_per_m) / mass};
+  }
+  // Each body on the springs it touches: a bound of the coupled pair's faster mode.
+  const double kb = 1.0 / d->cb_m_per_n;
+  const double fluid = (chamber + kb) / fluid_mass;
+  const double membrane = (kb + d->kd_n_per_m + d->kc_n_per_m) / d->mm_kg;
+  return {fluid, std::max(fluid, membrane)};
+}
+
+// The decoupler's fastest free oscillation (the membrane on its cage), in Hz: the model's
+// fastest motion when the decoupler is present (0 without one).
+inline double contact_frequency_hz(const MountParams& p) {
+  return std::sqrt(decoupler_oscillations(p, contributions(p.effects)).contact) /
+         (2.0 * units::kPi);
 }
 
 class MountDynamics {
@@ -65,20 +90,31 @@ class MountDynamics {
     return {p1, -Kl_ * fluid};
   }
 
-  // y2'' (Eq. 16 with the chambers' pressures) and xd'' (0 without a decoupler).
-  std::pair<double, double> accelerations(const FluidState& x, double y1, double y1_rate) const {
+  // y2'' (Eq. 16 with the chambers' pressures), xd'' and xm'' (0 without a decoupler; xm'' 0
+  // for a rigid membrane).
+  FluidAccelerations accelerations(const FluidState& x, double y1, double y1_rate) const {
     const auto [p1, p2] = pressures(x, y1, y1_rate);
     const double dp = p2 - p1;  // drives the fluid from the lower to the upper chamber
-    const double track = dp / (p_.rho_kg_per_m3 * p_.li_m) - track_friction(x.y2_rate) -
-                         local_ * std::abs(x.y2_rate) * x.y2_rate;
-    double decoupler = 0;
+    FluidAccelerations a;
+    a.track = dp / (p_.rho_kg_per_m3 * p_.li_m) - track_friction(x.y2_rate) -
+              local_ * std::abs(x.y2_rate) * x.y2_rate;
     if (const auto& d = terms_.decoupler) {
+      // Per unit of the fluid's area: rho ld xd'' = dp - (link force) / Ad - rho xi |u| u / 2.
       const double u = x.xd_rate;
-      decoupler = (dp - membrane_force(x.xd) / d->Ad_m2 -
-                   0.5 * p_.rho_kg_per_m3 * d->xi * std::abs(u) * u) /
-                  (p_.rho_kg_per_m3 * d->ld_m);
+      const double quadratic = 0.5 * p_.rho_kg_per_m3 * d->xi * std::abs(u) * u;
+      if (!d->compliant()) {
+        // Fluid and membrane as one body (mm, cf, cm 0: the form of before, to the last bit).
+        const double link = membrane_force(x.xd) + (d->cf_ns_per_m + d->cm_ns_per_m) * u;
+        a.decoupler =
+            (dp - link / d->Ad_m2 - quadratic) / (p_.rho_kg_per_m3 * d->ld_m + d->mm_kg / d->Ad_m2);
+      } else {
+        const double bulge = (x.xd - x.xm) / d->cb_m_per_n;  // the compliance's force
+        a.decoupler = (dp - (bulge + d->cf_ns_per_m * u) / d->Ad_m2 - quadratic) /
+                      (p_.rho_kg_per_m3 * d->ld_m);
+        a.membrane = (bulge - membrane_force(x.xm) - d->cm_ns_per_m * x.xm_rate) / d->mm_kg;
+      }
     }
-    return {track, decoupler};
+    return a;
   }
 
  private:
@@ -94,21 +130,22 @@ class MountDynamics {
     return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
   }
 
-  // kd xd inside the gap, plus kc (|xd| - h) sign(xd) beyond it. With a smoothing width w the
-  // contact term is kc w (t^3 - t^4 / 2), t = (|xd| - h) / w, over 0 < t < 1: the force starts
+  // On the membrane's displacement x (xd when rigid, xm when compliant):
+  // kd x inside the gap, plus kc (|x| - h) sign(x) beyond it. With a smoothing width w the
+  // contact term is kc w (t^3 - t^4 / 2), t = (|x| - h) / w, over 0 < t < 1: the force starts
   // where the membrane touches the cage (not before), its slope rises as smoothstep(t) from 0 to
-  // kc, and it joins kc (|xd| - h - w/2) with equal value, slope and curvature (C2): once
+  // kc, and it joins kc (|x| - h - w/2) with equal value, slope and curvature (C2): once
   // seated, the sharp law with the gap lengthened by w/2.
-  double membrane_force(double xd) const {
+  double membrane_force(double x) const {
     const auto& d = *terms_.decoupler;
-    const double beyond = std::abs(xd) - d.gap_m;
-    if (beyond <= 0) return d.kd_n_per_m * xd;
+    const double beyond = std::abs(x) - d.gap_m;
+    if (beyond <= 0) return d.kd_n_per_m * x;
     double seated = beyond - 0.5 * contact_width_;
     if (beyond < contact_width_) {
       const double t = beyond / contact_width_;
       seated = contact_width_ * t * t * t * (1.0 - 0.5 * t);
     }
-    return d.kd_n_per_m * xd + std::copysign(d.kc_n_per_m * seated, xd);
+    return d.kd_n_per_m * x + std::copysign(d.kc_n_per_m * seated, x);
   }
 
   const MountParams& p_;

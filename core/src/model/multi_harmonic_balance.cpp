@@ -135,13 +135,14 @@ struct HarmonicGrid {
 };
 
 // The balance of one truncation: the unknowns are the coefficients of the track's y2 and, with
-// a decoupler, of xd, one block of 2 count each. Residual of state s, scaled by its size:
+// a decoupler, of xd (and a compliant membrane's xm), one block of 2 count each. Residual of
+// state s, scaled by its size:
 //   R_s = ((k w)^2 u_s + P a_s(t)) / scale_s,
 // the harmonics of x'' - a(x, x', t) with x'' = -(k w)^2 x.
 class TruncatedBalance {
  public:
   TruncatedBalance(const detail::MountDynamics& dynamics, const HarmonicGrid& grid, double omega,
-                   double amplitude_m, std::array<double, 2> scale, int states)
+                   double amplitude_m, std::array<double, 3> scale, int states)
       : dynamics_(dynamics),
         grid_(grid),
         omega_(omega),
@@ -158,13 +159,15 @@ class TruncatedBalance {
   };
   std::vector<Sample> samples(const Eigen::VectorXd& u) const {
     const Eigen::Index block = 2 * grid_.count;
-    Eigen::VectorXd y2, y2_rate, xd = Eigen::VectorXd::Zero(grid_.points), xd_rate = xd;
+    Eigen::VectorXd y2, y2_rate, xd = Eigen::VectorXd::Zero(grid_.points), xd_rate = xd, xm = xd,
+                                 xm_rate = xd;
     grid_.synthesize(u.head(block), y2, y2_rate);
-    if (states_ == 2) grid_.synthesize(u.tail(block), xd, xd_rate);
+    if (states_ >= 2) grid_.synthesize(u.segment(block, block), xd, xd_rate);
+    if (states_ == 3) grid_.synthesize(u.segment(2 * block, block), xm, xm_rate);
     std::vector<Sample> out(static_cast<std::size_t>(grid_.points));
     for (Eigen::Index n = 0; n < grid_.points; ++n) {
       auto& s = out[static_cast<std::size_t>(n)];
-      s.fluid = {y2[n], y2_rate[n], xd[n], xd_rate[n]};
+      s.fluid = {y2[n], y2_rate[n], xd[n], xd_rate[n], xm[n], xm_rate[n]};
       const auto index = static_cast<std::size_t>(n);
       s.y1 = amplitude_ * grid_.cos_table[index];
       s.y1_rate = -amplitude_ * omega_ * grid_.sin_table[index];
@@ -181,9 +184,7 @@ class TruncatedBalance {
     Eigen::MatrixXd acceleration(points, states_);
     for (Eigen::Index n = 0; n < points; ++n) {
       const Sample& s = grid_samples[at(n)];
-      const auto [track, decoupler] = dynamics_.accelerations(s.fluid, s.y1, s.y1_rate);
-      acceleration(n, 0) = track;
-      if (states_ == 2) acceleration(n, 1) = decoupler;
+      store(dynamics_.accelerations(s.fluid, s.y1, s.y1_rate), acceleration.row(n));
     }
     Eigen::VectorXd r(unknowns());
     for (int s = 0; s < states_; ++s) {
@@ -203,12 +204,9 @@ class TruncatedBalance {
         Eigen::MatrixXd derivative(points, states_);
         for (Eigen::Index n = 0; n < points; ++n) {
           Sample s = grid_samples[at(n)];
-          double& x = q == 0 ? (by_rate ? s.fluid.y2_rate : s.fluid.y2)
-                             : (by_rate ? s.fluid.xd_rate : s.fluid.xd);
-          x += step;
-          const auto [track, decoupler] = dynamics_.accelerations(s.fluid, s.y1, s.y1_rate);
-          derivative(n, 0) = (track - acceleration(n, 0)) / step;
-          if (states_ == 2) derivative(n, 1) = (decoupler - acceleration(n, 1)) / step;
+          coordinate(s.fluid, q, by_rate) += step;
+          store(dynamics_.accelerations(s.fluid, s.y1, s.y1_rate), derivative.row(n));
+          derivative.row(n) = (derivative.row(n) - acceleration.row(n)) / step;
         }
         for (int s = 0; s < states_; ++s) {
           grid_.add_product_jacobian(derivative.col(s), by_rate, 1.0 / scale_[at(s)],
@@ -300,10 +298,29 @@ class TruncatedBalance {
   }
 
  private:
+  // The first `states_` of the accelerations (track, decoupler fluid, membrane) into `row`.
+  void store(const detail::FluidAccelerations& a,
+             Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) const {
+    row[0] = a.track;
+    if (states_ >= 2) row[1] = a.decoupler;
+    if (states_ == 3) row[2] = a.membrane;
+  }
+  // State q's value (or rate) in `fluid`.
+  static double& coordinate(detail::FluidState& fluid, int q, bool rate) {
+    switch (q) {
+      case 0:
+        return rate ? fluid.y2_rate : fluid.y2;
+      case 1:
+        return rate ? fluid.xd_rate : fluid.xd;
+      default:
+        return rate ? fluid.xm_rate : fluid.xm;
+    }
+  }
+
   const detail::MountDynamics& dynamics_;
   const HarmonicGrid& grid_;
   double omega_, amplitude_;
-  std::array<double, 2> scale_;
+  std::array<double, 3> scale_;
   int states_;
 };
 
@@ -375,7 +392,7 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
   const double omega = units::hz_to_rad_per_s(frequency_hz);
   const detail::MountDynamics dynamics(p, options_.decoupler_contact_smoothing);
   const TermContributions& terms = dynamics.terms();
-  const int states = terms.decoupler ? 2 : 1;
+  const int states = !terms.decoupler ? 1 : terms.decoupler->compliant() ? 3 : 2;
   // Sizes of the unknowns: the start's amplitudes, or where they vanish (a rubber-only mount)
   // the static fluid displacement and the gap.
   const double Kl = p.Kl_n_per_m5 + terms.lower_compliance_n_per_m5;
@@ -386,16 +403,22 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
   const double decoupler_scale =
       terms.decoupler ? std::max(std::abs(start.decoupler_amplitude_m), terms.decoupler->gap_m)
                       : 1.0;
-  const std::array<double, 2> scale{track_scale, decoupler_scale};
+  const double membrane_scale =
+      states == 3 ? std::max(std::abs(start.membrane_amplitude_m), terms.decoupler->gap_m) : 1.0;
+  const std::array<double, 3> scale{track_scale, decoupler_scale, membrane_scale};
 
   int harmonics = options_.first_harmonics;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(states * (harmonics + 1));
   const Eigen::Index first_block = harmonics + 1;
   u[0] = start.fluid_amplitude_m.real();
   u[1] = -start.fluid_amplitude_m.imag();
-  if (states == 2) {
+  if (states >= 2) {
     u[first_block] = start.decoupler_amplitude_m.real();
     u[first_block + 1] = -start.decoupler_amplitude_m.imag();
+  }
+  if (states == 3) {
+    u[2 * first_block] = start.membrane_amplitude_m.real();
+    u[2 * first_block + 1] = -start.membrane_amplitude_m.imag();
   }
 
   const Complex rubber = rubber_stiffness(p, terms, dynamics.mass(), omega, amplitude_m);

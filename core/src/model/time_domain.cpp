@@ -21,13 +21,14 @@ namespace {
 
 // The mount as an ODE on the half-step grid of one period, y1 = Y1 sin(w t) (plus the drive's
 // harmonics, when the options give any) from tables.
-// State: y2, y2' (track), xd, xd' (decoupler fluid), z1..z3 (Maxwell elements).
+// State: y2, y2' (track), xd, xd' (decoupler fluid), xm, xm' (a compliant membrane), z1..z3
+// (Maxwell elements).
 class MountSystem {
  public:
-  using State = std::array<double, 7>;
+  using State = std::array<double, 9>;
   // Where each part starts (clang -Wunused-const-variable: the track's y2, y2' are x[0], x[1]).
   [[maybe_unused]] static constexpr std::size_t kTrack = 0;
-  static constexpr std::size_t kDecoupler = 2, kMaxwell = 4;
+  static constexpr std::size_t kDecoupler = 2, kMembrane = 4, kMaxwell = 6;
 
   MountSystem(const MountParams& p, double frequency_hz, double amplitude_m, int steps_per_period,
               double fluid_scale_m, double contact_smoothing,
@@ -66,11 +67,13 @@ class MountSystem {
     const auto j = static_cast<std::size_t>(half_step);
     const double y1 = y_[j];
     const double y1_rate = rate_[j];
-    const auto [track, decoupler] = dynamics_.accelerations(fluid(x), y1, y1_rate);
+    const auto a = dynamics_.accelerations(fluid(x), y1, y1_rate);
     dxdt[0] = x[1];
-    dxdt[1] = track;
+    dxdt[1] = a.track;
     dxdt[kDecoupler] = dynamics_.terms().decoupler ? x[kDecoupler + 1] : 0.0;
-    dxdt[kDecoupler + 1] = decoupler;
+    dxdt[kDecoupler + 1] = a.decoupler;
+    dxdt[kMembrane] = compliant_ ? x[kMembrane + 1] : 0.0;
+    dxdt[kMembrane + 1] = a.membrane;
     for (std::size_t i = 0; i < 3; ++i) {
       dxdt[kMaxwell + i] =
           i < maxwell_.size() ? y1_rate - x[kMaxwell + i] / maxwell_[i].tau_s : 0.0;
@@ -99,6 +102,8 @@ class MountSystem {
     if (const auto& d = dynamics_.terms().decoupler) {
       s[kDecoupler] = d->gap_m;
       s[kDecoupler + 1] = omega_ * d->gap_m;
+      s[kMembrane] = d->gap_m;
+      s[kMembrane + 1] = omega_ * d->gap_m;
     }
     return s;
   }
@@ -109,6 +114,7 @@ class MountSystem {
     std::vector<int> indices{0, 1};
     if (dynamics_.terms().decoupler)
       indices.insert(indices.end(), {int(kDecoupler), int(kDecoupler) + 1});
+    if (compliant_) indices.insert(indices.end(), {int(kMembrane), int(kMembrane) + 1});
     for (std::size_t i = 0; i < maxwell_.size(); ++i)
       indices.push_back(int(kMaxwell + i));
     return indices;
@@ -116,13 +122,14 @@ class MountSystem {
 
  private:
   static detail::FluidState fluid(const State& x) {
-    return {x[0], x[1], x[kDecoupler], x[kDecoupler + 1]};
+    return {x[0], x[1], x[kDecoupler], x[kDecoupler + 1], x[kMembrane], x[kMembrane + 1]};
   }
 
   const MountParams& p_;
   detail::MountDynamics dynamics_;
   double omega_, amplitude_, fluid_scale_;
   double kr_ = 0, br_ = 0;  // the rubber's at this dwell's amplitude
+  bool compliant_ = dynamics_.terms().decoupler && dynamics_.terms().decoupler->compliant();
   std::vector<MaxwellElement> maxwell_;
   std::vector<double> y_, rate_, acceleration_;  // the drive on the half-step grid
 };
@@ -145,10 +152,10 @@ TimeScales time_scales(const MountParams& p, double fluid_velocity_m_per_s) {
   const double bulk = p.Ku_n_per_m5 + Kl;
   double track2 = p.Ai_m2 * bulk / (p.rho_kg_per_m3 * p.li_m);
   TimeScales scales;
-  if (const auto& d = terms.decoupler) {
-    const double mass = p.rho_kg_per_m3 * d->ld_m * d->Ad_m2;
-    track2 += (bulk * d->Ad_m2 * d->Ad_m2 + d->kd_n_per_m) / mass;  // coupled modes lie below
-    scales.contact_hz = detail::contact_frequency_hz(p);
+  if (terms.decoupler) {
+    const auto oscillations = detail::decoupler_oscillations(p, terms);
+    track2 += oscillations.fluid;  // coupled modes lie below
+    scales.contact_hz = units::rad_per_s_to_hz(std::sqrt(oscillations.contact));
   }
   scales.natural_hz = units::rad_per_s_to_hz(std::sqrt(track2));
   // Track friction linearised at the expected velocity: laminar C, the local loss
@@ -201,15 +208,17 @@ int steps_per_period(const TimeDomainOptions& options, const TimeScales& scales,
 }
 
 // A start for the mount with a decoupler: the harmonic-balance (describing-function) solution
-// of track and decoupler in parallel, y2 = Im(Y2 e^{jwt}), xd = Im(Xd e^{jwt}) for y1 = Y1 sin wt.
+// of track and decoupler in parallel, y2 = Im(Y2 e^{jwt}), xd = Im(Xd e^{jwt}) (and a compliant
+// membrane's xm = Im(Xm e^{jwt})) for y1 = Y1 sin wt.
 // Quadratic losses are replaced by their energy-equivalent linear damping (8/(3 pi)) w |X|, the
 // contact by the describing function of the dead-zone spring,
 //   kc [1 - (2/pi)(asin(h/X) + (h/X) sqrt(1 - (h/X)^2))]  for X > h,
 // and the amplitudes by a damped fixed-point iteration. Only the start of shooting: it puts
 // Newton in the basin of the orbit also when the membrane bottoms.
-std::pair<std::complex<double>, std::complex<double>> decoupler_start(const MountParams& p,
-                                                                      double frequency_hz,
-                                                                      double amplitude_m) {
+struct DecouplerStart {
+  std::complex<double> Y2, Xd, Xm;
+};
+DecouplerStart decoupler_start(const MountParams& p, double frequency_hz, double amplitude_m) {
   using Complex = std::complex<double>;
   const TermContributions terms = contributions(p.effects);
   const auto& d = *terms.decoupler;
@@ -219,21 +228,31 @@ std::pair<std::complex<double>, std::complex<double>> decoupler_start(const Moun
   const double laminar = 32.0 * p.mu_pa_s / (rho * p.di_m * p.di_m);
   const double local = p.Df * p.xi_d / (2.0 * p.li_m);
   const double quadratic = 8.0 / (3.0 * units::kPi);
-  double y2 = 0, xd = 0;  // amplitudes of the iteration
-  Complex Y2, Xd;
+  double y2 = 0, xd = 0, xm = 0;  // amplitudes of the iteration
+  Complex Y2, Xd, Xm;
   for (int iteration = 0; iteration < 60; ++iteration) {
     // Pressure-per-displacement impedances of the two paths (track, decoupler), with
     // p2 - p1 = -(Ku + Kl)(Ai Y2 + Ad Xd) + Ku Ap Y1.
     const Complex track =
         rho * p.li_m * Complex(-w * w, w * (laminar + local * quadratic * w * y2));
+    const double seated = d.compliant() ? xm : xd;  // the membrane's amplitude on its cage
     double contact = 0;
-    if (xd > d.gap_m) {
-      const double r = d.gap_m / xd;
+    if (seated > d.gap_m) {
+      const double r = d.gap_m / seated;
       contact =
           d.kc_n_per_m * (1.0 - 2.0 / units::kPi * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
     }
-    const Complex membrane = Complex(-rho * d.ld_m * w * w + (d.kd_n_per_m + contact) / d.Ad_m2,
-                                     w * 0.5 * rho * d.xi * quadratic * w * xd);
+    // The membrane's force per displacement of xd: rigid, the membrane itself; compliant, the
+    // compliance in series with it (Xm = kb Xd / (kb + Zm)).
+    const Complex own(d.kd_n_per_m + contact - d.mm_kg * w * w, w * d.cm_ns_per_m);
+    Complex link = own + Complex(0, w * d.cf_ns_per_m), follows = 1.0;
+    if (d.compliant()) {
+      const double kb = 1.0 / d.cb_m_per_n;
+      follows = kb / (kb + own);
+      link = Complex(0, w * d.cf_ns_per_m) + own * follows;
+    }
+    const Complex membrane =
+        Complex(-rho * d.ld_m * w * w, w * 0.5 * rho * d.xi * quadratic * w * xd) + link / d.Ad_m2;
     const double bulk = p.Ku_n_per_m5 + Kl;
     // [track + bulk Ai, bulk Ad; bulk Ai, membrane + bulk Ad] [Y2; Xd] = Ku Ap Y1 [1; 1]
     // by Cramer's rule.
@@ -243,11 +262,13 @@ std::pair<std::complex<double>, std::complex<double>> decoupler_start(const Moun
     const Complex det = a11 * a22 - a12 * a21;
     Y2 = load * (a22 - a12) / det;
     Xd = load * (a11 - a21) / det;
+    Xm = follows * Xd;
     const double relax = iteration == 0 ? 1.0 : 0.5;
     y2 += relax * (std::abs(Y2) - y2);
     xd += relax * (std::abs(Xd) - xd);
+    xm += relax * (std::abs(Xm) - xm);
   }
-  return {Y2, Xd};
+  return {Y2, Xd, Xm};
 }
 
 // The equivalent-linear solution of the paper's model (the effects left out) at one dwell: the
@@ -330,7 +351,7 @@ double typical_periods(const MountParams& params, const TimeDomainOptions& optio
   if (!options.shooting) return 200.0 + options.recorded_periods;  // marching alone: ~1/damping
   const TermContributions terms = contributions(params.effects);
   double active = 2;
-  if (terms.decoupler) active += 2;
+  if (terms.decoupler) active += terms.decoupler->compliant() ? 4 : 2;
   active += double(terms.maxwell.size());
   const double newton_iterations = terms.decoupler ? 8 : 3;
   return 1 + newton_iterations * (active + 1) + 2 + options.recorded_periods;
@@ -367,11 +388,15 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
   start[0] = amplitude_m * hf.imag();
   start[1] = omega * amplitude_m * hf.real();
   if (terms.decoupler) {
-    const auto [y2, xd] = decoupler_start(params, frequency_hz, amplitude_m);
+    const auto [y2, xd, xm] = decoupler_start(params, frequency_hz, amplitude_m);
     start[0] = y2.imag();
     start[1] = omega * y2.real();
     start[MountSystem::kDecoupler] = xd.imag();
     start[MountSystem::kDecoupler + 1] = omega * xd.real();
+    if (terms.decoupler->compliant()) {
+      start[MountSystem::kMembrane] = xm.imag();
+      start[MountSystem::kMembrane + 1] = omega * xm.real();
+    }
   }
   for (std::size_t i = 0; i < terms.maxwell.size(); ++i) {
     const std::complex<double> jwt(0, omega * terms.maxwell[i].tau_s);

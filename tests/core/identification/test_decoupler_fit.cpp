@@ -67,7 +67,11 @@ TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
                                       .gap_m = 0.9e-3,
                                       .kd_n_per_m = 3000,
                                       .kc_n_per_m = 3.927e5,
-                                      .xi = 30};
+                                      .xi = 30,
+                                      .cb_m_per_n = 0,
+                                      .mm_kg = 0,
+                                      .cf_ns_per_m = 0,
+                                      .cm_ns_per_m = 0};
   RigOptions options;
   options.noise_rel = 0.01;
   options.seed = 4;

@@ -191,7 +191,25 @@ TEST(Effects, ValidationNamesEffectAndField) {
   e.rubber_viscoelasticity = RubberViscoelasticity{};
   EXPECT_THROW(validate(e), InvalidInput);
   e = {};
-  e.decoupler = Decoupler{1e-4, 0.02, 0, 1e3, 1e5, 1};
+  e.decoupler = Decoupler{.Ad_m2 = 1e-4,
+                          .ld_m = 0.02,
+                          .gap_m = 0,
+                          .kd_n_per_m = 1e3,
+                          .kc_n_per_m = 1e5,
+                          .xi = 1,
+                          .cb_m_per_n = 0,
+                          .mm_kg = 0,
+                          .cf_ns_per_m = 0,
+                          .cm_ns_per_m = 0};
+  EXPECT_THROW(validate(e), InvalidInput);
+  // A compliant membrane needs its own mass; a negative loss is refused.
+  e.decoupler->gap_m = 1e-3;
+  EXPECT_NO_THROW(validate(e));
+  e.decoupler->cb_m_per_n = 1e-4;
+  EXPECT_THROW(validate(e), InvalidInput);
+  e.decoupler->mm_kg = 0.02;
+  EXPECT_NO_THROW(validate(e));
+  e.decoupler->cm_ns_per_m = -1;
   EXPECT_THROW(validate(e), InvalidInput);
   e = {};
   e.entrained_air = EntrainedAir{std::nan("")};

@@ -218,7 +218,7 @@ TEST(HarmonicBalance, AStartAtNearbyParametersGivesTheSameAnswerInFewerSteps) {
               cold_steps);
   EXPECT_LT(warm_steps, cold_steps / 2);
   // A start from which Newton cannot converge falls back to the fresh solve.
-  const std::array<double, 3> nonsense{1e3, 1e3, 0};
+  const std::array<double, 4> nonsense{1e3, 1e3, 0, 0};
   EXPECT_LT(
       std::abs(after.stiffness(14, 0.8e-3) - after.solve(14, 0.8e-3, &nonsense).stiffness_n_per_m),
       1e-10 * std::abs(after.stiffness(14, 0.8e-3)));

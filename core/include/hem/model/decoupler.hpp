@@ -6,12 +6,18 @@
 
 namespace hem {
 
-// The membrane's fluid resonance against the upper chamber, sqrt((kd + Ku Ad²) / (ρ ld Ad)) / 2π,
-// Hz; 0 without a decoupler.
+// The membrane's fluid resonance against the upper chamber, Hz; 0 without a decoupler. Rigid:
+// sqrt((kd + Ku Ad²) / (ρ ld Ad + mm)) / 2π. Compliant: the lower natural frequency of the holes'
+// fluid (ρ ld Ad on Ku Ad² + 1/cb) coupled to the membrane (mm on 1/cb + kd), the track blocked.
 double decoupler_resonance_hz(const MountParams& params);
 
-// The fluid length ld that puts membrane `d`'s resonance at `hz` against the chamber of
-// `params`, at the membrane's area and stiffness.
+// The fluid length ld that puts rigid membrane `d`'s resonance at `hz` against the chamber of
+// `params`, at the membrane's area, stiffness and mass.
 double decoupler_length_for(const MountParams& params, const Decoupler& d, double hz);
+
+// Membrane `d` with its inertias (ld and mm) scaled so that its resonance
+// (decoupler_resonance_hz) is at `hz` against the chamber of `params`: every natural frequency
+// of the path moves by the same factor, rigid or compliant.
+Decoupler decoupler_tuned_to(const MountParams& params, Decoupler d, double hz);
 
 }  // namespace hem

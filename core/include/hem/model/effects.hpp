@@ -43,6 +43,18 @@ struct ChamberWallDamping {
 // A second, parallel fluid path through a free membrane of area Ad in a cage of half-gap h:
 // fluid inertance rho ld / Ad, membrane stiffness kd inside the gap and kd + kc outside it,
 // local loss xi (rho xi |u| u / 2 across the membrane).
+//
+// Rigid (cb = 0, the form of before): the fluid in the cage's holes and the membrane move as one,
+// xd, of mass rho ld Ad + mm and viscous loss cf + cm. Compliant (cb > 0, docs/decoupler.md): a
+// compliance cb (m/N: the membrane's bulging, the fluid between holes and membrane) couples the
+// holes' fluid xd to the membrane xm, which has its own mass mm, loss cm, stiffness kd and cage:
+//   rho ld Ad xd'' = Ad (p2 - p1) - (xd - xm) / cb - cf xd' - rho xi Ad |xd'| xd' / 2
+//   mm xm''        = (xd - xm) / cb - kd xm - contact(xm) - cm xm'.
+// In volumes the path then needs the pressure per volume
+//   Zd = -M1 w^2 + j w R1 + Kc Zm / (Kc + Zm),  Zm = Zs - Mm w^2 + j w Rm,
+// M1 = rho ld / Ad, R1 = cf / Ad^2, Kc = 1 / (cb Ad^2), Zs = kd / Ad^2, Mm = mm / Ad^2,
+// Rm = cm / Ad^2, which falls faster than w^2 below its second resonance: what the paper's
+// types 2 and 3 need (their dip and peak 132 and 170-180 Hz apart at their level).
 struct Decoupler {
   double Ad_m2 = 0;
   double ld_m = 0;
@@ -50,6 +62,12 @@ struct Decoupler {
   double kd_n_per_m = 0;
   double kc_n_per_m = 0;
   double xi = 0;
+  double cb_m_per_n = 0;   // the membrane's series compliance; 0: rigid
+  double mm_kg = 0;        // the membrane's mass (with the fluid that moves with it)
+  double cf_ns_per_m = 0;  // viscous loss of the fluid in the holes
+  double cm_ns_per_m = 0;  // viscous loss of the membrane
+
+  bool compliant() const { return cb_m_per_n > 0; }
 };
 
 // Air in the upper chamber softens it as the pressure swings grow: p1 = Ku V / (1 + |V|/V0).
