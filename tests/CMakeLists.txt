@@ -55,16 +55,6 @@ endif()
 # The hardening tests check the server's request guard (server/src) directly.
 target_include_directories(test_server PRIVATE "${CMAKE_SOURCE_DIR}/server/src")
 
-# The decoupler presets' calibration (tests/calibration): a tool run once offline, not a test.
-# Release builds only, as the study below.
-if(NOT HEM_SANITIZE)
-  add_executable(calibrate_decoupler calibration/calibrate_decoupler.cpp)
-  target_include_directories(calibrate_decoupler PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/support")
-  target_compile_definitions(calibrate_decoupler PRIVATE HEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(calibrate_decoupler PRIVATE hem::core nlohmann_json::nlohmann_json
-                                                    hem_warnings)
-endif()
-
 # The dashboard end to end in Debian's chromium (tests/e2e, playwright-core from npm): release
 # builds only, never the sanitizer build. Two tests, each with its own server: the diagnosis
 # scenario apart, so that the others pass or fail on their own. Screenshots go to build/e2e/.

@@ -44,7 +44,8 @@ constexpr std::array<OptionSpec, 10> kIdentifyOptions{{
     {"track-geometry", true,
      "hem-params JSON of each --track mount (Ai, li, di, rho, mu), comma-separated"},
     {"decoupler", false,
-     "also fit a decoupler membrane (a type 2 or 3 mount: Ad, ld, gap, kd, xi) on top of the "
+     "also fit a decoupler membrane (a type 2 or 3 mount: rigid Ad, ld, gap, kd, xi, or compliant "
+     "ld, gap, kd, cb, mm, cf, cm) on top of the "
      "type 1 parameters (--type1, else the first --track, else this sample's own)"},
     {"type1", true,
      "hem-params JSON of the type 1 mount (the same track and chamber, without the "
@@ -117,8 +118,11 @@ void print_summary(std::ostream& out, const json& j) {
     };
     constexpr Row kRows[] = {{"Ad_m2", "Ad", 1e6, "mm^2"},       {"ld_m", "ld", 1e3, "mm"},
                              {"gap_m", "half-gap", 1e3, "mm"},   {"kd_n_per_m", "kd", 1e-3, "N/mm"},
-                             {"kc_n_per_m", "kc", 1e-3, "N/mm"}, {"xi", "xi", 1, ""}};
+                             {"kc_n_per_m", "kc", 1e-3, "N/mm"}, {"xi", "xi", 1, ""},
+                             {"cb_m_per_n", "cb", 1e3, "mm/N"},  {"mm_kg", "mm", 1e3, "g"},
+                             {"cf_ns_per_m", "cf", 1, "N s/m"},  {"cm_ns_per_m", "cm", 1, "N s/m"}};
     for (const auto& row : kRows) {
+      if (!d["parameters"].contains(row.key)) continue;  // a rigid membrane's have no cb .. cm
       const auto& p = d["parameters"][row.key];
       out << "    " << row.name << " = " << value(p["value"], row.scale, 5) << " +- "
           << value(p["uncertainty"], row.scale, 2) << ' ' << row.unit;

@@ -23,9 +23,10 @@ wall beyond it, a peak at the grid's end penalised. Checked against hem's equiva
 model: the one-dof path with the preset's membrane (its loss and contact off) equals it within
 3e-6 at 60-180 Hz (the track's local loss, left out here, is the difference).
 
-With --max-stroke V (mm^3) a two-dof membrane that sweeps more than V at 0.1 mm (the larger
-Case 2 amplitude) is penalised, so that it stays off a cage of that volume (Ad h) and the linear
-result holds in the time domain; with --max-f1 F the holes' fluid resonance (sqrt(Ku/M1)/2 pi)
+With --max-stroke V (mm^3) a two-dof membrane whose surface sweeps more than V at 0.1 mm (the
+larger Case 2 amplitude; the volume through the cage's holes, which hem's cage limits) is
+penalised, so that it stays off a cage of that volume (Ad h) and the linear result holds in the
+time domain; with --max-f1 F the holes' fluid resonance (sqrt(Ku/M1)/2 pi)
 is kept below F Hz (a faster one makes the time domain's steps smaller). With --area-mm2 and
 --gap-mm each two-dof result is also printed as hem's compliant decoupler (effects.hpp), and with
 --check scored on hem's time-domain model as search_decoupler_td.py scores it (5 Hz grid).
@@ -85,22 +86,22 @@ def two_dof(Ku, x):
     return Zd
 
 
-def membrane_stroke_mm3(p, x, amplitude_m=0.1e-3):
-    """The largest volume amplitude of the two-dof membrane (not the holes' fluid) on the grid at
-    the given drive amplitude: p1 = Ku Ap Y1 / (1 + Ku/Zt + Ku/Zd), q1 = p1 / Zd, and the membrane
-    follows the holes' fluid by Kc / (Kc + Zm)."""
+def membrane_stroke_mm3(p, x, amplitude_m=0.1e-3, grid=None):
+    """The largest volume the two-dof membrane's surface sweeps (the flow through the cage's
+    holes, q1; hem's cage stops it there) on the grid at the given drive amplitude:
+    p1 = Ku Ap Y1 / (1 + Ku/Zt + Ku/Zd), q1 = p1 / Zd."""
     Ku = p["Ku_n_per_m5"]
     M1, R1, Kc, Zs, Mm, Rm = two_dof_coefficients(Ku, x)
     rho = p["rho_kg_per_m3"]
     friction = 32 * p["mu_pa_s"] / (rho * p["di_m"] ** 2)
     largest = 0.0
-    for f in GRID:
+    for f in GRID if grid is None else grid:
         w = 2 * math.pi * f
         Zt = rho * p["li_m"] * (-w * w + 1j * w * friction) / p["Ai_m2"]
         Zm = Zs - Mm * w * w + 1j * w * Rm
         Zd = -M1 * w * w + 1j * w * R1 + Kc * Zm / (Kc + Zm)
         p1 = Ku * p["Ap_m2"] * amplitude_m / (1 + Ku / Zt + Ku / Zd)
-        largest = max(largest, abs(p1 / Zd * Kc / (Kc + Zm)))
+        largest = max(largest, abs(p1 / Zd))
     return largest * 1e9
 
 
@@ -182,7 +183,9 @@ def main():
               f"peak {pK:.1f} at {pf:.1f}, mean {mean:.1f};  coordinates "
               f"{[round(v, 4) for v in np.exp(x)]}", flush=True)
         if a.path == "two-dof":
-            print(f"    membrane stroke at 0.1 mm {membrane_stroke_mm3(p, x):.0f} mm^3")
+            case1 = membrane_stroke_mm3(p, x, 0.4e-3, np.arange(30, 51, 2.0))
+            print(f"    swept at 0.1 mm {membrane_stroke_mm3(p, x):.0f} mm^3 (Case 2), at 0.4 mm "
+                  f"over 30-50 Hz {case1:.0f} mm^3 (Case 1)")
             if a.area_mm2:
                 q = json.loads(json.dumps(p))
                 q["effects"] = {"decoupler": hem_decoupler(p, x, a.area_mm2 * 1e-6,

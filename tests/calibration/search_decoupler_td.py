@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Search of the decoupler membrane for the paper's type 2 and 3 numbers, on the time-domain
-model itself (run once offline; not a test). tests/calibration/calibrate_decoupler.cpp fits with
-the one-harmonic balance and corrects it by the time domain; where the membrane strikes its cage
-the two models disagree (several periodic branches) and that fit goes wrong. This one drives
+model itself, for hem's rigid membrane (run once offline; not a test; the presets are now
+compliant membranes, search_compliant_membrane.py). A fit with the one-harmonic balance corrected
+by the time domain went wrong where the membrane strikes its cage (several periodic branches,
+where the two models disagree). This one drives
 `hem simulate --method time-domain` (the model the rig and the dashboard's Fig. 5 use) and scores
 its K* exactly as tests/support/decoupler_case2.hpp does: the modulus averaged over the two
 Case 2 amplitudes (0.05, 0.1 mm) on 20-205 Hz in 5 Hz steps; the second minimum over

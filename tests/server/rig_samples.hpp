@@ -9,6 +9,7 @@
 
 #include "hem/io/timeseries_csv.hpp"
 #include "hem/measurement/rig.hpp"
+#include "hem/model/decoupler.hpp"
 #include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "http_test_server.hpp"
@@ -16,16 +17,29 @@
 namespace hem::test {
 
 // `scatter`: the sample-to-sample scatter of kr, br, Ap, Ku and Df (the demo's 2 %).
-inline std::string write_rig_run(const std::filesystem::path& path, const std::string& preset_name,
+inline std::string write_rig_run(const std::filesystem::path& path, const MountParams& params,
                                  std::uint64_t seed, double scatter = 0.02) {
   RigOptions options;
   options.noise_rel = 0.01;
   options.scatter_rel = scatter;
   options.seed = seed;
-  const auto run = run_rig(preset(preset_name).params, protocol("paper-table3"), options);
+  const auto run = run_rig(params, protocol("paper-table3"), options);
   std::ofstream out(path, std::ios::binary);
   write_timeseries_csv(out, run.dwells);
   return path.string();
+}
+inline std::string write_rig_run(const std::filesystem::path& path, const std::string& preset_name,
+                                 std::uint64_t seed, double scatter = 0.02) {
+  return write_rig_run(path, preset(preset_name).params, seed, scatter);
+}
+
+// A type 2 mount with the catalogue's rigid membrane on sample 1 (the track-decoupler preset
+// before it was identified compliant): its membrane short-circuits the chamber so far at the
+// high band's small amplitudes that k_inf falls to kr, and the paper's method cannot take it.
+inline MountParams rigid_type2() {
+  MountParams p = preset("inertia-track-216").params;
+  p.effects.decoupler = example_rigid_membrane();
+  return p;
 }
 
 // What the demo stores of a sample: geometry and fluid (li: the track's, or the orifice's

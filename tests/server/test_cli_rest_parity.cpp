@@ -196,16 +196,17 @@ TEST_F(CliRestParity, SimulateGivesTheSameNumbersInBothDomains) {
 // harmonic balance on both faces, as it takes any params file the diagnosis writes.
 TEST_F(CliRestParity, SimulateTakesEveryTermInTheFrequencyDomain) {
   const auto cli =
-      run_hem("simulate --preset track-decoupler --amplitude-mm 0.05,0.1 --freq-hz 60:200:20");
+      run_hem("simulate --preset track-decoupler --amplitude-mm 0.05,1.0 --freq-hz 60:200:20");
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
   test::TestServer server(test::options_at(test::scratch_dir() / "hem.sqlite"));
   auto c = server.client();
   const json body = {
-      {"preset", "track-decoupler"}, {"amplitudes_mm", {0.05, 0.1}}, {"freq_hz", "60:200:20"}};
+      {"preset", "track-decoupler"}, {"amplitudes_mm", {0.05, 1.0}}, {"freq_hz", "60:200:20"}};
   const auto r = c.Post("/api/simulate", body.dump(), "application/json");
   ASSERT_EQ(r->status, 200) << r->body;
   expect_same_points(cli.out, json_of(r)["points"]);
-  // The membrane makes the two amplitudes differ (a linear model would give one curve).
+  // The membrane's cage makes the two amplitudes differ: at 1 mm the membrane is seated, at
+  // 0.05 mm it is free (a linear model would give one curve).
   const auto rows = test::parse_csv_text(cli.out);
   ASSERT_EQ(rows.size(), 16u);
   EXPECT_GT(std::abs(rows[3].at("k_n_per_mm") / rows[11].at("k_n_per_mm") - 1), 1e-3);

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "hem/model/decoupler.hpp"
 #include "hem/model/presets.hpp"
 #include "hem_server/params_json.hpp"
 #include "rig_samples.hpp"
@@ -50,20 +51,21 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
     EXPECT_EQ(r[key], d["parameters"][key]["value"]);
     EXPECT_EQ(r["uncertainty"][key], d["parameters"][key]["uncertainty"]);
   }
-  // Measured: chi2/dof 8.9 with the membrane, 2.2e6 with the type 1 model alone.
   EXPECT_LT(d["reduced_chi2"].get<double>(), 20);
   EXPECT_GT(d["type1_reduced_chi2"].get<double>(), 1e4);
-  // The preset's membrane (the rig scatters kr, br, Ap, Ku and Df, not the membrane). Measured:
-  // Ad +0.7 %, ld +0.7 %, gap -0.6 %, kd +1.4 %, xi +1.5 %, the resonance 210.8 Hz.
+  // The preset's compliant membrane (the rig scatters kr, br, Ap, Ku and Df, not the membrane),
+  // on the start's area, which is the preset's.
   const Decoupler truth = *preset("track-decoupler").params.effects.decoupler;
   const struct {
     const char* key;
     double value, tolerance_rel;
-  } expected[] = {{"Ad_m2", truth.Ad_m2, 0.03},
-                  {"ld_m", truth.ld_m, 0.03},
+  } expected[] = {{"ld_m", truth.ld_m, 0.03},
                   {"gap_m", truth.gap_m, 0.03},
-                  {"kd_n_per_m", truth.kd_n_per_m, 0.06},
-                  {"xi", truth.xi, 0.06}};
+                  {"kd_n_per_m", truth.kd_n_per_m, 0.03},
+                  {"cb_m_per_n", truth.cb_m_per_n, 0.03},
+                  {"mm_kg", truth.mm_kg, 0.03},
+                  {"cf_ns_per_m", truth.cf_ns_per_m, 0.06},
+                  {"cm_ns_per_m", truth.cm_ns_per_m, 0.06}};
   for (const auto& e : expected) {
     SCOPED_TRACE(e.key);
     const json& p = d["parameters"][e.key];
@@ -73,9 +75,13 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
     EXPECT_GT(p["uncertainty"].get<double>(), 0);
     EXPECT_LT(p["uncertainty"].get<double>(), 0.05 * p["value"].get<double>());
   }
-  EXPECT_FALSE(d["parameters"]["kc_n_per_m"]["fitted"].get<bool>());
-  EXPECT_TRUE(d["parameters"]["kc_n_per_m"]["uncertainty"].is_null());
-  EXPECT_TRUE(d["parameters"]["kc_n_per_m"]["note"].is_string());
+  // Held, each saying why: the cage, and the compliant membrane's area and quadratic loss.
+  for (const char* key : {"kc_n_per_m", "Ad_m2", "xi"}) {
+    SCOPED_TRACE(key);
+    EXPECT_FALSE(d["parameters"][key]["fitted"].get<bool>());
+    EXPECT_TRUE(d["parameters"][key]["uncertainty"].is_null());
+    EXPECT_TRUE(d["parameters"][key]["note"].is_string());
+  }
   // The nuisances tried with the membrane: neither is kept on these data (no drift, no softening).
   ASSERT_EQ(d["nuisances"].size(), 2u);
   for (const auto& n : d["nuisances"]) {
@@ -83,7 +89,8 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
     EXPECT_TRUE(test::contains(n["note"].get<std::string>(), "not kept")) << n;
     EXPECT_GT(n["reduced_chi2"].get<double>(), 0);
   }
-  EXPECT_TRUE(test::near_rel(d["membrane_resonance_hz"].get<double>(), 213.0, 0.03));
+  EXPECT_TRUE(test::near_rel(d["membrane_resonance_hz"].get<double>(),
+                             decoupler_resonance_hz(preset("track-decoupler").params), 0.03));
 
   // The stored model is the mount with its membrane.
   const auto models = c.Get("/api/samples/" + std::to_string(type2) + "/models");
@@ -91,8 +98,8 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   const json m = json_of(models)["models"].back();
   EXPECT_EQ(m["id"], r["model_id"]);
   EXPECT_EQ(m["label"], "identified (decoupler fit)");
-  EXPECT_TRUE(test::near_rel(m["params"]["effects"]["decoupler"]["Ad_m2"].get<double>(),
-                             d["parameters"]["Ad_m2"]["value"].get<double>(), 1e-12));
+  EXPECT_TRUE(test::near_rel(m["params"]["effects"]["decoupler"]["mm_kg"].get<double>(),
+                             d["parameters"]["mm_kg"]["value"].get<double>(), 1e-12));
 
   // The command line on the same files: the same numbers.
   test::write_file(dir / "geometry.json", test::demo_geometry("inertia-track-216").dump());
@@ -121,10 +128,9 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   ASSERT_EQ(plain->status, 201) << plain->body;
   EXPECT_TRUE(json_of(plain)["decoupler"].is_null());
 
-  // A sample the paper's method cannot take (no scatter: its membrane short-circuits the
-  // chamber so far that k_inf falls to kr) keeps the given type 1 values, says why, and gets its
-  // membrane all the same.
-  const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", "track-decoupler", 3, 0.0);
+  // A sample the paper's method cannot take (a rigid membrane, no scatter: rig_samples.hpp) keeps
+  // the given type 1 values, says why, and gets its membrane all the same, rigid.
+  const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", test::rigid_type2(), 3, 0.0);
   test::write_file(dir / "type1.json", params_to_json(preset("inertia-track-216").params).dump());
   const auto held = test::run_hem("identify " + exact_csv + " --geometry " + g + " --type1 " +
                                   (dir / "type1.json").string() + " --no-fit --json");
@@ -133,12 +139,13 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   EXPECT_TRUE(test::contains(h["pim"]["untrusted_reason"], "held from type1_params"));
   EXPECT_EQ(h["decoupler"]["type1_source"], "type1_params");
   EXPECT_TRUE(test::near_rel(h["decoupler"]["parameters"]["Ad_m2"]["value"].get<double>(),
-                             truth.Ad_m2, 0.03));
+                             example_rigid_membrane().Ad_m2, 0.03));
+  EXPECT_FALSE(h["decoupler"]["parameters"].contains("cb_m_per_n"));
 }
 #endif
 
-// A type 2 sample the paper's method cannot take (no scatter: its membrane short-circuits the
-// chamber so far that k_inf falls to kr), identified over REST on a stored type 1 model
+// A type 2 sample the paper's method cannot take (a rigid membrane, no scatter: rig_samples.hpp),
+// identified over REST on a stored type 1 model
 // (`type1_model_id`): it keeps the type 1 values, says why, and gets its membrane all the same.
 // Bad input is refused and leaves the identifications as they were.
 TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
@@ -148,7 +155,7 @@ TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
   // One membrane fit: 40-50 s under the sanitizers.
   c.set_read_timeout(300, 0);
   const auto track_csv = test::write_rig_run(dir / "track.csv", "inertia-track-216", 1);
-  const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", "track-decoupler", 3, 0.0);
+  const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", test::rigid_type2(), 3, 0.0);
   const auto geometry = test::demo_geometry("inertia-track-216");
   const long long track = test::upload_sample(c, "type 1", "inertia_track", geometry, track_csv);
   const long long type2 = test::upload_sample(c, "type 2", "track_decoupler", geometry, exact_csv);
@@ -167,9 +174,8 @@ TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
   EXPECT_TRUE(test::contains(r["pim"]["untrusted_reason"], "held from type1_params")) << r["pim"];
   ASSERT_TRUE(r["decoupler"].is_object()) << r.dump(2);
   EXPECT_EQ(r["decoupler"]["type1_source"], "type1_params");
-  const Decoupler truth = *preset("track-decoupler").params.effects.decoupler;
   EXPECT_TRUE(test::near_rel(r["decoupler"]["parameters"]["Ad_m2"]["value"].get<double>(),
-                             truth.Ad_m2, 0.03));
+                             example_rigid_membrane().Ad_m2, 0.03));
   EXPECT_EQ(r["decoupler"]["nuisances"].size(), 2u);
 
   // Bad input: an unknown type 1 model (404), a type 1 that already holds a decoupler (the CLI:

@@ -5,6 +5,8 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <iostream>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -281,6 +283,51 @@ TEST(HttpStore, DemoDataOnFirstStart) {
   EXPECT_EQ(samples[0]["run_count"], 1);
   const auto svg = server.client().Get("/api/samples/1/plots/K.svg");
   EXPECT_EQ(svg->status, 200);
+  // The decoupler samples (3-6) come from the presets identified on the paper's numbers: their
+  // Case 2 dwells (0.05 and 0.1 mm, 20-200 Hz; the modulus averaged over the two) show the
+  // paper's second minimum and peak of K and its mean, within the 4 % and 6 Hz widened
+  // by the samples' 2 % scatter and 1 % noise (8 %).
+  const auto& measured = test::paper()["measured"];
+  for (int id = 3; id <= 6; ++id) {
+    SCOPED_TRACE("sample " + std::to_string(id));
+    const bool type2 = id <= 4;
+    EXPECT_EQ(samples[id - 1]["kind"], type2 ? "track_decoupler" : "track_decoupler_plate");
+    std::map<double, std::vector<double>> by_frequency;  // Case 2's moduli
+    const auto frf = json_of(server.client().Get("/api/samples/" + std::to_string(id) + "/frf"));
+    for (const auto& point : frf["points"]) {
+      const double a = point["amplitude_mm"];
+      if (a > 0.2) continue;  // Case 1
+      by_frequency[point["frequency_hz"].get<double>()].push_back(
+          point["modulus_n_per_mm"].get<double>());
+    }
+    ASSERT_EQ(by_frequency.size(), 37u);                  // 20-200 Hz in 5 Hz steps
+    std::pair<double, double> min{1e300, 0}, peak{0, 0};  // (K, f)
+    double sum = 0;
+    int n = 0;
+    for (const auto& [f, moduli] : by_frequency) {
+      ASSERT_EQ(moduli.size(), 2u);
+      const double k = 0.5 * (moduli[0] + moduli[1]);
+      if (f >= 100 && f <= 160 && k < min.first) min = {k, f};
+      if (f >= 100 && f <= 200 && k > peak.first) peak = {k, f};
+      if (type2 ? f < 160 : f <= 200) {
+        sum += k;
+        ++n;
+      }
+    }
+    const std::string t = type2 ? "type2" : "type3";
+    const auto& paper_min = measured[t + "_second_min_modulus"];
+    const auto& paper_peak = measured[t + "_second_peak_modulus"];
+    const double paper_mean =
+        measured[type2 ? "type2_mean_modulus_below_160hz_n_per_mm" : "type3_mean_modulus_n_per_mm"];
+    std::cout << "[ sample " << id << " ] min " << min.first << " N/mm at " << min.second
+              << " Hz, peak " << peak.first << " at " << peak.second << ", mean " << sum / n
+              << "\n";
+    EXPECT_TRUE(test::near_rel(min.first, paper_min["value_n_per_mm"].get<double>(), 0.08));
+    EXPECT_NEAR(min.second, paper_min["frequency_hz"].get<double>(), 6.0);
+    EXPECT_TRUE(test::near_rel(peak.first, paper_peak["value_n_per_mm"].get<double>(), 0.08));
+    EXPECT_NEAR(peak.second, paper_peak["frequency_hz"].get<double>(), 6.0);
+    EXPECT_TRUE(test::near_rel(sum / n, paper_mean, 0.08));
+  }
 }
 #endif  // !HEM_TESTS_SANITIZED
 

@@ -3,9 +3,9 @@
 // Fig. 5), computed the same way from a model: the time-domain model (the one the virtual rig,
 // and so the dashboard's Fig. 5, uses) at the two Case 2 amplitudes (0.05 and 0.1 mm), the
 // modulus averaged over the two, on the Case 2 grid (20-200 Hz in 5 Hz steps, where the paper
-// measured) and one step beyond, so that a peak at the grid's end is told from a true one. Shared
-// by the calibration tool (tests/calibration/calibrate_decoupler.cpp) and its test
-// (tests/core/model/test_decoupler.cpp).
+// measured) and one step beyond, so that a peak at the grid's end is told from a true one. The
+// presets' test (tests/core/model/test_decoupler.cpp) reads them so; the study that identified
+// the presets (tests/calibration/search_compliant_membrane.py --check) scores them the same way.
 
 #include <algorithm>
 #include <cmath>

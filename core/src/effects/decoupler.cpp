@@ -50,8 +50,8 @@ constexpr EffectInfo kInfo{
     "the membrane's resonance. At large amplitude the membrane bottoms on its cage and the "
     "mount acts like one without it. The paper's types 2 and 3 are decoupler mounts.",
     "ρ ld xd'' = p2 − p1 − Fm(xd)/Ad − ½ρξ|xd'|xd',  Fm = kd xd, plus kc (|xd| − h) "
-    "beyond the gap; compliant (cb > 0): Fm = (xd − xm)/cb + cf xd' and the membrane "
-    "mm xm'' = (xd − xm)/cb − kd xm − cm xm', its cage on xm",
+    "beyond the gap; compliant (cb > 0): Fm = (xd − xm)/cb + cf xd' plus the cage on xd, and "
+    "the membrane mm xm'' = (xd − xm)/cb − kd xm − cm xm'",
     "membrane resonance 100-250 Hz; half-gap 0.2-1 mm",
     "at small amplitude a stiffness dip then a peak at 100-200 Hz (the paper's type 2: K min "
     "209 N/mm at 132 Hz, peak 789 N/mm at 180 Hz); at large amplitude none",
@@ -181,6 +181,10 @@ double decoupler_length_for(const MountParams& p, const Decoupler& d, double hz)
   const double w = 2 * units::kPi * hz;
   return ((p.Ku_n_per_m5 * d.Ad_m2 * d.Ad_m2 + d.kd_n_per_m) / (w * w) - d.mm_kg) /
          (p.rho_kg_per_m3 * d.Ad_m2);
+}
+
+const Decoupler& example_rigid_membrane() {
+  return effects::kExampleMembrane;
 }
 
 Decoupler decoupler_tuned_to(const MountParams& p, Decoupler d, double hz) {

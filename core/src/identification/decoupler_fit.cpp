@@ -18,7 +18,8 @@ namespace hem {
 namespace {
 
 // The membrane's parameters in the order of DecouplerParameter::key, with the physical range a
-// fit keeps them in (a membrane of 5-60 mm, a slug of 1-200 mm, a half-gap of 0.02-3 mm).
+// fit keeps them in (a membrane of 5-60 mm, a slug of 0.2-200 mm, a half-gap of 0.02-5 mm); the
+// last four are the compliant membrane's (effects.hpp).
 struct MembraneField {
   const char* key;
   double Decoupler::*member;
@@ -26,27 +27,53 @@ struct MembraneField {
 };
 constexpr MembraneField kMembraneFields[] = {
     {"Ad_m2", &Decoupler::Ad_m2, 20e-6, 3e-3},
-    {"ld_m", &Decoupler::ld_m, 1e-3, 0.2},
-    {"gap_m", &Decoupler::gap_m, 0.02e-3, 3e-3},
+    {"ld_m", &Decoupler::ld_m, 0.2e-3, 0.2},
+    {"gap_m", &Decoupler::gap_m, 0.02e-3, 5e-3},
     {"kd_n_per_m", &Decoupler::kd_n_per_m, 1, 1e6},
     {"kc_n_per_m", &Decoupler::kc_n_per_m, 1e3, 1e8},
     {"xi", &Decoupler::xi, 0.05, 500},
+    {"cb_m_per_n", &Decoupler::cb_m_per_n, 1e-7, 1e-2},
+    {"mm_kg", &Decoupler::mm_kg, 1e-4, 1},
+    {"cf_ns_per_m", &Decoupler::cf_ns_per_m, 1e-2, 1e3},
+    {"cm_ns_per_m", &Decoupler::cm_ns_per_m, 1e-2, 1e3},
 };
-// kc is held: the cage's stiffness shows only once the membrane is pressed into it, and there
-// the data see the seated membrane's gap, not how hard the cage is (it trades with the gap).
+constexpr std::size_t kRigidFields = 6;  // the rigid membrane's: Ad_m2 .. xi
+// Held, with the reason shown: kc always (the cage's stiffness shows only once the membrane is
+// pressed into it, and there the data see the seated membrane's gap, not how hard the cage is:
+// it trades with the gap); for the compliant membrane also Ad (with no quadratic loss the model
+// sees only Ad h, rho ld / Ad and the others per Ad^2, so Ad is not a parameter of it) and the
+// quadratic loss xi (its viscous losses cf and cm take the loss; the presets have none).
 // The sample's own rubber, chamber and track loss: another part than the type 1 mount
 // (part-to-part scatter of a few per cent), fitted with the membrane; the track's li and di are
 // the type 1's.
 constexpr std::array<const char*, 5> kOwnKeys{"kr_n_per_m", "br_ns_per_m", "Ap_m2", "Ku_n_per_m5",
                                               "Df"};
-constexpr bool fitted(std::string_view key) {
-  return key != "kc_n_per_m";
+std::string_view held_because(std::string_view key, bool compliant) {
+  if (key == "kc_n_per_m") {
+    return "held at the start's value: the data see the seated membrane's gap, not how hard its "
+           "cage is";
+  }
+  if (compliant && key == "Ad_m2") {
+    return "held at the start's value: the compliant membrane's model sees only Ad h, rho ld / Ad "
+           "and the others per Ad^2, not Ad itself";
+  }
+  if (compliant && key == "xi") {
+    return "held at the start's value: the compliant membrane's viscous losses cf and cm take the "
+           "loss";
+  }
+  return {};
 }
 
-std::vector<FreeParameter> membrane_parameters() {
+// The fields a membrane of the form reports: the rigid one's six, or all.
+std::span<const MembraneField> listed_fields(bool compliant) {
+  return std::span<const MembraneField>(kMembraneFields)
+      .first(compliant ? std::size(kMembraneFields) : kRigidFields);
+}
+
+std::vector<FreeParameter> membrane_parameters(bool compliant) {
   std::vector<FreeParameter> out;
-  for (const auto& f : kMembraneFields) {
-    if (!fitted(f.key)) continue;
+  for (const auto& f : listed_fields(compliant)) {
+    if (!held_because(f.key, compliant).empty()) continue;
     const auto member = f.member;
     out.push_back({std::string("decoupler.") + f.key,
                    [member](MountParams& p) -> double& { return (*p.effects.decoupler).*member; },
@@ -73,12 +100,12 @@ double second_peak_hz(std::span<const FrfPoint> points, double fn_hz) {
   return best_hz;
 }
 
-// A preset's membrane with its fluid length set for a resonance at `hz` against `type1`'s
-// chamber.
-Decoupler membrane_for(const MountParams& type1, std::string_view preset_name, double hz) {
-  Decoupler d = *preset(preset_name).params.effects.decoupler;
-  d.ld_m = std::clamp(decoupler_length_for(type1, d, hz), 1.5e-3, 0.15);
-  return d;
+// Membrane `d` with its inertias scaled for a resonance at `hz` against `type1`'s chamber
+// (decoupler_tuned_to), the fluid length kept inside the fit's range.
+Decoupler membrane_for(const MountParams& type1, const Decoupler& d, double hz) {
+  Decoupler tuned = decoupler_tuned_to(type1, d, hz);
+  if (!d.compliant()) tuned.ld_m = std::clamp(tuned.ld_m, 1.5e-3, 0.15);
+  return tuned;
 }
 
 double reduced_chi2_of(const MountParams& params, std::span<const FrfPoint> points,
@@ -272,51 +299,64 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
   }
   // The sample is another part than the type 1 mount: its own kr, br, Ap, Ku and Df are fitted
   // with the membrane (kOwnKeys; the large-amplitude dwells, membrane seated, pin them).
-  auto free = membrane_parameters();
-  for (const char* key : kOwnKeys)
-    free.push_back(base_parameter(key, type1));
-  if (2 * points.size() <= free.size()) {
+  const auto free_of = [&](bool compliant) {
+    auto free = membrane_parameters(compliant);
+    for (const char* key : kOwnKeys)
+      free.push_back(base_parameter(key, type1));
+    return free;
+  };
+  if (const auto most = free_of(true).size(); 2 * points.size() <= most) {
     throw InvalidInput("decoupler fit: " + std::to_string(points.size()) +
-                       " points cannot determine " + std::to_string(free.size()) +
+                       " points cannot determine " + std::to_string(most) +
                        " parameters (the membrane's and the sample's own)");
   }
+  // Starts: the presets' compliant type 2 and type 3 membranes and the catalogue's rigid one,
+  // each tuned to the data's second peak; the best fit decides the membrane's form.
   const double peak_hz = second_peak_hz(points, natural_frequency_hz(type1));
-  const std::array<std::string_view, 2> presets{"track-decoupler", "track-decoupler-plate"};
-  std::array<std::optional<ModelFitResult>, 2> starts;
-  parallel_for(presets.size(), [&](std::size_t i) {
+  const std::array<Decoupler, 3> membranes{
+      *preset("track-decoupler").params.effects.decoupler,
+      *preset("track-decoupler-plate").params.effects.decoupler, example_rigid_membrane()};
+  std::array<std::optional<ModelFitResult>, 3> starts;
+  parallel_for(membranes.size(), [&](std::size_t i) {
     MountParams p = type1;
-    p.effects.decoupler = membrane_for(type1, presets[i], peak_hz);
+    p.effects.decoupler = membrane_for(type1, membranes[i], peak_hz);
     try {
-      starts[i] = fit_model({points, {}, {}}, p, free, options.fit);
+      starts[i] = fit_model({points, {}, {}}, p, free_of(membranes[i].compliant()), options.fit);
     } catch (const Error&) {
-      // a start the model cannot take: the other decides
+      // a start the model cannot take: the others decide
     }
   });
   std::optional<ModelFitResult> fit;
   for (auto& s : starts)
     if (s && s->summary.usable && (!fit || s->chi2 < fit->chi2)) fit = std::move(s);
   if (!fit) throw NumericalFailure("decoupler fit: no start could be fitted");
+  const bool compliant = fit->params.effects.decoupler->compliant();
+  auto free = free_of(compliant);
 
   DecouplerIdentification out;
   std::vector<std::complex<double>> correction;
-  // The time-domain correction, refreshed `passes` times, each followed by the fit.
-  const auto refresh = [&](int passes) {
-    for (int pass = 0; pass < passes; ++pass) {
+  // The time-domain correction, refreshed `passes` times, each followed by the fit, and then up to
+  // `most` passes in all while a pass still lowers χ² per dof by a tenth.
+  const auto refresh = [&](int passes, int most) {
+    for (int pass = 0; pass < std::max(passes, most); ++pass) {
       correction = describing_function_correction(fit->params, points);
       auto again = fit_model({points, correction, {}}, fit->params, free, options.fit);
       if (!again.summary.usable) break;
+      const bool improving = again.reduced_chi2 < 0.9 * fit->reduced_chi2;
       fit = std::move(again);
       ++out.correction_passes;
+      if (pass + 1 >= passes && !improving) break;
     }
   };
-  refresh(options.correction_passes);
+  refresh(options.correction_passes,
+          options.correction_passes > 0 ? options.max_correction_passes : 0);
   // The nuisances on the corrected fit (earlier, on a stale correction, the misfit it leaves
   // hides them); where any is kept, the correction is refreshed with it.
   if (options.fit_nuisances) {
     out.nuisances = fit_nuisances(points, correction, free, *fit, options);
     if (std::any_of(out.nuisances.begin(), out.nuisances.end(),
                     [](const DecouplerNuisance& n) { return n.kept; }))
-      refresh(options.nuisance_passes);
+      refresh(options.nuisance_passes, options.nuisance_passes);
   }
   // The type 1 model alone, with its own correction, at the same points.
   const auto type1_correction = describing_function_correction(type1, points);
@@ -340,7 +380,7 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
                 "not determined: the fitted model misses these data (chi2 per dof %.3g)",
                 out.reduced_chi2);
   const auto& d = *out.params.effects.decoupler;
-  for (const auto& f : kMembraneFields) {
+  for (const auto& f : listed_fields(compliant)) {
     DecouplerParameter parameter;
     parameter.key = f.key;
     parameter.value = d.*f.member;
@@ -349,9 +389,7 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
     if (at == fit->keys.end()) {
       parameter.fitted = false;
       parameter.uncertainty = std::numeric_limits<double>::quiet_NaN();
-      parameter.note =
-          "held at the preset's value: the data see the seated membrane's gap, not "
-          "how hard its cage is";
+      parameter.note = held_because(f.key, compliant);
     } else {
       const auto i = static_cast<std::size_t>(at - fit->keys.begin());
       out.correlation_keys.push_back(f.key);
@@ -387,7 +425,7 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
     out.parameters.push_back(std::move(parameter));
   }
   // The kept nuisances' parameters, last in the fit's keys.
-  const auto own_end = membrane_parameters().size() + kOwnKeys.size();
+  const auto own_end = membrane_parameters(compliant).size() + kOwnKeys.size();
   for (std::size_t i = own_end; i < fit->keys.size(); ++i)
     out.correlation_keys.push_back(fit->keys[i]);
   return out;

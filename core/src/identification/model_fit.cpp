@@ -106,7 +106,7 @@ struct Residuals {
   std::size_t parts = 1;
   // Each point's amplitudes at the previous evaluation: the next one starts its Newton there
   // (a fit's evaluations are steps apart). One fit evaluates on one thread, in order.
-  mutable std::vector<std::optional<std::array<double, 4>>> previous_amplitudes = {};
+  mutable std::vector<std::optional<std::array<double, 3>>> previous_amplitudes = {};
 
   bool operator()(double const* const* parameters, double* out) const {
     try {

@@ -110,12 +110,11 @@ class OneHarmonicBalance {
     }
   }
 
-  // The linear solve at given amplitudes a = (track |Y2|, decoupler fluid |Xd|, volume |V|,
-  // compliant membrane |Xm|).
+  // The linear solve at given amplitudes a = (track |Y2|, membrane |Xd|, volume |V|).
   struct Linear {
-    Complex Y2, Xd, V, P1, Xm;
+    Complex Y2, Xd, V, P1, Xm;  // Xm: a compliant membrane's rigid motion (Xd when rigid)
   };
-  Linear solve_linear(const std::array<double, 4>& a) const {
+  Linear solve_linear(const std::array<double, 3>& a) const {
     const double w = c_.omega, rho = p_.rho_kg_per_m3;
     double Ku = p_.Ku_n_per_m5;
     if (t_.air_volume_m3) Ku *= entrained_air_gain(a[2] / *t_.air_volume_m3);
@@ -129,16 +128,16 @@ class OneHarmonicBalance {
     Linear s;
     Complex follows = 1.0;  // Xm / Xd
     if (const auto& d = t_.decoupler) {
-      // The membrane's force per displacement of xd (effects.hpp): rigid, the membrane with the
-      // fluid; compliant, the compliance kb in series with the membrane, Xm = kb Xd / (kb + own).
-      const Complex own(
-          d->kd_n_per_m + contact_gain(*d, a[d->compliant() ? 3 : 1]) - d->mm_kg * w * w,
-          w * d->cm_ns_per_m);
-      Complex link = own + Complex(0, w * d->cf_ns_per_m);
+      // The membrane's force per displacement of xd (effects.hpp), the cage's on xd: rigid, the
+      // membrane with the fluid; compliant, the compliance kb in series with the membrane's rigid
+      // motion, Xm = kb Xd / (kb + own).
+      const Complex own(d->kd_n_per_m - d->mm_kg * w * w, w * d->cm_ns_per_m);
+      const Complex cage(contact_gain(*d, a[1]), w * d->cf_ns_per_m);
+      Complex link = own + cage;
       if (d->compliant()) {
         const double kb = 1.0 / d->cb_m_per_n;
         follows = kb / (kb + own);
-        link = Complex(0, w * d->cf_ns_per_m) + own * follows;
+        link = cage + own * follows;
       }
       const Complex membrane =
           Complex(-rho * d->ld_m * w * w, w * 0.5 * rho * d->xi * kQuadraticGain * w * a[1]) +
@@ -159,26 +158,25 @@ class OneHarmonicBalance {
     return s;
   }
 
-  HarmonicBalanceSolution solve(const std::array<double, 4>* start) const {
+  HarmonicBalanceSolution solve(const std::array<double, 3>* start) const {
     const bool decoupler = t_.decoupler.has_value();
     const bool air = t_.air_volume_m3.has_value();
-    const bool compliant = decoupler && t_.decoupler->compliant();
     // Amplitude scales: the static fluid displacement and the piston's volume.
     const double bulk = p_.Ku_n_per_m5 + c_.Kl;
     const double fluid_scale = p_.Ap_m2 * p_.Ku_n_per_m5 / (p_.Ai_m2 * bulk) * Y1_;
-    const double membrane_scale = decoupler ? p_.Ap_m2 * Y1_ / t_.decoupler->Ad_m2 : 1.0;
-    const std::array<double, 4> scale{fluid_scale, membrane_scale, p_.Ap_m2 * Y1_, membrane_scale};
-    std::array<bool, 4> active{true, decoupler, air, compliant};
-    auto map = [&](const std::array<double, 4>& a) {
+    const std::array<double, 3> scale{
+        fluid_scale, decoupler ? p_.Ap_m2 * Y1_ / t_.decoupler->Ad_m2 : 1.0, p_.Ap_m2 * Y1_};
+    std::array<bool, 3> active{true, decoupler, air};
+    auto map = [&](const std::array<double, 3>& a) {
       const Linear s = solve_linear(a);
-      return std::array<double, 4>{std::abs(s.Y2), decoupler ? std::abs(s.Xd) : 0.0,
-                                   air ? std::abs(s.V) : 0.0, compliant ? std::abs(s.Xm) : 0.0};
+      return std::array<double, 3>{std::abs(s.Y2), decoupler ? std::abs(s.Xd) : 0.0,
+                                   air ? std::abs(s.V) : 0.0};
     };
     std::vector<std::size_t> dims;
-    for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t k = 0; k < 3; ++k)
       if (active[k]) dims.push_back(k);
     const auto n = static_cast<Eigen::Index>(dims.size());
-    auto residual = [&](const std::array<double, 4>& x) {
+    auto residual = [&](const std::array<double, 3>& x) {
       const auto m = map(x);
       Eigen::VectorXd r(n);
       for (Eigen::Index i = 0; i < n; ++i) {
@@ -189,7 +187,7 @@ class OneHarmonicBalance {
     };
     HarmonicBalanceSolution out;
     // Newton on r(a) = map(a) - a in the active amplitudes, scaled, with backtracking.
-    auto newton = [&](std::array<double, 4>& x) {
+    auto newton = [&](std::array<double, 3>& x) {
       Eigen::VectorXd r = residual(x);
       for (int iteration = 0; iteration < 60; ++iteration) {
         if (r.norm() < 1e-13) return true;
@@ -226,15 +224,15 @@ class OneHarmonicBalance {
     // Relaxed fixed-point steps from the solution without amplitude terms: a start in Newton's
     // basin; where the contact makes the map stiff (the membrane bottoming), longer and slower.
     auto relaxed = [&](int steps, double relax) {
-      std::array<double, 4> x = map({0, 0, 0, 0});
+      std::array<double, 3> x = map({0, 0, 0});
       for (int i = 0; i < steps; ++i) {
         const auto next = map(x);
-        for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t k = 0; k < 3; ++k)
           x[k] += relax * (next[k] - x[k]);
       }
       return x;
     };
-    std::array<double, 4> a{};
+    std::array<double, 3> a{};
     bool converged = false;
     if (start != nullptr) {
       a = *start;
@@ -301,7 +299,7 @@ HarmonicBalanceModel::HarmonicBalanceModel(const MountParams& params)
 }
 
 HarmonicBalanceSolution HarmonicBalanceModel::solve(double frequency_hz, double amplitude_m,
-                                                    const std::array<double, 4>* start) const {
+                                                    const std::array<double, 3>* start) const {
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
     throw InvalidInput("frequency must be positive and finite, got " +
                        std::to_string(frequency_hz) + " Hz");

@@ -43,11 +43,12 @@ inline DecouplerOscillations decoupler_oscillations(const MountParams& p,
     const double mass = fluid_mass + d->mm_kg;
     return {(chamber + d->kd_n_per_m) / mass, (chamber + d->kd_n_per_m + d->kc_n_per_m) / mass};
   }
-  // Each body on the springs it touches: a bound of the coupled pair's faster mode.
+  // Each body on the springs it touches (the cage on the holes' fluid, which the membrane's
+  // surface moves with): a bound of the coupled pair's faster mode.
   const double kb = 1.0 / d->cb_m_per_n;
   const double fluid = (chamber + kb) / fluid_mass;
-  const double membrane = (kb + d->kd_n_per_m + d->kc_n_per_m) / d->mm_kg;
-  return {fluid, std::max(fluid, membrane)};
+  const double membrane = (kb + d->kd_n_per_m) / d->mm_kg;
+  return {fluid, std::max(fluid + d->kc_n_per_m / fluid_mass, membrane)};
 }
 
 // The decoupler's fastest free oscillation (the membrane on its cage), in Hz: the model's
@@ -108,10 +109,12 @@ class MountDynamics {
         a.decoupler =
             (dp - link / d->Ad_m2 - quadratic) / (p_.rho_kg_per_m3 * d->ld_m + d->mm_kg / d->Ad_m2);
       } else {
+        // The cage stops the membrane's surface, whose swept volume is the holes' flow Ad xd.
         const double bulge = (x.xd - x.xm) / d->cb_m_per_n;  // the compliance's force
-        a.decoupler = (dp - (bulge + d->cf_ns_per_m * u) / d->Ad_m2 - quadratic) /
-                      (p_.rho_kg_per_m3 * d->ld_m);
-        a.membrane = (bulge - membrane_force(x.xm) - d->cm_ns_per_m * x.xm_rate) / d->mm_kg;
+        a.decoupler =
+            (dp - (bulge + d->cf_ns_per_m * u + contact_force(x.xd)) / d->Ad_m2 - quadratic) /
+            (p_.rho_kg_per_m3 * d->ld_m);
+        a.membrane = (bulge - d->kd_n_per_m * x.xm - d->cm_ns_per_m * x.xm_rate) / d->mm_kg;
       }
     }
     return a;
@@ -130,22 +133,25 @@ class MountDynamics {
     return std::abs(blasius) > std::abs(laminar) ? blasius : laminar;
   }
 
-  // On the membrane's displacement x (xd when rigid, xm when compliant):
-  // kd x inside the gap, plus kc (|x| - h) sign(x) beyond it. With a smoothing width w the
+  // On the membrane's surface displacement x (xd): kd x inside the gap, plus the cage's
+  // kc (|x| - h) sign(x) beyond it (contact_force). With a smoothing width w the
   // contact term is kc w (t^3 - t^4 / 2), t = (|x| - h) / w, over 0 < t < 1: the force starts
   // where the membrane touches the cage (not before), its slope rises as smoothstep(t) from 0 to
   // kc, and it joins kc (|x| - h - w/2) with equal value, slope and curvature (C2): once
   // seated, the sharp law with the gap lengthened by w/2.
   double membrane_force(double x) const {
+    return terms_.decoupler->kd_n_per_m * x + contact_force(x);
+  }
+  double contact_force(double x) const {
     const auto& d = *terms_.decoupler;
     const double beyond = std::abs(x) - d.gap_m;
-    if (beyond <= 0) return d.kd_n_per_m * x;
+    if (beyond <= 0) return 0;
     double seated = beyond - 0.5 * contact_width_;
     if (beyond < contact_width_) {
       const double t = beyond / contact_width_;
       seated = contact_width_ * t * t * t * (1.0 - 0.5 * t);
     }
-    return d.kd_n_per_m * x + std::copysign(d.kc_n_per_m * seated, x);
+    return std::copysign(d.kc_n_per_m * seated, x);
   }
 
   const MountParams& p_;

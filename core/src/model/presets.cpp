@@ -37,40 +37,55 @@ constexpr MountParams make(double Ku, double Ai, double li, double di, double Df
   return p;
 }
 
-// The paper's types 2 and 3 (samples 3-6): the sample-1 track with a decoupler in parallel. The
-// paper gives no decoupler parameters; these are chosen (tests/core/model/test_decoupler.cpp) so
-// that the time-domain model shows the measured small-amplitude dip then peak at 0.05 mm (Section
-// 3, type 2: K min 209 N/mm at 132 Hz, peak 789 N/mm at 180 Hz, mean below 160 Hz 260 N/mm; type 3:
-// 316 at 132, 402 at 170), with a plausible membrane: free resonance sqrt((kd + Ku Ad^2) / (rho ld
-// Ad)) near 213 Hz, gap within 0.2-1 mm, a cage much stiffer than the chamber (kc >> Ku Ad^2) so
-// that the membrane bottoms at large amplitude. Gap and loss keep a margin from where the membrane
-// starts to rattle on its cage at 0.1 mm (no periodic response): the best fit, xi 37 and gap 0.69
-// mm, sat on that edge (10 % less xi or 5 % less gap left Case 2 dwells unsettled); these values
-// still settle with 10 % less xi or 5 % less gap. In this model the dip sits near the membrane's
-// in-vacuo frequency sqrt(kd / m) and the peak near sqrt((kd + Ku Ad^2) / m), while the level below
-// the dip is kr + Ap^2 Ku kd / (kd + Ku Ad^2): the paper's 260 N/mm needs Ku Ad^2 / kd of about 3,
-// its 180/132 Hz spacing 0.86. The level is kept and the peak lands above 180 Hz (at the 200 Hz end
-// of the Case 2 grid).
+// The paper's types 2 and 3 (samples 3-6): the sample-1 track, chamber and rubber with a
+// decoupler in parallel. The paper gives no decoupler parameters; these are identified from the
+// numbers it prints (docs/decoupler.md, tests/calibration/search_compliant_membrane.py, checked by
+// tests/core/model/test_decoupler.cpp on the time-domain model). The membrane is compliant
+// (effects.hpp): a one-mass membrane cannot put the peak 48 Hz above the dip at the paper's
+// level below it. What fixes what:
+//  - the five Case 2 numbers (second minimum and peak of K, each value and frequency, and the
+//    mean) fix five of the path's six linear coordinates (Zs, Kc, M1, Mm, R1, Rm per volume);
+//    the sixth is free along a family of solutions; the member taken for type 2 sweeps 570 mm^3
+//    at 0.1 mm (the family's least, of those found, is 543), so that a cage of 1.5 cm^3 leaves
+//    Case 2 free;
+//  - the Case 1 peak loss angle (38 degrees, type 2) fixes the cage's free volume Ad h: the
+//    membrane seats for part of each cycle at 0.4-1 mm, more the smaller the gap (49.7 degrees
+//    at h 1.0 mm, 40.3 at 2.0, 35.5 at 2.3);
+//  - free: Ad (with no quadratic loss the model sees Ad h, M1 = rho ld / Ad and the others per
+//    Ad^2, not Ad itself), taken as a 30 mm membrane, and the cage's kc (it trades with the gap
+//    once the membrane is seated), taken 5 times as stiff as the chamber per volume (kc / Ad^2):
+//    a cage of 392.7 N/mm (20 times) made the membrane slam into it at 1 mm and 46-52 Hz, with a
+//    THD of 11 % and orbits without half-wave symmetry.
 constexpr Decoupler kType2Decoupler{
-    .Ad_m2 = 5.406e-4,  // a 26 mm membrane
-    .ld_m = 16.24e-3,   // equivalent length of the fluid slug through it
-    .gap_m = 0.75e-3,
-    .kd_n_per_m = 3.691e3,
-    .kc_n_per_m = 3.927e5,
-    .xi = 40,
+    .Ad_m2 = 7.0e-4,   // a 30 mm membrane
+    .ld_m = 11.48e-3,  // the fluid in the cage's holes: M1 = rho ld / Ad, resonance 251 Hz on Ku
+    .gap_m = 2.15e-3,  // free volume Ad h 1.5 cm^3: the 38 degree loss angle of Case 1
+    .kd_n_per_m = 10.01e3,  // Zs = kd / Ad^2 = 0.51 Ku
+    .kc_n_per_m = 1.0e5,
+    .xi = 0,
+    .cb_m_per_n = 0.08368e-3,  // Kc = 1 / (cb Ad^2) = 0.61 Ku
+    .mm_kg = 12.83e-3,         // the membrane on Zs alone at 141 Hz
+    .cf_ns_per_m = 1.755,      // damping ratios 0.07 (holes' fluid) and 0.11 (membrane)
+    .cm_ns_per_m = 2.569,
 };
 
-// The disturbing plate (type 3): more quadratic loss across the membrane (xi 40 -> 64), and a
-// smaller free area and stiffer membrane where the plate covers and holds it. Chosen likewise:
-// the dip and the mean are the paper's; the flattened peak again lands above its 170 Hz, at
-// the end of the grid, and higher (about 500 vs 402 N/mm). Free resonance 250 Hz.
+// The disturbing plate (type 3) covers and holds part of the membrane: a stiffer (Zs 2.76 Ku)
+// and more damped membrane, next to no fluid in the holes (M1's resonance 578 Hz). Identified
+// likewise from the five numbers the paper prints for it (the mean over 20-200 Hz), on type 2's
+// area and cage (the paper prints no loss angle for type 3; the model sees no area of its own,
+// and with the same Ad and kc the cage is the same per volume, so that a fit started from either
+// preset can reach the other).
 constexpr Decoupler kType3Decoupler{
-    .Ad_m2 = 4.768e-4,
-    .ld_m = 13.15e-3,
+    .Ad_m2 = kType2Decoupler.Ad_m2,
+    .ld_m = 2.174e-3,
     .gap_m = kType2Decoupler.gap_m,
-    .kd_n_per_m = 6.008e3,
+    .kd_n_per_m = 54.29e3,
     .kc_n_per_m = kType2Decoupler.kc_n_per_m,
-    .xi = 63.85,
+    .xi = 0,
+    .cb_m_per_n = 0.08904e-3,  // Kc 0.57 Ku
+    .mm_kg = 59.63e-3,         // the membrane on Zs alone at 152 Hz
+    .cf_ns_per_m = 2.213,      // damping ratios 0.20 and 0.10
+    .cm_ns_per_m = 11.55,
 };
 
 MountParams with_decoupler(MountParams p, const Decoupler& d) {
@@ -104,12 +119,12 @@ const std::array<Preset, 12> kPresets{{
     {"rubber", "samples 7-8: main rubber only, no fluid (Ap = 0)", MountKind::rubber,
      make(kKuAverage, kTrackArea, 216.59e-3, kTrackDiameter, 2.74, 0.0)},
     {"track-decoupler",
-     "samples 3-4: the sample-1 inertia track with a decoupler (membrane parameters chosen to "
-     "reproduce the measured dip and peak; not identified in the paper)",
+     "samples 3-4: the sample-1 inertia track with a decoupler (a compliant membrane identified "
+     "from the paper's measured dip, peak, mean and loss angle; docs/decoupler.md)",
      MountKind::track_decoupler, with_decoupler(type2_3_track(), kType2Decoupler)},
     {"track-decoupler-plate",
-     "samples 5-6: track and decoupler with the disturbing plate (more loss across the "
-     "membrane; parameters chosen likewise)",
+     "samples 5-6: track and decoupler with the disturbing plate (a smaller, stiffer, more damped "
+     "membrane identified likewise)",
      MountKind::track_decoupler_plate, with_decoupler(type2_3_track(), kType3Decoupler)},
 }};
 

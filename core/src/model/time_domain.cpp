@@ -228,28 +228,28 @@ DecouplerStart decoupler_start(const MountParams& p, double frequency_hz, double
   const double laminar = 32.0 * p.mu_pa_s / (rho * p.di_m * p.di_m);
   const double local = p.Df * p.xi_d / (2.0 * p.li_m);
   const double quadratic = 8.0 / (3.0 * units::kPi);
-  double y2 = 0, xd = 0, xm = 0;  // amplitudes of the iteration
+  double y2 = 0, xd = 0;  // amplitudes of the iteration
   Complex Y2, Xd, Xm;
   for (int iteration = 0; iteration < 60; ++iteration) {
     // Pressure-per-displacement impedances of the two paths (track, decoupler), with
     // p2 - p1 = -(Ku + Kl)(Ai Y2 + Ad Xd) + Ku Ap Y1.
     const Complex track =
         rho * p.li_m * Complex(-w * w, w * (laminar + local * quadratic * w * y2));
-    const double seated = d.compliant() ? xm : xd;  // the membrane's amplitude on its cage
-    double contact = 0;
-    if (seated > d.gap_m) {
-      const double r = d.gap_m / seated;
+    double contact = 0;  // the cage's, on xd (effects.hpp)
+    if (xd > d.gap_m) {
+      const double r = d.gap_m / xd;
       contact =
           d.kc_n_per_m * (1.0 - 2.0 / units::kPi * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
     }
     // The membrane's force per displacement of xd: rigid, the membrane itself; compliant, the
-    // compliance in series with it (Xm = kb Xd / (kb + Zm)).
-    const Complex own(d.kd_n_per_m + contact - d.mm_kg * w * w, w * d.cm_ns_per_m);
-    Complex link = own + Complex(0, w * d.cf_ns_per_m), follows = 1.0;
+    // compliance in series with its rigid motion (Xm = kb Xd / (kb + own)).
+    const Complex own(d.kd_n_per_m - d.mm_kg * w * w, w * d.cm_ns_per_m);
+    const Complex cage(contact, w * d.cf_ns_per_m);
+    Complex link = own + cage, follows = 1.0;
     if (d.compliant()) {
       const double kb = 1.0 / d.cb_m_per_n;
       follows = kb / (kb + own);
-      link = Complex(0, w * d.cf_ns_per_m) + own * follows;
+      link = cage + own * follows;
     }
     const Complex membrane =
         Complex(-rho * d.ld_m * w * w, w * 0.5 * rho * d.xi * quadratic * w * xd) + link / d.Ad_m2;
@@ -266,7 +266,6 @@ DecouplerStart decoupler_start(const MountParams& p, double frequency_hz, double
     const double relax = iteration == 0 ? 1.0 : 0.5;
     y2 += relax * (std::abs(Y2) - y2);
     xd += relax * (std::abs(Xd) - xd);
-    xm += relax * (std::abs(Xm) - xm);
   }
   return {Y2, Xd, Xm};
 }

@@ -25,23 +25,47 @@ namespace hem {
 namespace {
 
 #if !HEM_TESTS_SANITIZED
-// Each fitted membrane parameter of `fit` determined, within 10 % and 2.5 of its sigma of
-// `truth`'s (printed with `tag`).
+// Each fitted membrane parameter of `fit` determined, and what the model sees of the membrane
+// within 10 % and 2.5 of its sigma of `truth`'s (printed with `tag`). A rigid membrane's model
+// sees its parameters themselves; a compliant one's only Ad h, rho ld / Ad and the others per
+// Ad^2 (decoupler_fit.cpp holds its Ad at a start's), so those are compared, each with the
+// relative sigma of the one fitted parameter in it.
 void expect_membrane(const DecouplerIdentification& fit, const Decoupler& truth, const char* tag) {
-  const std::pair<const char*, double> expected[] = {{"Ad_m2", truth.Ad_m2},
-                                                     {"ld_m", truth.ld_m},
-                                                     {"gap_m", truth.gap_m},
-                                                     {"kd_n_per_m", truth.kd_n_per_m},
-                                                     {"xi", truth.xi}};
-  for (const auto& [key, value] : expected) {
+  const Decoupler& fitted = *fit.params.effects.decoupler;
+  ASSERT_EQ(fitted.compliant(), truth.compliant()) << tag << ": the membrane's form";
+  struct Seen {
+    const char* key;  // the fitted parameter
+    double (*of)(const Decoupler&);
+  };
+  std::vector<Seen> seen;
+  if (!truth.compliant()) {
+    seen = {{"Ad_m2", [](const Decoupler& d) { return d.Ad_m2; }},
+            {"ld_m", [](const Decoupler& d) { return d.ld_m; }},
+            {"gap_m", [](const Decoupler& d) { return d.gap_m; }},
+            {"kd_n_per_m", [](const Decoupler& d) { return d.kd_n_per_m; }},
+            {"xi", [](const Decoupler& d) { return d.xi; }}};
+  } else {
+    seen = {
+        {"gap_m", [](const Decoupler& d) { return d.gap_m * d.Ad_m2; }},
+        {"ld_m", [](const Decoupler& d) { return d.ld_m / d.Ad_m2; }},
+        {"kd_n_per_m", [](const Decoupler& d) { return d.kd_n_per_m / (d.Ad_m2 * d.Ad_m2); }},
+        {"cb_m_per_n", [](const Decoupler& d) { return d.cb_m_per_n * d.Ad_m2 * d.Ad_m2; }},
+        {"mm_kg", [](const Decoupler& d) { return d.mm_kg / (d.Ad_m2 * d.Ad_m2); }},
+        {"cf_ns_per_m", [](const Decoupler& d) { return d.cf_ns_per_m / (d.Ad_m2 * d.Ad_m2); }},
+        {"cm_ns_per_m", [](const Decoupler& d) { return d.cm_ns_per_m / (d.Ad_m2 * d.Ad_m2); }}};
+  }
+  for (const auto& [key, of] : seen) {
     SCOPED_TRACE(key);
     const auto& p = *std::find_if(fit.parameters.begin(), fit.parameters.end(),
                                   [&](const DecouplerParameter& q) { return q.key == key; });
-    std::cout << "[ " << tag << " ] " << key << " " << p.value << " +- " << p.uncertainty
-              << " (true " << value << ")\n";
+    const double value = of(fitted), expected = of(truth);
+    const double sigma = std::abs(value) * p.uncertainty / std::abs(p.value);
+    std::cout << "[ " << tag << " ] " << key
+              << (truth.compliant() ? " (as the model sees it) " : " ") << value << " +- " << sigma
+              << " (true " << expected << ")\n";
     EXPECT_TRUE(p.determined) << p.note;
-    EXPECT_TRUE(test::near_rel(p.value, value, 0.10));
-    EXPECT_LT(std::abs(p.value - value), 2.5 * p.uncertainty);
+    EXPECT_TRUE(test::near_rel(value, expected, 0.10));
+    EXPECT_LT(std::abs(value - expected), 2.5 * sigma);
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "hem/measurement/rig.hpp"
 #include "hem/measurement/signal.hpp"
+#include "hem/model/decoupler.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/error.hpp"
@@ -291,10 +292,12 @@ TEST(Identify, RubberDataWithAFluidResonanceIsRefused) {
       "fluid resonance"));
 }
 
-// The decoupler's membrane adds loss at fn: Eq. (47) then has no Df (it asks for a negative
-// one) and says so; a Df the caller knows is taken as it is instead of solving it.
+// A decoupler's membrane can add loss at fn: Eq. (47) then has no Df (it asks for a negative
+// one) and says so; a Df the caller knows is taken as it is instead of solving it. The
+// catalogue's rigid membrane on sample 1 does (the track-decoupler preset's of before).
 TEST(Identify, AKnownDfIsTakenWhereEquation47HasNone) {
-  const MountParams& p = preset("track-decoupler").params;
+  MountParams p = preset("inertia-track-216").params;
+  p.effects.decoupler = example_rigid_membrane();
   RigOptions options;
   options.noise_rel = 0.01;
   options.scatter_rel = 0.02;

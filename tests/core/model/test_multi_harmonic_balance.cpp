@@ -110,7 +110,7 @@ TEST(MultiHarmonicBalance, MatchesTheTimeDomainForEachEffectAtMidSize) {
 TEST(MultiHarmonicBalance, ThirdHarmonicOfTheForceMatchesTheTimeDomain) {
   const MountParams& p = preset("track-decoupler").params;
   const MultiHarmonicBalanceModel model(p);
-  for (const auto& [f, a] : {std::pair{4.0, 1.0e-3}, {14.0, 0.4e-3}, {30.0, 0.8e-3}}) {
+  for (const auto& [f, a] : {std::pair{4.0, 1.0e-3}, {9.0, 0.8e-3}, {30.0, 0.8e-3}}) {
     SCOPED_TRACE(std::to_string(f) + " Hz");
     const auto td = simulate_dwell(p, f, a, tight());
     const auto mhb = model.solve(f, a);

@@ -64,7 +64,12 @@ export const scenarios = [
       const membrane = page.locator('table.decoupler');
       await membrane.waitFor({ timeout: 60000 });
       const rows = await membrane.locator('tbody tr').allTextContents();
-      assert.ok(rows.some((r) => r.startsWith('Ad (membrane area)mm²') && r.includes('±') && r.endsWith('determined')), rows.join('\n'));
+      // The demo's type 2 membrane is compliant: its compliance, mass and losses fitted, its area
+      // and the cage held (the model sees no area of its own).
+      for (const row of ['cb (membrane compliance)mm/N', 'mm (membrane mass)g', 'h (half-gap)mm']) {
+        assert.ok(rows.some((r) => r.startsWith(row) && r.includes('±') && r.endsWith('determined')), `${row}\n${rows.join('\n')}`);
+      }
+      assert.ok(rows.some((r) => r.startsWith('Ad (membrane area)mm²') && r.endsWith('held')), rows.join('\n'));
       assert.ok(rows.some((r) => r.startsWith('kc (cage)') && r.endsWith('held')), rows.join('\n'));
       const card = await page.locator('div.decoupler').textContent();
       assert.match(card, /with the type 1 model alone; membrane resonance \d+(\.\d+)? Hz; on the type 1 \(track\) sample/);

@@ -1,15 +1,16 @@
 #pragma once
 // The decoupler membrane of a type 2 or type 3 mount (the paper's Section 2.2.3-2.2.4)
-// identified from the mount's measured dynamic stiffness: the membrane's area Ad, the length ld
-// of the fluid slug through it, the half-gap h of its cage, its stiffness kd and the loss ξ
-// across it, fitted by least squares with the sample's own kr, br, Ap and Ku (another part
-// than the type 1 mount: part-to-part scatter) and the rest of the mount held at the type 1 mount's
-// parameters (the same track and chamber: the lab's identified type 1 mount, or the sample's own
-// PIM where there is none). The model is the harmonic balance times the time-domain model's
-// correction (model_fit.hpp), refreshed after each pass: the membrane's contact on its cage is far
-// from one harmonic. Each parameter is said to be determined by the data or not, from its standard
-// uncertainty. The nuisances real data carry (rubber that softens with amplitude, a drift through
-// the test) are tried with the membrane and kept where they explain much of the misfit.
+// identified from the mount's measured dynamic stiffness: a rigid membrane's area Ad, the length
+// ld of the fluid slug through it, the half-gap h of its cage, its stiffness kd and the loss ξ
+// across it, or a compliant membrane's (effects.hpp) ld, h, kd, compliance cb, mass mm and
+// viscous losses cf and cm, fitted by least squares with the sample's own kr, br, Ap and Ku
+// (another part than the type 1 mount: part-to-part scatter) and the rest of the mount held at the
+// type 1 mount's parameters (the same track and chamber: the lab's identified type 1 mount, or the
+// sample's own PIM where there is none). The model is the harmonic balance times the time-domain
+// model's correction (model_fit.hpp), refreshed after each pass: the membrane's contact on its cage
+// is far from one harmonic. Each parameter is said to be determined by the data or not, from its
+// standard uncertainty. The nuisances real data carry (rubber that softens with amplitude, a drift
+// through the test) are tried with the membrane and kept where they explain much of the misfit.
 
 #include <span>
 #include <string>
@@ -23,12 +24,14 @@
 namespace hem {
 
 struct DecouplerParameter {
-  std::string key;  // "Ad_m2", "ld_m", "gap_m", "kd_n_per_m", "kc_n_per_m", "xi"
+  // "Ad_m2", "ld_m", "gap_m", "kd_n_per_m", "kc_n_per_m", "xi", and for a compliant membrane
+  // "cb_m_per_n", "mm_kg", "cf_ns_per_m", "cm_ns_per_m"
+  std::string key;
   double value = 0;
   // One standard deviation, SI, scaled by sqrt(chi2 / dof) where the fit's misfit exceeds the
   // noise; NaN when held or pinned at a bound of its physical range.
   double uncertainty = 0;
-  bool fitted = true;       // false: held at its start (the cage's kc)
+  bool fitted = true;       // false: held at its start (the cage's kc; a compliant one's Ad and ξ)
   bool determined = false;  // fitted, and its relative uncertainty within the option's limit
   std::string note;         // why it is held or not determined; empty when determined
 };
@@ -76,8 +79,13 @@ struct DecouplerFitOptions {
   // membrane that rattles on its cage, whose periodic state the rig and the model may find on
   // different branches, left 470.
   double determined_max_reduced_chi2 = 30;
-  // Passes of the time-domain correction after the harmonic-balance fit (0: none).
+  // Passes of the time-domain correction after the harmonic-balance fit (0: none), and up to
+  // `max_correction_passes` while each still lowers χ² per degree of freedom by a tenth or more:
+  // on the type 2 preset's rig data four passes reach the noise; on type 3's, whose membrane
+  // slams its cage at 1 mm (the one-harmonic balance 16 % off), four left χ²/dof at 10-15 and
+  // the losses 10-15 % off, eight 1.2 and every coefficient within 0.7 %.
   int correction_passes = 4;
+  int max_correction_passes = 10;
   // Whether the catalogue's nuisances are tried (after the passes; then `nuisance_passes` more
   // where one is kept), and the likelihood ratio that keeps one: the fall of χ² it brings, in
   // units of the misfit per degree of freedom with it (where that exceeds 1). On clean rig data
@@ -90,11 +98,12 @@ struct DecouplerFitOptions {
 };
 
 // Fits the membrane, kr, br, Ap and Ku to `points` with everything else held at `type1` (the type 1
-// mount of the same track and chamber). Starts from the presets' type 2 and type 3 membranes, each
-// with its fluid length set for a resonance at the data's second peak of |K*|, and keeps the
-// better. The points are taken to be in the order they were measured, where they carry no
-// test_position (with_test_positions). Throws InvalidInput when `type1` already has a decoupler or
-// there are fewer points than parameters, NumericalFailure when no start can be fitted.
+// mount of the same track and chamber). Starts from the presets' (compliant) type 2 and type 3
+// membranes and the catalogue's rigid one, each with its inertias scaled for a resonance at the
+// data's second peak of |K*|, and keeps the best: its form is the fitted membrane's. The points are
+// taken to be in the order they were measured, where they carry no test_position
+// (with_test_positions). Throws InvalidInput when `type1` already has a decoupler or there are
+// fewer points than parameters, NumericalFailure when no start can be fitted.
 DecouplerIdentification identify_decoupler(std::span<const FrfPoint> points,
                                            const MountParams& type1,
                                            const DecouplerFitOptions& options = {});

@@ -20,4 +20,8 @@ double decoupler_length_for(const MountParams& params, const Decoupler& d, doubl
 // of the path moves by the same factor, rigid or compliant.
 Decoupler decoupler_tuned_to(const MountParams& params, Decoupler d, double hz);
 
+// The catalogue's example membrane (rigid): the diagnosis's candidate and hidden decoupler, and
+// the decoupler fit's start of that form.
+const Decoupler& example_rigid_membrane();
+
 }  // namespace hem

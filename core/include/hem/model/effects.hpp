@@ -46,10 +46,11 @@ struct ChamberWallDamping {
 //
 // Rigid (cb = 0, the form of before): the fluid in the cage's holes and the membrane move as one,
 // xd, of mass rho ld Ad + mm and viscous loss cf + cm. Compliant (cb > 0, docs/decoupler.md): a
-// compliance cb (m/N: the membrane's bulging, the fluid between holes and membrane) couples the
-// holes' fluid xd to the membrane xm, which has its own mass mm, loss cm, stiffness kd and cage:
-//   rho ld Ad xd'' = Ad (p2 - p1) - (xd - xm) / cb - cf xd' - rho xi Ad |xd'| xd' / 2
-//   mm xm''        = (xd - xm) / cb - kd xm - contact(xm) - cm xm'.
+// compliance cb (m/N: the membrane's bulging) couples the holes' fluid xd, which the membrane's
+// surface sweeps, to the membrane's rigid motion xm, of mass mm, loss cm and suspension kd; the
+// cage stops the surface, so its contact acts on xd:
+//   rho ld Ad xd'' = Ad (p2 - p1) - (xd - xm) / cb - cf xd' - contact(xd) - rho xi Ad |xd'| xd' / 2
+//   mm xm''        = (xd - xm) / cb - kd xm - cm xm'.
 // In volumes the path then needs the pressure per volume
 //   Zd = -M1 w^2 + j w R1 + Kc Zm / (Kc + Zm),  Zm = Zs - Mm w^2 + j w Rm,
 // M1 = rho ld / Ad, R1 = cf / Ad^2, Kc = 1 / (cb Ad^2), Zs = kd / Ad^2, Mm = mm / Ad^2,

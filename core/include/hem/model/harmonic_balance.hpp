@@ -6,7 +6,6 @@
 //                                                            energy-equivalent damping, Eq. 45)
 //   turbulent track friction      -> the fundamental of max(laminar, s Blasius) by quadrature
 //   decoupler contact (dead zone) -> kc [1 - (2/pi)(asin r + r sqrt(1 - r^2))], r = h / X
-//                                    (X the membrane's amplitude: a compliant one's own)
 //   entrained air Ku V/(1+|V|/V0) -> Ku N(|V| / V0), N by quadrature
 // and the amplitudes the coefficients depend on (track, membrane, chamber volume) are solved
 // by Newton on the amplitude map. With no nonlinear effect this is the equivalent-linear model
@@ -29,10 +28,9 @@ struct HarmonicBalanceSolution {
   std::complex<double> decoupler_amplitude_m;  // Xd, 0 without a decoupler
   std::complex<double> membrane_amplitude_m;   // Xm of a compliant membrane (effects.hpp), else Xd
   int iterations = 0;                          // Newton steps on the amplitudes
-  // The solved amplitudes (track |Y2|, decoupler fluid |Xd|, volume |V|, compliant membrane
-  // |Xm|; 0 where a term is absent): a start for the next solve at nearby parameters
-  // (HarmonicBalanceModel::solve).
-  std::array<double, 4> amplitudes{};
+  // The solved amplitudes (track |Y2|, membrane |Xd|, volume |V|; 0 where a term is absent):
+  // a start for the next solve at nearby parameters (HarmonicBalanceModel::solve).
+  std::array<double, 3> amplitudes{};
 };
 
 class HarmonicBalanceModel {
@@ -49,7 +47,7 @@ class HarmonicBalanceModel {
   // which Newton starts; where it does not converge from there, the solve starts afresh. The
   // answer is the same to Newton's tolerance (1e-13 of the amplitudes), found in fewer steps.
   HarmonicBalanceSolution solve(double frequency_hz, double amplitude_m,
-                                const std::array<double, 4>* start = nullptr) const;
+                                const std::array<double, 3>* start = nullptr) const;
 
  private:
   MountParams params_;
