@@ -21,6 +21,7 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
   bool global_fit = true;
   std::optional<bool> decoupler;
   std::optional<long long> type1_model_id;
+  std::optional<std::string> membrane;
   if (!req.body.empty()) {
     const nlohmann::json request_json = json_body(req);
     JsonObjectReader body(request_json, "request body");
@@ -32,10 +33,18 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     global_fit = body.optional_boolean("global_fit").value_or(true);
     decoupler = body.optional_boolean("decoupler");
     type1_model_id = body.optional_integer("type1_model_id");
+    membrane = body.optional_string("decoupler_membrane");
     body.finish();
   }
   services::IdentificationRequest request;
   request.global_fit = global_fit;
+  if (membrane) {
+    try {
+      request.decoupler_form = parse_membrane_form(*membrane);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string("request body: decoupler_membrane: ") + e.what());
+    }
+  }
   {
     auto store = context.stores.lease();
     const db::Sample stored = store->sample(id);
@@ -45,7 +54,7 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     // A type 2 or 3 sample gets its decoupler fitted unless the body says otherwise.
     request.fit_decoupler = decoupler.value_or(stored.kind == MountKind::track_decoupler ||
                                                stored.kind == MountKind::track_decoupler_plate) ||
-                            type1_model_id.has_value();
+                            type1_model_id.has_value() || membrane.has_value();
     if (type1_model_id) {
       const db::Model type1 = store->model(*type1_model_id);
       request.type1 = params_from_json(nlohmann::json::parse(type1.params_json),
@@ -106,12 +115,14 @@ void register_identify_routes(ApiRoutes& routes, ApiContext& context) {
                          "br from it), track_sample_id or track_sample_ids (Ku and Ap from those "
                          "inertia-track samples, averaged: the paper's way for an orifice), "
                          "global_fit, decoupler (also fit a decoupler membrane; default for a "
-                         "track_decoupler(_plate) sample), type1_model_id (a stored model: the "
+                         "track_decoupler(_plate) sample), decoupler_membrane (any, rigid or "
+                         "compliant: the membrane's forms tried; implies decoupler), "
+                         "type1_model_id (a stored model: the "
                          "type 1 parameters the membrane sits on)",
               .success = "as hem identify --json",
               .success_status = 201,
               .request_body = "{rubber_sample_id, track_sample_ids, global_fit, decoupler, "
-                              "type1_model_id}"},
+                              "decoupler_membrane, type1_model_id}"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                identify_sample(context, req, res);
              });

@@ -33,7 +33,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<OptionSpec, 10> kIdentifyOptions{{
+constexpr std::array<OptionSpec, 11> kIdentifyOptions{{
     {"geometry", true,
      "hem-params JSON: known geometry and fluid (Ai, li, di, rho, mu); "
      "any further key is held fixed"},
@@ -47,6 +47,9 @@ constexpr std::array<OptionSpec, 10> kIdentifyOptions{{
      "also fit a decoupler membrane (a type 2 or 3 mount: rigid Ad, ld, gap, kd, xi, or compliant "
      "ld, gap, kd, cb, mm, cf, cm) on top of the "
      "type 1 parameters (--type1, else the first --track, else this sample's own)"},
+    {"membrane", true,
+     "the decoupler membrane's forms tried: any (default; the best fit decides), rigid or "
+     "compliant; implies --decoupler"},
     {"type1", true,
      "hem-params JSON of the type 1 mount (the same track and chamber, without the "
      "decoupler): the parameters the membrane sits on; implies --decoupler"},
@@ -166,7 +169,14 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
     request.rubber_points = read_nonempty_frf_points(*path, err, "identify");
   request.global_fit = !args.has("no-fit");
   request.describing_function_correction = !args.has("no-time-domain");
-  request.fit_decoupler = args.has("decoupler") || args.has("type1");
+  request.fit_decoupler = args.has("decoupler") || args.has("type1") || args.has("membrane");
+  if (const auto form = args.value("membrane")) {
+    try {
+      request.decoupler_form = parse_membrane_form(*form);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string("--membrane: ") + e.what());
+    }
+  }
   if (const auto path = args.value("type1"))
     request.type1 = load_params_file(*path).params.complete();
   // --track A.csv,B.csv with --track-geometry GA.json,GB.json: one geometry per track file.

@@ -132,8 +132,9 @@ TEST(DecouplerIdentify, TheMembraneOfATypeTwoSampleBothWays) {
   // the given type 1 values, says why, and gets its membrane all the same, rigid.
   const auto exact_csv = test::write_rig_run(dir / "type2-exact.csv", test::rigid_type2(), 3, 0.0);
   test::write_file(dir / "type1.json", params_to_json(preset("inertia-track-216").params).dump());
-  const auto held = test::run_hem("identify " + exact_csv + " --geometry " + g + " --type1 " +
-                                  (dir / "type1.json").string() + " --no-fit --json");
+  const auto held =
+      test::run_hem("identify " + exact_csv + " --geometry " + g + " --type1 " +
+                    (dir / "type1.json").string() + " --membrane rigid --no-fit --json");
   ASSERT_EQ(held.exit_code, 0) << held.err;
   const json h = json::parse(held.out);
   EXPECT_TRUE(test::contains(h["pim"]["untrusted_reason"], "held from type1_params"));
@@ -166,7 +167,10 @@ TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
   const long long model_id = json_of(type1)["model_id"].get<long long>();
 
   const std::string path = "/api/samples/" + std::to_string(type2) + "/identify";
-  const json body{{"type1_model_id", model_id}, {"global_fit", false}};
+  // The lab knows its membrane is rigid: the compliant starts are spared (under the sanitizers
+  // they were two thirds of this test).
+  const json body{
+      {"type1_model_id", model_id}, {"global_fit", false}, {"decoupler_membrane", "rigid"}};
   const auto response = c.Post(path, body.dump(), "application/json");
   ASSERT_TRUE(response) << httplib::to_string(response.error());
   ASSERT_EQ(response->status, 201) << response->body;
@@ -177,11 +181,19 @@ TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
   EXPECT_TRUE(test::near_rel(r["decoupler"]["parameters"]["Ad_m2"]["value"].get<double>(),
                              example_rigid_membrane().Ad_m2, 0.03));
   EXPECT_EQ(r["decoupler"]["nuisances"].size(), 2u);
+  EXPECT_FALSE(r["decoupler"]["parameters"].contains("cb_m_per_n"));
 
   // Bad input: an unknown type 1 model (404), a type 1 that already holds a decoupler (the CLI:
   // exit 2, the message names it); the sample's identifications stay as they were.
   const auto before = json_of(c.Get(path + "s"))["identifications"].size();
   EXPECT_EQ(c.Post(path, R"({"type1_model_id": 999})", "application/json")->status, 404);
+  const auto soft = c.Post(path, R"({"decoupler_membrane": "soft"})", "application/json");
+  ASSERT_TRUE(soft);
+  EXPECT_EQ(soft->status, 400);
+  EXPECT_TRUE(test::contains(soft->body,
+                             "decoupler_membrane: the membrane's form must be any, "
+                             "rigid or compliant, got 'soft'"))
+      << soft->body;
   test::write_file(dir / "geometry.json", geometry.dump());
   test::write_file(dir / "with-decoupler.json",
                    params_to_json(preset("track-decoupler").params).dump());
@@ -190,6 +202,11 @@ TEST(DecouplerIdentify, OnAStoredTypeOneModelOverRest) {
                     " --type1 " + (dir / "with-decoupler.json").string() + " --no-fit");
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_TRUE(test::contains(refused.err, "already hold a decoupler")) << refused.err;
+  const auto bad_form = test::run_hem("identify " + exact_csv + " --geometry " +
+                                      (dir / "geometry.json").string() + " --membrane soft");
+  EXPECT_EQ(bad_form.exit_code, 2);
+  EXPECT_TRUE(test::contains(bad_form.err, "--membrane: the membrane's form must be"))
+      << bad_form.err;
   EXPECT_EQ(json_of(c.Get(path + "s"))["identifications"].size(), before);
 }
 

@@ -286,6 +286,25 @@ std::vector<DecouplerNuisance> fit_nuisances(std::span<const FrfPoint> points,
 
 }  // namespace
 
+std::string_view membrane_form_name(MembraneForm form) {
+  switch (form) {
+    case MembraneForm::rigid:
+      return "rigid";
+    case MembraneForm::compliant:
+      return "compliant";
+    case MembraneForm::any:
+      break;
+  }
+  return "any";
+}
+
+MembraneForm parse_membrane_form(std::string_view text) {
+  for (const auto form : {MembraneForm::any, MembraneForm::rigid, MembraneForm::compliant})
+    if (text == membrane_form_name(form)) return form;
+  throw InvalidInput("the membrane's form must be any, rigid or compliant, got '" +
+                     std::string(text) + "'");
+}
+
 DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
                                            const MountParams& type1,
                                            const DecouplerFitOptions& options) {
@@ -318,6 +337,9 @@ DecouplerIdentification identify_decoupler(std::span<const FrfPoint> measured,
       *preset("track-decoupler-plate").params.effects.decoupler, example_rigid_membrane()};
   std::array<std::optional<ModelFitResult>, 3> starts;
   parallel_for(membranes.size(), [&](std::size_t i) {
+    if (options.form != MembraneForm::any &&
+        membranes[i].compliant() != (options.form == MembraneForm::compliant))
+      return;
     MountParams p = type1;
     p.effects.decoupler = membrane_for(type1, membranes[i], peak_hz);
     try {

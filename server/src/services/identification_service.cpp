@@ -139,6 +139,7 @@ IdentificationOutcome identify_measurement(IdentificationRequest request) {
     // large-amplitude dwells, where the membrane is seated).
     const MountParams base = type1.value_or(outcome.report.samples.back().best);
     DecouplerFitOptions decoupler_options;
+    decoupler_options.form = request.decoupler_form;
     if (!request.describing_function_correction) decoupler_options.correction_passes = 0;
     outcome.decoupler =
         run([&] { return identify_decoupler(sample.points, base, decoupler_options); });

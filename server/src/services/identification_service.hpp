@@ -31,6 +31,7 @@ struct IdentificationRequest {
   // in `type1` when the lab has them, else the first track's identification, else the sample's
   // own.
   bool fit_decoupler = false;
+  MembraneForm decoupler_form = MembraneForm::any;  // the membrane's forms tried
   std::optional<MountParams> type1;
 };
 

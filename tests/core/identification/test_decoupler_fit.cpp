@@ -70,14 +70,18 @@ void expect_membrane(const DecouplerIdentification& fit, const Decoupler& truth,
 }
 
 // The membrane fitted on the exact type 1 mount from a Table 3 rig run of `truth` (1 % noise, 2 %
-// scatter of kr, br, Ap, Ku and Df).
-DecouplerIdentification fit_on_type1(const MountParams& truth, std::uint64_t seed) {
+// scatter of kr, br, Ap, Ku and Df), trying the forms `form` (the end-to-end tests,
+// test_decoupler_identify.cpp, try both on compliant data).
+DecouplerIdentification fit_on_type1(const MountParams& truth, std::uint64_t seed,
+                                     MembraneForm form = MembraneForm::any) {
   RigOptions options;
   options.noise_rel = 0.01;
   options.scatter_rel = 0.02;
   options.seed = seed;
   const auto points = estimate_frf(run_rig(truth, protocol("paper-table3"), options).dwells);
-  return identify_decoupler(points, preset("inertia-track-216").params);
+  DecouplerFitOptions fit;
+  fit.form = form;
+  return identify_decoupler(points, preset("inertia-track-216").params, fit);
 }
 
 // Numerical claims, checked in the release build (each a rig run and a fit: 20-56 s under the
@@ -120,7 +124,7 @@ TEST(DecouplerFit, ARattlingMembraneIsNotCalledDetermined) {
 // sigma scaled by the misfit: chi2/dof 4-6 here).
 TEST(DecouplerFit, TheTypeThreeMembraneWithinItsUncertainty) {
   const MountParams truth = preset("track-decoupler-plate").params;
-  const auto fit = fit_on_type1(truth, 5);
+  const auto fit = fit_on_type1(truth, 5, MembraneForm::compliant);
   std::cout << "[ type 3 ] chi2/dof " << fit.reduced_chi2 << "\n";
   EXPECT_LT(fit.reduced_chi2, 30);
   expect_membrane(fit, *truth.effects.decoupler, "type 3");
@@ -141,7 +145,7 @@ TEST(DecouplerFit, TheTypeTwoMembraneUnderADriftAndASofteningRubber) {
   MountParams truth = preset("track-decoupler").params;
   model_term("test_drift").add_example(truth, 1);
   model_term("rubber_amplitude_softening").add_example(truth, 1);
-  const auto fit = fit_on_type1(truth, 6);
+  const auto fit = fit_on_type1(truth, 6, MembraneForm::compliant);
   std::cout << "[ type 2, nuisances ] chi2/dof " << fit.reduced_chi2 << "\n";
   ASSERT_EQ(fit.nuisances.size(), 2u);
   for (const auto& n : fit.nuisances) {
@@ -158,6 +162,13 @@ TEST(DecouplerFit, TheTypeTwoMembraneUnderADriftAndASofteningRubber) {
 }
 
 #endif  // !HEM_TESTS_SANITIZED
+
+TEST(DecouplerFit, TheMembranesFormIsNamedOrRefused) {
+  for (const auto form : {MembraneForm::any, MembraneForm::rigid, MembraneForm::compliant})
+    EXPECT_EQ(parse_membrane_form(membrane_form_name(form)), form);
+  EXPECT_EQ(test::invalid_input_message([] { (void)parse_membrane_form("soft"); }),
+            "the membrane's form must be any, rigid or compliant, got 'soft'");
+}
 
 TEST(DecouplerFit, RefusesATypeOneWithADecouplerAndTooFewPoints) {
   const MountParams type2 = preset("track-decoupler").params;

@@ -14,6 +14,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hem/identification/fit_summary.hpp"
@@ -70,7 +71,15 @@ struct DecouplerIdentification {
   FitSummary summary;
 };
 
+// The membrane's forms the fit tries (effects.hpp): either, the best fit deciding, or one alone
+// (where the lab knows its mount's, or to spare the starts of the other).
+enum class MembraneForm { any, rigid, compliant };
+// "any", "rigid", "compliant"; parse_membrane_form throws InvalidInput naming them on another.
+std::string_view membrane_form_name(MembraneForm form);
+MembraneForm parse_membrane_form(std::string_view text);
+
 struct DecouplerFitOptions {
+  MembraneForm form = MembraneForm::any;
   // A fitted parameter is determined when its relative standard uncertainty is at most this.
   double determined_max_relative = 0.25;
   // Above this χ² per degree of freedom the fitted model does not describe the data and no
