@@ -49,8 +49,8 @@ constexpr MountParams make(double Ku, double Ai, double li, double di, double Df
 //    at 0.1 mm (the family's least, of those found, is 543), so that a cage of 1.5 cm^3 leaves
 //    Case 2 free;
 //  - the Case 1 peak loss angle (38 degrees, type 2) fixes the cage's free volume Ad h: the
-//    membrane seats for part of each cycle at 0.4-1 mm, more the smaller the gap (49.7 degrees
-//    at h 1.0 mm, 40.3 at 2.0, 35.5 at 2.3);
+//    membrane seats for part of each cycle at 0.4-1 mm, more the smaller the gap (52.3 degrees
+//    at h 1.2 mm, 40.3 at 2.0, 35.5 at 2.3);
 //  - free: Ad (with no quadratic loss the model sees Ad h, M1 = rho ld / Ad and the others per
 //    Ad^2, not Ad itself), taken as a 30 mm membrane, and the cage's kc (it trades with the gap
 //    once the membrane is seated), taken 5 times as stiff as the chamber per volume (kc / Ad^2):
