@@ -3,7 +3,6 @@
 #include <initializer_list>
 
 #include "hem/model/decoupler.hpp"
-#include "hem/model/presets.hpp"
 #include "term_support.hpp"
 #include "terms.hpp"
 
@@ -65,7 +64,7 @@ EffectCandidate make_candidate() {
   c.starts = 2;
   c.dear = true;  // the membrane's contact: 60 % of a hidden mass's diagnosis
   c.add = [](MountParams& p, const CandidateContext&, int variant) {
-    // The type-2 membrane of the presets, its fluid length set for a resonance of 120 or 200 Hz.
+    // The catalogue's example membrane, its fluid length set for a resonance of 120 or 200 Hz.
     Decoupler d = kExampleMembrane;
     d.ld_m = decoupler_length_for(p, d, variant == 0 ? 120.0 : 200.0);
     p.effects.decoupler = d;

@@ -8,6 +8,7 @@
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
+#include "model/membrane_link.hpp"
 
 namespace hem {
 namespace {
@@ -78,13 +79,6 @@ double track_friction_gain(const Constants& c, double U) {
   return laminar_part + 4.0 / (units::kPi * U) * c.blasius * std::pow(U, 1.75) * turbulent_integral;
 }
 
-// Describing function of the dead-zone contact spring kc (|x| - h) beyond the half-gap h.
-double contact_gain(const Decoupler& d, double X) {
-  if (X <= d.gap_m) return 0;
-  const double r = d.gap_m / X;
-  return d.kc_n_per_m * (1.0 - 2.0 / units::kPi * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
-}
-
 class OneHarmonicBalance {
  public:
   OneHarmonicBalance(const MountParams& p, const TermContributions& terms, double frequency_hz,
@@ -128,20 +122,11 @@ class OneHarmonicBalance {
     Linear s;
     Complex follows = 1.0;  // Xm / Xd
     if (const auto& d = t_.decoupler) {
-      // The membrane's force per displacement of xd (effects.hpp), the cage's on xd: rigid, the
-      // membrane with the fluid; compliant, the compliance kb in series with the membrane's rigid
-      // motion, Xm = kb Xd / (kb + own).
-      const Complex own(d->kd_n_per_m - d->mm_kg * w * w, w * d->cm_ns_per_m);
-      const Complex cage(contact_gain(*d, a[1]), w * d->cf_ns_per_m);
-      Complex link = own + cage;
-      if (d->compliant()) {
-        const double kb = 1.0 / d->cb_m_per_n;
-        follows = kb / (kb + own);
-        link = cage + own * follows;
-      }
+      const detail::MembraneLink link = detail::membrane_link(*d, w, a[1]);
+      follows = link.follows;
       const Complex membrane =
           Complex(-rho * d->ld_m * w * w, w * 0.5 * rho * d->xi * kQuadraticGain * w * a[1]) +
-          link / d->Ad_m2;
+          link.force_per_m / d->Ad_m2;
       // [track, bulk Ad; bulk Ai, membrane + bulk Ad] [Y2; Xd] = load [1; 1]
       const Complex a11 = track, a12 = bulk * d->Ad_m2, a21 = bulk * p_.Ai_m2,
                     a22 = membrane + bulk * d->Ad_m2;

@@ -13,6 +13,7 @@
 #include "hem/support/error.hpp"
 #include "hem/support/step_budget.hpp"
 #include "hem/support/units.hpp"
+#include "model/membrane_link.hpp"
 #include "model/mount_dynamics.hpp"
 #include "model/periodic_response.hpp"
 
@@ -235,24 +236,10 @@ DecouplerStart decoupler_start(const MountParams& p, double frequency_hz, double
     // p2 - p1 = -(Ku + Kl)(Ai Y2 + Ad Xd) + Ku Ap Y1.
     const Complex track =
         rho * p.li_m * Complex(-w * w, w * (laminar + local * quadratic * w * y2));
-    double contact = 0;  // the cage's, on xd (effects.hpp)
-    if (xd > d.gap_m) {
-      const double r = d.gap_m / xd;
-      contact =
-          d.kc_n_per_m * (1.0 - 2.0 / units::kPi * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
-    }
-    // The membrane's force per displacement of xd: rigid, the membrane itself; compliant, the
-    // compliance in series with its rigid motion (Xm = kb Xd / (kb + own)).
-    const Complex own(d.kd_n_per_m - d.mm_kg * w * w, w * d.cm_ns_per_m);
-    const Complex cage(contact, w * d.cf_ns_per_m);
-    Complex link = own + cage, follows = 1.0;
-    if (d.compliant()) {
-      const double kb = 1.0 / d.cb_m_per_n;
-      follows = kb / (kb + own);
-      link = cage + own * follows;
-    }
+    const detail::MembraneLink link = detail::membrane_link(d, w, xd);
     const Complex membrane =
-        Complex(-rho * d.ld_m * w * w, w * 0.5 * rho * d.xi * quadratic * w * xd) + link / d.Ad_m2;
+        Complex(-rho * d.ld_m * w * w, w * 0.5 * rho * d.xi * quadratic * w * xd) +
+        link.force_per_m / d.Ad_m2;
     const double bulk = p.Ku_n_per_m5 + Kl;
     // [track + bulk Ai, bulk Ad; bulk Ai, membrane + bulk Ad] [Y2; Xd] = Ku Ap Y1 [1; 1]
     // by Cramer's rule.
@@ -262,7 +249,7 @@ DecouplerStart decoupler_start(const MountParams& p, double frequency_hz, double
     const Complex det = a11 * a22 - a12 * a21;
     Y2 = load * (a22 - a12) / det;
     Xd = load * (a11 - a21) / det;
-    Xm = follows * Xd;
+    Xm = link.follows * Xd;
     const double relax = iteration == 0 ? 1.0 : 0.5;
     y2 += relax * (std::abs(Y2) - y2);
     xd += relax * (std::abs(Xd) - xd);
