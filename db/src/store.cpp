@@ -28,21 +28,8 @@ void throw_not_found(std::string_view what, Id id) {
   throw hem::NotFound(text);
 }
 
-}  // namespace detail
-
-namespace {
-
-using detail::kGeometryColumns;
-
-std::string geometry_column_list() {
-  std::string list;
-  for (const auto column : kGeometryColumns)
-    list.append(column).append(", ");
-  return list;
-}
-
 // id, name, kind, notes, the geometry, effects_json, created, updated: read by read_sample().
-std::string sample_columns(std::string_view table_prefix = "") {
+std::string sample_columns(std::string_view table_prefix) {
   std::string columns;
   for (std::string_view column : {"id", "name", "kind", "notes"})
     columns.append(table_prefix).append(column).append(", ");
@@ -53,8 +40,6 @@ std::string sample_columns(std::string_view table_prefix = "") {
   columns.append(table_prefix).append("updated_at_unix_ms");
   return columns;
 }
-constexpr int kSampleColumnCount = 4 + static_cast<int>(kGeometryColumns.size()) + 3;
-
 Sample read_sample(const Statement& row) {
   Sample sample;
   int column = 0;
@@ -68,6 +53,30 @@ Sample read_sample(const Statement& row) {
   sample.created_at = detail::from_unix_ms(row.column_int64(column++));
   sample.updated_at = detail::from_unix_ms(row.column_int64(column++));
   return sample;
+}
+
+SampleSummary read_sample_summary(const Statement& row) {
+  SampleSummary summary;
+  summary.sample = read_sample(row);
+  summary.run_count = row.column_int64(kSampleColumnCount);
+  summary.last_change_at = from_unix_ms(row.column_int64(kSampleColumnCount + 1));
+  return summary;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::kGeometryColumns;
+using detail::kSampleColumnCount;
+using detail::read_sample;
+using detail::sample_columns;
+
+std::string geometry_column_list() {
+  std::string list;
+  for (const auto column : kGeometryColumns)
+    list.append(column).append(", ");
+  return list;
 }
 
 // NaN would be stored as NULL (SQLite has no NaN) and read back as "not given"; infinities are
@@ -150,31 +159,19 @@ Sample Store::create_sample(const NewSample& new_sample) {
 }
 
 std::vector<SampleSummary> Store::list_samples() {
-  // The last change is the latest time of the sample or of anything stored under it.
-  std::string sql = "SELECT ";
-  sql.append(sample_columns("s."));
-  sql.append(R"(,
-      (SELECT COUNT(*) FROM runs WHERE sample_id = s.id),
-      MAX(s.updated_at_unix_ms,
-          COALESCE((SELECT MAX(created_at_unix_ms) FROM runs WHERE sample_id = s.id), 0),
-          COALESCE((SELECT MAX(created_at_unix_ms) FROM identifications WHERE sample_id = s.id), 0),
-          COALESCE((SELECT MAX(created_at_unix_ms) FROM models WHERE sample_id = s.id), 0),
-          COALESCE((SELECT MAX(created_at_unix_ms) FROM diagnoses WHERE sample_id = s.id), 0))
-    FROM samples AS s ORDER BY s.id)");
-  auto statement = connection_.prepare(sql);
+  // The run count and the last change are kept by triggers (003_lab_scale.sql).
+  auto statement = connection_.prepare("SELECT " + sample_columns("s.") +
+                                       ", s.run_count, s.last_change_at_unix_ms FROM samples AS s "
+                                       "ORDER BY s.id");
   std::vector<SampleSummary> summaries;
-  while (statement.step()) {
-    SampleSummary summary;
-    summary.sample = read_sample(statement);
-    summary.run_count = statement.column_int64(kSampleColumnCount);
-    summary.last_change_at = detail::from_unix_ms(statement.column_int64(kSampleColumnCount + 1));
-    summaries.push_back(std::move(summary));
-  }
+  while (statement.step())
+    summaries.push_back(detail::read_sample_summary(statement));
   return summaries;
 }
 
 Sample Store::sample(Id id) {
-  auto statement = connection_.prepare("SELECT " + sample_columns() + " FROM samples WHERE id = ?");
+  auto statement =
+      connection_.prepare("SELECT " + sample_columns("") + " FROM samples WHERE id = ?");
   statement.bind_int64(1, id);
   if (!statement.step()) detail::throw_not_found("sample", id);
   return read_sample(statement);

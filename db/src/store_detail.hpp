@@ -28,6 +28,13 @@ inline constexpr std::array<std::string_view, 13> kGeometryColumns{
     "kr_n_per_m", "br_ns_per_m", "mr_kg",         "Ap_m2",   "Ku_n_per_m5", "Kl_n_per_m5", "Ai_m2",
     "li_m",       "di_m",        "rho_kg_per_m3", "mu_pa_s", "Df",          "xi_d"};
 
+// The samples' columns as read_sample() reads them (`table_prefix` "s." or ""), their count, and
+// the summary's two after them (run_count, last_change_at_unix_ms).
+std::string sample_columns(std::string_view table_prefix);
+inline constexpr int kSampleColumnCount = 4 + static_cast<int>(kGeometryColumns.size()) + 3;
+Sample read_sample(const Statement& row);
+SampleSummary read_sample_summary(const Statement& row);
+
 // "context: message" as hem::InvalidInput.
 [[noreturn]] void throw_invalid(std::string_view context, std::string_view message);
 

@@ -6,6 +6,7 @@
 #include "hem/support/error.hpp"
 #include "hem_db/store.hpp"
 #include "hem_db/transaction.hpp"
+#include "page_of_sample.hpp"
 #include "store_detail.hpp"
 
 namespace hem::db {
@@ -111,6 +112,13 @@ Identification Store::add_identification(Id sample_id, const NewIdentification& 
   return identification;
 }
 
+Page<Identification> Store::identifications_of_sample(Id sample_id, const PageRequest& page) {
+  Transaction snapshot(connection_, TransactionMode::deferred);
+  require_sample(sample_id);
+  return detail::page_of_sample(connection_, kIdentificationSelect, "identifications", sample_id,
+                                page, read_identification);
+}
+
 std::vector<Identification> Store::identifications_of_sample(Id sample_id) {
   Transaction snapshot(connection_, TransactionMode::deferred);
   require_sample(sample_id);
@@ -143,10 +151,24 @@ Model Store::add_model(Id sample_id, const NewModel& new_one) {
   return model;
 }
 
+Page<Model> Store::models_of_sample(Id sample_id, const PageRequest& page) {
+  Transaction snapshot(connection_, TransactionMode::deferred);
+  require_sample(sample_id);
+  return detail::page_of_sample(connection_, kModelSelect, "models", sample_id, page, read_model);
+}
+
 std::vector<Model> Store::models_of_sample(Id sample_id) {
   Transaction snapshot(connection_, TransactionMode::deferred);
   require_sample(sample_id);
   return select_of_sample(connection_, kModelSelect, sample_id, read_model);
+}
+
+std::optional<Model> Store::latest_model_of_sample(Id sample_id) {
+  auto statement = connection_.prepare(std::string(kModelSelect) +
+                                       "WHERE sample_id = ? ORDER BY id DESC LIMIT 1");
+  statement.bind_int64(1, sample_id);
+  if (!statement.step()) return std::nullopt;
+  return read_model(statement);
 }
 
 Model Store::model(Id id) {
@@ -172,6 +194,13 @@ Diagnosis Store::add_diagnosis(Id sample_id, const NewDiagnosis& new_one) {
   diagnosis.id = connection_.last_insert_rowid();
   transaction.commit();
   return diagnosis;
+}
+
+Page<Diagnosis> Store::diagnoses_of_sample(Id sample_id, const PageRequest& page) {
+  Transaction snapshot(connection_, TransactionMode::deferred);
+  require_sample(sample_id);
+  return detail::page_of_sample(connection_, kDiagnosisSelect, "diagnoses", sample_id, page,
+                                read_diagnosis);
 }
 
 std::vector<Diagnosis> Store::diagnoses_of_sample(Id sample_id) {

@@ -10,7 +10,9 @@
 #include "hem/support/units.hpp"
 #include "hem_db/signal_blob.hpp"
 #include "hem_db/store.hpp"
+#include "hem_db/time_codec.hpp"
 #include "hem_db/transaction.hpp"
+#include "page_of_sample.hpp"
 #include "store_detail.hpp"
 
 namespace hem::db {
@@ -53,7 +55,8 @@ constexpr std::string_view kDwellColumns = R"(d.id, d.position, d.amplitude_m, d
     d.k_n_per_m, d.k2_n_per_m, d.k_uncertainty_n_per_m, d.k2_uncertainty_n_per_m, d.thd,
     d.n_periods, d.flags, d.first_line, d.sample_count)";
 constexpr int kDwellColumnCount = 13;
-constexpr std::string_view kSignalColumns = ", d.time_s, d.displacement_m, d.force_n";
+constexpr std::string_view kSignalColumns =
+    ", d.time_s, d.displacement_m, d.force_n, d.time_s_packed";
 
 std::vector<std::string> split_flags(const std::string& text) {
   std::vector<std::string> flags;
@@ -80,12 +83,16 @@ StoredDwell read_dwell(const Statement& row, SignalsWanted signals) {
   point.flags = split_flags(row.column_text(10));
   const auto first_line = static_cast<std::size_t>(row.column_int64(11));
   dwell.sample_count = static_cast<std::size_t>(row.column_int64(12));
-  if (signals == SignalsWanted::include && !row.is_null(kDwellColumnCount)) {
+  if (signals == SignalsWanted::include && !row.is_null(kDwellColumnCount + 1)) {
     DwellSignals& stored = dwell.signals.emplace();
     stored.amplitude_m = point.amplitude_m;
     stored.frequency_hz = point.frequency_hz;
     stored.first_line = first_line;
-    stored.time_s = decode_float64_le(row.column_blob_view(kDwellColumnCount));
+    if (row.is_null(kDwellColumnCount)) {  // packed (time_codec.hpp)
+      stored.time_s = unpack_times(row.column_blob_view(kDwellColumnCount + 3), dwell.sample_count);
+    } else {
+      stored.time_s = decode_float64_le(row.column_blob_view(kDwellColumnCount));
+    }
     stored.displacement_m = decode_float64_le(row.column_blob_view(kDwellColumnCount + 1));
     stored.force_n = decode_float64_le(row.column_blob_view(kDwellColumnCount + 2));
   }
@@ -214,8 +221,8 @@ RunSummary Store::add_run(Id sample_id, const NewRun& new_run) {
   auto insert_dwell = connection_.prepare(
       "INSERT INTO dwells (run_id, position, amplitude_m, frequency_hz, k_n_per_m, k2_n_per_m, "
       "k_uncertainty_n_per_m, k2_uncertainty_n_per_m, thd, n_periods, flags, first_line, "
-      "sample_count, time_s, displacement_m, force_n) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "sample_count, time_s, displacement_m, force_n, time_s_packed) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   auto insert_extra =
       connection_.prepare("INSERT INTO dwell_extras (dwell_id, name, value) VALUES (?, ?, ?)");
   for (std::size_t position = 0; position < new_run.dwells.size(); ++position) {
@@ -240,11 +247,17 @@ RunSummary Store::add_run(Id sample_id, const NewRun& new_run) {
         const DwellSignals& signals = *dwell.signals;
         insert_dwell.bind_int64(12, static_cast<std::int64_t>(signals.first_line))
             .bind_int64(13, static_cast<std::int64_t>(signals.time_s.size()))
-            .bind_blob(14, encode_float64_le(signals.time_s))
             .bind_blob(15, encode_float64_le(signals.displacement_m))
             .bind_blob(16, encode_float64_le(signals.force_n));
+        // The times packed (time_codec.hpp) where that is smaller: 1 byte a sample on a rig's
+        // uniform clock; float64 for a clock so irregular that it packs no smaller.
+        auto packed = pack_times(signals.time_s);
+        if (packed.size() < 8 * signals.time_s.size())
+          insert_dwell.bind_blob(17, packed);
+        else
+          insert_dwell.bind_blob(14, encode_float64_le(signals.time_s));
       } else {
-        insert_dwell.bind_int64(12, 0).bind_int64(13, 0);  // 14-16 stay NULL
+        insert_dwell.bind_int64(12, 0).bind_int64(13, 0);  // 14-17 stay NULL
       }
       insert_dwell.run();
       const Id dwell_id = connection_.last_insert_rowid();
@@ -274,6 +287,18 @@ std::vector<RunSummary> Store::runs_of_sample(Id sample_id) {
     run.metadata = read_metadata(metadata_of_run, run.id);
     runs.push_back(std::move(run));
   }
+  return runs;
+}
+
+Page<RunSummary> Store::runs_of_sample(Id sample_id, const PageRequest& page) {
+  Transaction snapshot(connection_, TransactionMode::deferred);
+  require_sample(sample_id);
+  auto runs =
+      detail::page_of_sample(connection_, "SELECT " + std::string(kRunColumns) + " FROM runs ",
+                             "runs", sample_id, page, read_run_summary);
+  auto metadata_of_run = connection_.prepare(kMetadataOfRun);
+  for (RunSummary& run : runs.rows)
+    run.metadata = read_metadata(metadata_of_run, run.id);
   return runs;
 }
 

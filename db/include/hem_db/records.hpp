@@ -168,4 +168,45 @@ struct Diagnosis {
   Timestamp created_at;
 };
 
+// ---- pages of a list --------------------------------------------------------------------------
+// A lab's store holds 10^5 samples: every list is read a page at a time, through an index
+// (003_lab_scale.sql), either from an offset or after the last row of the previous page (a
+// keyset cursor: its cost does not grow with the depth of the page).
+
+inline constexpr std::int64_t kMaxPageLimit = 1000;
+
+// The sort key of the last row of a page, for the next page of the same sort.
+struct PageCursor {
+  std::int64_t key_int = 0;  // a time in Unix ms, when the sort is by one
+  std::string key_text;      // the name, when the sort is by it
+  Id id = 0;                 // the tie-break of every sort
+};
+
+struct PageRequest {
+  std::int64_t limit = 100;  // 1 ... kMaxPageLimit
+  std::int64_t offset = 0;   // rows skipped (with no cursor)
+  std::optional<PageCursor> after;
+  bool descending = false;
+};
+
+template <typename Row>
+struct Page {
+  std::vector<Row> rows;
+  std::int64_t total = 0;          // rows of the whole list (its filters applied)
+  std::optional<PageCursor> next;  // set when rows follow this page
+};
+
+enum class SampleOrder { id, name, created, last_change };
+
+struct SampleQuery {
+  std::string name_contains;  // "" = any; case-insensitive
+  std::optional<MountKind> kind;
+  // Half-open ranges [from, before) of the creation and of the last change.
+  std::optional<Timestamp> created_from, created_before;
+  std::optional<Timestamp> changed_from, changed_before;
+  std::optional<std::int64_t> min_runs;  // samples with at least this many runs
+  SampleOrder order = SampleOrder::id;
+  PageRequest page;
+};
+
 }  // namespace hem::db

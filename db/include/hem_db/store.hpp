@@ -8,6 +8,7 @@
 // Like its Connection, a Store is used by one thread at a time; open one per thread.
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "hem/measurement/measurement.hpp"
@@ -25,7 +26,9 @@ class Store {
 
   // ---- samples
   Sample create_sample(const NewSample& sample);
-  std::vector<SampleSummary> list_samples();  // by id
+  std::vector<SampleSummary> list_samples();  // by id, all of them (tests, small stores)
+  // One page of the samples that match the query, in its order (store_lists.cpp).
+  Page<SampleSummary> list_samples(const SampleQuery& query);
   Sample sample(Id id);
   // Returns the sample as stored after the patch.
   Sample update_sample(Id id, const SamplePatch& patch);
@@ -36,6 +39,7 @@ class Store {
   // Stores the run with all its dwells in one transaction; returns its summary.
   RunSummary add_run(Id sample_id, const NewRun& run);
   std::vector<RunSummary> runs_of_sample(Id sample_id);  // by id (upload order)
+  Page<RunSummary> runs_of_sample(Id sample_id, const PageRequest& page);
   Run run(Id run_id, SignalsWanted signals = SignalsWanted::omit);
   // Every dwell's point of every run of the sample, by run then position.
   std::vector<FrfPoint> frf_points_of_sample(Id sample_id);
@@ -43,14 +47,18 @@ class Store {
   // ---- computed results (lists by id: oldest first)
   Identification add_identification(Id sample_id, const NewIdentification& identification);
   std::vector<Identification> identifications_of_sample(Id sample_id);
+  Page<Identification> identifications_of_sample(Id sample_id, const PageRequest& page);
   Identification identification(Id id);
 
   Model add_model(Id sample_id, const NewModel& model);
   std::vector<Model> models_of_sample(Id sample_id);
+  Page<Model> models_of_sample(Id sample_id, const PageRequest& page);
+  std::optional<Model> latest_model_of_sample(Id sample_id);
   Model model(Id id);
 
   Diagnosis add_diagnosis(Id sample_id, const NewDiagnosis& diagnosis);
   std::vector<Diagnosis> diagnoses_of_sample(Id sample_id);
+  Page<Diagnosis> diagnoses_of_sample(Id sample_id, const PageRequest& page);
   Diagnosis diagnosis(Id id);
 
   // For what the repository does not cover (and for tests that count rows).
