@@ -15,6 +15,7 @@ add_library(hem_server
   src/effect_catalogue_json.cpp
   src/diagnosis_json.cpp
   src/cli_rig.cpp
+  src/cli_samples.cpp
   src/cli_serve.cpp
   src/cli_simulate.cpp
   src/api_identify.cpp
@@ -42,7 +43,9 @@ add_library(hem_server
   src/services/fixed_points_service.cpp
   src/services/identification_service.cpp
   src/services/measured_run.cpp
+  src/services/list_service.cpp
   src/services/simulation_service.cpp
+  src/services/stored_json.cpp
 )
 add_library(hem::server ALIAS hem_server)
 target_include_directories(hem_server PUBLIC include PRIVATE src)

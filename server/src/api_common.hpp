@@ -10,6 +10,7 @@
 #include "http_common.hpp"
 #include "job_queue.hpp"
 #include "response_cache.hpp"
+#include "services/stored_json.hpp"
 #include "store_pool.hpp"
 
 namespace hem::server::http {
@@ -23,10 +24,9 @@ struct ApiContext {
   JobQueue jobs;
 };
 
-// ISO 8601 UTC with milliseconds, e.g. 2026-12-12T11:59:55.123Z.
-std::string iso_time(db::Timestamp t);
-nlohmann::json sample_json(const db::Sample& sample);
-nlohmann::json run_summary_json(const db::RunSummary& run);
+using services::iso_time;
+using services::run_summary_json;
+using services::sample_json;
 // A sample from a POST body: name, kind, notes and hem-params fields (flat or under geometry).
 db::NewSample new_sample_from(const nlohmann::json& body);
 // A CSV upload (either format) as a run; throws InvalidInput naming line and column.

@@ -17,6 +17,7 @@
 #include "hem_server/params_json.hpp"
 #include "hem_server/svg_plot.hpp"
 #include "services/diagnosis_service.hpp"
+#include "services/list_service.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -186,16 +187,17 @@ void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
                send_json(res, *job);
              });
   routes.add(Method::get, "/api/samples/{id}/diagnoses", sample_id,
-             {.summary = "stored diagnoses of a sample",
-              .success = "{diagnoses: [{id, created, cause, gain}]}"},
+             {.summary = "stored diagnoses of a sample, oldest first (sort=-id: newest first), "
+                         "a page at a time",
+              .success = "{diagnoses: [{id, created, cause, gain}], total, limit, offset, "
+                         "next_cursor, next}",
+              .query = page_query()},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
+               const db::PageRequest page = services::id_page_from(req.params);
                auto store = context.stores.lease();
-               (void)store->sample(id);
-               json list = json::array();
-               for (const auto& d : store->diagnoses_of_sample(id))
-                 list.push_back(diagnosis_summary(d));
-               send_json(res, {{"diagnoses", list}});
+               send_json(res, services::page_json("diagnoses", store->diagnoses_of_sample(id, page),
+                                                  diagnosis_summary, page, req.params, req.path));
              });
   routes.add(Method::get, "/api/diagnoses/{id}", sample_id,
              {.summary = "a stored diagnosis", .success = "the diagnosis"},
@@ -232,19 +234,22 @@ void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
                adopt_model(context, req, res);
              });
   routes.add(Method::get, "/api/samples/{id}/models", sample_id,
-             {.summary = "models of a sample", .success = "{models: [...]}"},
+             {.summary = "models of a sample, oldest first (sort=-id: newest first), a page at a "
+                         "time",
+              .success = "{models: [...], total, limit, offset, next_cursor, next}",
+              .query = page_query()},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
+               const db::PageRequest page = services::id_page_from(req.params);
                auto store = context.stores.lease();
-               (void)store->sample(id);
-               json list = json::array();
-               for (const auto& m : store->models_of_sample(id)) {
-                 list.push_back({{"id", m.id},
-                                 {"label", m.label},
-                                 {"created", iso_time(m.created_at)},
-                                 {"params", json::parse(m.params_json)}});
-               }
-               send_json(res, {{"models", list}});
+               const auto to_json = [](const db::Model& m) {
+                 return json{{"id", m.id},
+                             {"label", m.label},
+                             {"created", iso_time(m.created_at)},
+                             {"params", json::parse(m.params_json)}};
+               };
+               send_json(res, services::page_json("models", store->models_of_sample(id, page),
+                                                  to_json, page, req.params, req.path));
              });
 }
 

@@ -10,6 +10,7 @@
 #include "hem_server/json_body.hpp"
 #include "hem_server/params_json.hpp"
 #include "services/identification_service.hpp"
+#include "services/list_service.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -95,20 +96,23 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
 void register_identify_routes(ApiRoutes& routes, ApiContext& context) {
   const std::vector<PathParameter> sample_id{integer_parameter("id")};
   routes.add(Method::get, "/api/samples/{id}/identifications", sample_id,
-             {.summary = "stored identifications of a sample, newest last",
-              .success = "{identifications: [...]}"},
+             {.summary = "stored identifications of a sample, oldest first (sort=-id: newest "
+                         "first), a page at a time",
+              .success = "{identifications: [...], total, limit, offset, next_cursor, next}",
+              .query = page_query()},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const long long id = path_id(req);
+               const db::PageRequest page = services::id_page_from(req.params);
                auto store = context.stores.lease();
-               (void)store->sample(id);
-               nlohmann::json list = nlohmann::json::array();
-               for (const auto& i : store->identifications_of_sample(id)) {
+               const auto to_json = [](const db::Identification& i) {
                  nlohmann::json result = nlohmann::json::parse(i.result_json);
                  result["identification_id"] = i.id;
                  result["created"] = iso_time(i.created_at);
-                 list.push_back(result);
-               }
-               send_json(res, {{"identifications", list}});
+                 return result;
+               };
+               send_json(res, services::page_json("identifications",
+                                                  store->identifications_of_sample(id, page),
+                                                  to_json, page, req.params, req.path));
              });
   routes.add(Method::post, "/api/samples/{id}/identify", sample_id,
              {.summary = "the paper's PIM and the global fit; body may name rubber_sample_id (kr, "

@@ -162,7 +162,9 @@ void register_rig_routes(ApiRoutes& routes, ApiContext& context) {
 void seed_demo_data(ApiContext& context, std::ostream* log) {
   {
     auto store = context.stores.lease();
-    if (!store->list_samples().empty()) return;
+    db::SampleQuery any;
+    any.page.limit = 1;
+    if (store->list_samples(any).total > 0) return;
   }
   // The paper's Table 2: two samples of every configuration, a few percent apart.
   struct Configuration {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "services/list_service.hpp"
+
 namespace hem::server::http {
 namespace {
 
@@ -72,6 +74,26 @@ std::string_view to_string(Method method) {
   throw std::logic_error("unknown HTTP method");
 }
 
+std::vector<QueryParameter> page_query(bool samples) {
+  std::vector<QueryParameter> query{
+      {"limit", "rows a page, 1-1000 (default 100)"},
+      {"offset", "rows skipped (or cursor)"},
+      {"cursor", "the next_cursor of the previous page (or offset)"},
+      {"sort", samples ? "id (default), name, created or changed; a leading - for descending"
+                       : "id (oldest first, the default) or -id (newest first)"}};
+  if (samples) {
+    query.insert(query.end(),
+                 {{"name_contains", "samples whose name contains this text (any case)"},
+                  {"kind", "samples of this kind"},
+                  {"created_from", "created at or after this ISO 8601 date or UTC time"},
+                  {"created_before", "created before this date or time"},
+                  {"changed_from", "last changed at or after this date or time"},
+                  {"changed_before", "last changed before this date or time"},
+                  {"min_runs", "samples with at least this many runs"}});
+  }
+  return query;
+}
+
 PathParameter integer_parameter(std::string name) {
   return {std::move(name), "integer", R"(\d+)", {}, "1"};
 }
@@ -125,6 +147,19 @@ void ApiRoutes::add(Method method, std::string path, std::vector<PathParameter> 
     }
   }
   const std::string regex = pattern(path, parameters);
+  // A query parameter the route does not take is refused, not ignored (a misspelt `limit`
+  // would otherwise answer the default page as if it were the one asked for).
+  std::vector<std::string> known;
+  for (const auto& q : operation.query)
+    known.push_back(q.name);
+  std::string where(to_string(method));
+  std::transform(where.begin(), where.end(), where.begin(), [](char c) { return c - 'a' + 'A'; });
+  handler = [known = std::move(known), where = where + " " + path, handler = std::move(handler)](
+                const httplib::Request& req, httplib::Response& res) {
+    const std::vector<std::string_view> names(known.begin(), known.end());
+    services::require_known_parameters(req.params, names, where);
+    handler(req, res);
+  };
   switch (method) {
     case Method::get:
       server_.Get(regex, std::move(handler));

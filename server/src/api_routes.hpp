@@ -50,6 +50,10 @@ struct Route {
   Operation operation;
 };
 
+// The query of a paged list (services/list_service.hpp): limit, offset, cursor, sort, and for
+// the sample list its filters.
+std::vector<QueryParameter> page_query(bool samples = false);
+
 class ApiRoutes {
  public:
   explicit ApiRoutes(httplib::Server& server) : server_(server) {}

@@ -22,32 +22,12 @@
 #include "hem_server/property_plot.hpp"
 #include "hem_server/svg_plot.hpp"
 #include "services/fixed_points_service.hpp"
+#include "services/list_service.hpp"
 #include "services/measured_run.hpp"
 
 namespace hem::server::http {
 
-std::string iso_time(db::Timestamp t) {
-  const auto seconds = std::chrono::time_point_cast<std::chrono::seconds>(t);
-  const std::time_t tt = std::chrono::system_clock::to_time_t(seconds);
-  std::tm tm{};
-  gmtime_r(&tt, &tm);
-  char buffer[40];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
-  const auto ms = (t - seconds).count();
-  char out[48];
-  std::snprintf(out, sizeof out, "%s.%03lldZ", buffer, static_cast<long long>(ms));
-  return out;
-}
-
 namespace {
-
-nlohmann::json geometry_json(const PartialMountParams& geometry) {
-  nlohmann::json out = nlohmann::json::object();
-  for (const auto key : params_keys()) {
-    if (const auto& v = field_by_key(geometry, key)) out[std::string(key)] = *v;
-  }
-  return out;
-}
 
 // Splits a sample body into its own fields and hem-params fields (flat, or under "geometry").
 struct SampleFields {
@@ -100,8 +80,8 @@ std::string plot_body(db::Store& store, long long id, Property property, bool lo
   const db::Sample sample = store.sample(id);
   const std::vector<FrfPoint> points = store.frf_points_of_sample(id);
   if (points.empty()) throw NotFound("sample " + std::to_string(id) + " has no dwells yet");
-  const auto models = store.models_of_sample(id);
-  const std::string latest_model = models.empty() ? "" : models.back().params_json;
+  const auto latest = store.latest_model_of_sample(id);
+  const std::string latest_model = latest ? latest->params_json : "";
   const FixedPointReport fixed = find_fixed_points(points);
   const std::vector<FrfPoint> model = model_curves(sample, latest_model, points);
   PropertyPlotInput input;
@@ -115,32 +95,6 @@ std::string plot_body(db::Store& store, long long id, Property property, bool lo
 }
 
 }  // namespace
-
-nlohmann::json sample_json(const db::Sample& s) {
-  nlohmann::json out = {{"id", s.id},
-                        {"name", s.name},
-                        {"kind", to_string(s.kind)},
-                        {"notes", s.notes},
-                        {"geometry", geometry_json(s.geometry)},
-                        {"created_at", iso_time(s.created_at)},
-                        {"updated_at", iso_time(s.updated_at)}};
-  if (!s.effects_json.empty()) out["effects"] = nlohmann::json::parse(s.effects_json);
-  return out;
-}
-
-nlohmann::json run_summary_json(const db::RunSummary& r) {
-  return {{"id", r.id},
-          {"sample_id", r.sample_id},
-          {"protocol", r.protocol},
-          {"source", to_string(r.source)},
-          {"format", r.format},
-          {"file_name", r.file_name},
-          {"file_sha256", r.file_sha256_hex},
-          {"file_size_bytes", r.file_size_bytes},
-          {"metadata", r.metadata},
-          {"dwell_count", r.dwell_count},
-          {"created_at", iso_time(r.created_at)}};
-}
 
 db::NewSample new_sample_from(const nlohmann::json& body) {
   const SampleFields fields = sample_fields(body, false);
@@ -188,20 +142,15 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
 
 void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
   const std::vector<PathParameter> sample_id{integer_parameter("id")};
-  routes.add(
-      Method::get, "/api/samples", {},
-      {.summary = "list samples (kind, run count, last change)", .success = "{samples: [...]}"},
-      [&context](const httplib::Request&, httplib::Response& res) {
-        auto store = context.stores.lease();
-        nlohmann::json list = nlohmann::json::array();
-        for (const auto& summary : store->list_samples()) {
-          nlohmann::json entry = sample_json(summary.sample);
-          entry["run_count"] = summary.run_count;
-          entry["last_change_at"] = iso_time(summary.last_change_at);
-          list.push_back(std::move(entry));
-        }
-        send_json(res, {{"samples", list}});
-      });
+  routes.add(Method::get, "/api/samples", {},
+             {.summary = "samples a page at a time (kind, run count, last change), filtered and "
+                         "sorted",
+              .success = "{samples: [...], total, limit, offset, next_cursor, next}",
+              .query = page_query(true)},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               auto store = context.stores.lease();
+               send_json(res, services::sample_list_json(*store, req.params));
+             });
   routes.add(Method::post, "/api/samples", {},
              {.summary = "create a sample: name, kind (rubber, inertia_track, orifice, "
                          "orifice_plate, track_decoupler, track_decoupler_plate), notes, geometry "
@@ -215,15 +164,21 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
                send_json(res, sample_json(store->create_sample(sample)), 201);
              });
   routes.add(Method::get, "/api/samples/{id}", sample_id,
-             {.summary = "one sample with its runs", .success = "the sample"},
+             {.summary = "one sample with the first page of its runs (runs_total, runs_next: "
+                         "GET /api/samples/{id}/runs pages on)",
+              .success = "the sample"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                auto store = context.stores.lease();
                const db::Sample sample = store->sample(path_id(req));
                nlohmann::json out = sample_json(sample);
-               nlohmann::json runs = nlohmann::json::array();
-               for (const auto& run : store->runs_of_sample(sample.id))
-                 runs.push_back(run_summary_json(run));
-               out["runs"] = runs;
+               const std::string runs_path = "/api/samples/" + std::to_string(sample.id) + "/runs";
+               const db::PageRequest first_page;
+               nlohmann::json runs =
+                   services::page_json("runs", store->runs_of_sample(sample.id, first_page),
+                                       run_summary_json, first_page, {}, runs_path);
+               out["runs"] = std::move(runs["runs"]);
+               out["runs_total"] = runs["total"];
+               out["runs_next"] = runs["next"];
                send_json(res, out);
              });
   routes.add(Method::patch, "/api/samples/{id}", sample_id,
@@ -281,13 +236,15 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
         send_json(res, run_summary_json(store->add_run(id, run)), 201);
       });
   routes.add(Method::get, "/api/samples/{id}/runs", sample_id,
-             {.summary = "runs of a sample", .success = "{runs: [...]}"},
+             {.summary = "runs of a sample, a page at a time",
+              .success = "{runs: [...], total, limit, offset, next_cursor, next}",
+              .query = page_query()},
              [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               const db::PageRequest page = services::id_page_from(req.params);
                auto store = context.stores.lease();
-               nlohmann::json list = nlohmann::json::array();
-               for (const auto& run : store->runs_of_sample(path_id(req)))
-                 list.push_back(run_summary_json(run));
-               send_json(res, {{"runs", list}});
+               send_json(res, services::page_json("runs", store->runs_of_sample(id, page),
+                                                  run_summary_json, page, req.params, req.path));
              });
   routes.add(Method::get, "/api/runs/{id}", sample_id,
              {.summary = "a run and its dwells",

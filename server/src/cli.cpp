@@ -32,6 +32,7 @@ constexpr std::string_view kHelp =
     "  identify   fn, Ku, Ap, kr, br, Df by the paper's PIM, corrected, and a global fit\n"
     "  diagnose   what the model gets wrong, its cause (hem effects), the extended model, gain\n"
     "  effects    what the paper's model leaves out: ids, physics, parameters, units, ranges\n"
+    "  samples    the samples of a hem database, a page at a time (as GET /api/samples)\n"
     "  serve      the web dashboard and REST API on SQLite\n"
     "  presets    list the paper's samples; `hem presets NAME` prints one as hem-params JSON\n"
     "\n"
@@ -123,6 +124,7 @@ int dispatch(std::span<const std::string> all_args, std::ostream& out, std::ostr
   if (command == "identify") return identify_command(rest, out, err);
   if (command == "diagnose") return diagnose_command(rest, out, err);
   if (command == "effects") return effects_command(rest, out, err);
+  if (command == "samples") return samples_command(rest, out, err);
   if (command == "serve") return serve_command(rest, out, err);
   throw InvalidInput("unknown command '" + command + "' (see hem --help)");
 }

@@ -262,7 +262,8 @@ TEST(HttpStore, ManyClientsAtOnce) {
   EXPECT_EQ(server_errors.load(), 0);
   EXPECT_EQ(failures.load(), 0);
   EXPECT_EQ(uploads.load(), kThreads * kRequests / kUploadEvery);
-  const auto runs = json_of(setup.Get("/api/samples/" + std::to_string(id) + "/runs"))["runs"];
+  const auto runs =
+      json_of(setup.Get("/api/samples/" + std::to_string(id) + "/runs?limit=1000"))["runs"];
   ASSERT_EQ(runs.size(), static_cast<std::size_t>(kThreads * kRequests / kUploadEvery));
   std::set<std::string> tags;
   for (const auto& run : runs)
