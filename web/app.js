@@ -1,5 +1,5 @@
 // The hem dashboard: plain ES modules, no build step. The views are in js/; this file routes
-// between them and keeps the sample list.
+// between them.
 
 import { getJson } from './js/api.js';
 import { loadCapabilities } from './js/capabilities.js';
@@ -14,12 +14,12 @@ import { samplesView } from './js/samples-view.js';
 import { sampleView } from './js/sample-view.js';
 
 const main = document.getElementById('main');
-let samples = [];
 let shown = 0;
 
-async function loadSamples() {
-  samples = (await getJson('/api/samples')).samples;
-}
+// The samples the Compare view offers: the 200 most recently changed that have runs (the list
+// view pages and searches through all of them), in id order as the figures take them.
+const compareCandidates = async () =>
+  (await getJson('/api/samples?min_runs=1&sort=-changed&limit=200')).samples.sort((a, b) => a.id - b.id);
 
 function markNavigation(route) {
   for (const link of document.querySelectorAll('header nav a')) {
@@ -31,21 +31,18 @@ function markNavigation(route) {
 async function build(route) {
   switch (route.view) {
     case 'samples':
-      await loadSamples();
-      return samplesView(samples);
+      return samplesView();
     case 'sample':
-      if (!samples.length) await loadSamples();
-      return sampleView(route.id, { samples, reload: () => show(currentRoute(), { keepScroll: true }) });
+      return sampleView(route.id, { reload: () => show(currentRoute(), { keepScroll: true }) });
     case 'compare':
-      await loadSamples();
-      return compareView(samples, { figure: route.figure });
+      return compareView(await compareCandidates(), { figure: route.figure });
     case 'rig':
-      return rigView({ onCreated: async (sample) => { await loadSamples(); go(`#/samples/${sample.id}`); } });
+      return rigView({ onCreated: (sample) => go(`#/samples/${sample.id}`) });
     case 'help':
       if (route.effect) return helpEffectView(route.effect);
       return route.page ? helpPageView(route.page) : helpIndexView();
     case 'new':
-      return newSampleView({ onCreated: async (sample) => { await loadSamples(); go(`#/samples/${sample.id}`); } });
+      return newSampleView({ onCreated: (sample) => go(`#/samples/${sample.id}`) });
     default:
       return h('section', { class: 'view' }, h('h2', { tabindex: '-1' }, 'Not found'),
         h('p', {}, `Nothing at ${route.hash}. `, h('a', { href: '#/' }, 'All samples')));

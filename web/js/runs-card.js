@@ -9,7 +9,12 @@ export function runsCard(sample) {
     r.protocol || '–', String(r.dwell_count), dateTime(r.created_at)]);
   const list = table(['#', 'file', 'format', 'source', 'protocol', 'dwells', 'stored'], rows, { className: 'runs' });
   return h('section', { class: 'card', 'aria-labelledby': `runs-${sample.id}` },
-    h('div', { class: 'card-head' }, h('h3', { id: `runs-${sample.id}` }, `Runs (${sample.runs.length})`),
+    h('div', { class: 'card-head' }, h('h3', { id: `runs-${sample.id}` }, `Runs (${sample.runs_total})`),
       csvButton(() => list, () => `${slug(sample.name)}-runs`)),
-    h('div', { class: 'table-wrap' }, list));
+    h('div', { class: 'table-wrap' }, list),
+    // GET /api/samples/{id} gives the first page of the runs; the rest are a page away.
+    sample.runs.length < sample.runs_total
+      ? h('p', { class: 'muted' }, `The first ${sample.runs.length} of ${sample.runs_total} runs; `,
+        h('a', { href: sample.runs_next }, 'the next page as JSON'), '.')
+      : null);
 }

@@ -21,14 +21,23 @@ const geometryText = (g) => [
   g.mu_pa_s !== undefined ? `μ ${g.mu_pa_s} Pa·s` : null,
 ].filter(Boolean).join(', ');
 
-// samples: the list (for the main-rubber choice); reload(): re-reads the sample after an upload.
-export async function sampleView(id, { samples, reload }) {
-  const sample = await getJson(`/api/samples/${id}`);
+// The samples the pickers offer (a main rubber, an inertia track): the 100 most recently changed
+// of each kind that have runs, not the whole store; in id order, so that the default (the first)
+// is the oldest of them, as when the pickers listed every sample.
+async function pickerCandidates() {
+  const of = async (kind) =>
+    (await getJson(`/api/samples?kind=${kind}&min_runs=1&sort=-changed&limit=100`)).samples;
+  return (await Promise.all([of('rubber'), of('inertia_track')])).flat().sort((a, b) => a.id - b.id);
+}
+
+// reload(): re-reads the sample after an upload.
+export async function sampleView(id, { reload }) {
+  const [sample, samples] = await Promise.all([getJson(`/api/samples/${id}`), pickerCandidates()]);
   const head = h('div', { class: 'view-head' },
     h('div', {},
       h('p', { class: 'crumbs' }, h('a', { href: '#/' }, 'Samples'), ' / ', `#${sample.id}`),
       h('h2', { tabindex: '-1', id: 'sample-title' }, sample.name),
-      h('p', { class: 'meta' }, `${kindLabel(sample.kind)} · ${sample.runs.length} run${sample.runs.length === 1 ? '' : 's'}`
+      h('p', { class: 'meta' }, `${kindLabel(sample.kind)} · ${sample.runs_total} run${sample.runs_total === 1 ? '' : 's'}`
         + `${geometryText(sample.geometry) ? ` · ${geometryText(sample.geometry)}` : ''}`),
       sample.notes ? h('p', { class: 'muted' }, sample.notes) : null));
   const upload = uploadZone(sample, { onUploaded: reload });

@@ -19,28 +19,48 @@ async function downloaded(page, click) {
 
 export const scenarios = [
   {
-    name: 'samples: the list shows the 18 demo samples with kind, runs and last change',
+    name: 'samples: the list shows the 18 demo samples a page at a time, sorted, filtered and searched by the server',
     async run(page, { url, shot }) {
       await page.goto(url);
       const rows = page.locator('#samples tbody tr');
       await rows.first().waitFor();
       assert.equal(await rows.count(), 18);
-      const headers = await page.locator('#samples thead th').allTextContents();
+      const headers = (await page.locator('#samples thead th').allTextContents()).map((t) => t.replace(/ [▲▼]$/, ''));
       assert.deepEqual(headers, ['#', 'name', 'kind', 'runs', 'last change']);
+      assert.equal(await page.locator('.pager-status').textContent(), '1–18 of 18');
+      assert.ok(await page.locator('.pager-next').isDisabled());
+      // Newest change first by default: the last-change column never rises down the page.
+      assert.equal(await page.locator('#samples thead th[aria-sort=descending]').textContent(), 'last change ▼');
+      const changed = await page.locator('#samples tbody time').evaluateAll((ts) => ts.map((t) => t.getAttribute('datetime')));
+      assert.deepEqual(changed, [...changed].sort().reverse());
+      // The # column sorts by id, newest first, then (clicked again) oldest first.
+      await page.locator('button.sort[data-sort=id]').click();
+      await page.locator('#samples thead th[aria-sort=descending]', { hasText: '#' }).waitFor();
+      assert.equal((await rows.first().locator('td').allTextContents())[0], '18');
+      await page.locator('button.sort[data-sort=id]').click();
+      await page.locator('#samples thead th[aria-sort=ascending]', { hasText: '#' }).waitFor();
       const first = await rows.first().locator('td').allTextContents();
       assert.equal(first[1], 'sample 1 (inertia-track-216)');
       assert.equal(first[2], 'inertia track');
       assert.equal(first[3], '1');
       assert.match(first[4], /^\d{4}-\d\d-\d\d \d\d:\d\d$/);
       await shot(page, 'dashboard-01-samples');
-      // The kind filter, and the list as CSV.
+      // The kind filter, the name search, and the list as CSV.
       await page.selectOption('#kind-filter', 'orifice');
+      await page.locator('.pager-status', { hasText: '1–4 of 4' }).waitFor();
       assert.equal(await rows.count(), 4);
       const csv = await downloaded(page, () => page.getByRole('button', { name: 'Export CSV' }).click());
       assert.equal(csv.text.split('\n')[0], '#,name,kind,runs,last change');
       assert.equal(csv.text.trim().split('\n').length, 5);
-      // Keyboard only: Tab to a sample's link, Enter opens its page.
       await page.selectOption('#kind-filter', '');
+      await page.fill('#sample-search', 'RUBB');
+      await page.locator('.pager-status', { hasText: '1–2 of 2' }).waitFor();
+      assert.deepEqual(await page.locator('#samples tbody a').allTextContents(), ['sample 7 (rubber)', 'sample 8 (rubber)']);
+      await page.fill('#sample-search', 'no such sample');
+      await page.locator('p.muted', { hasText: 'No sample matches the search.' }).waitFor();
+      await page.fill('#sample-search', '');
+      await page.locator('.pager-status', { hasText: '1–18 of 18' }).waitFor();
+      // Keyboard only: Tab to a sample's link, Enter opens its page.
       await page.locator('#kind-filter').focus();
       for (let i = 0; i < 12; i += 1) {
         await page.keyboard.press('Tab');
@@ -50,6 +70,9 @@ export const scenarios = [
       await page.keyboard.press('Enter');
       await page.locator('h2#sample-title', { hasText: 'sample 1 (inertia-track-216)' }).waitFor();
       assert.match(page.url(), /#\/samples\/1$/);
+      // Back to the list: the query is kept for the session.
+      await page.goBack();
+      await page.locator('#samples thead th[aria-sort=ascending]', { hasText: '#' }).waitFor();
     },
   },
   {
