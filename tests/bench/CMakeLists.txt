@@ -10,6 +10,8 @@ foreach(source IN LISTS HEM_BENCH_SOURCES)
   target_link_libraries(${target} PRIVATE hem::core hem::db hem::server PkgConfig::HTTPLIB
                                           benchmark::benchmark hem_warnings)
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(${target} PRIVATE HEM_BENCH_WEB_DIR="${CMAKE_SOURCE_DIR}/web")
+  target_compile_definitions(${target} PRIVATE HEM_BENCH_WEB_DIR="${CMAKE_SOURCE_DIR}/web"
+                             HEM_BENCH_DATA_DIR="${CMAKE_BINARY_DIR}/bench-data"
+                             HEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endforeach()
