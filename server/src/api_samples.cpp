@@ -147,9 +147,17 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
                          "sorted",
               .success = "{samples: [...], total, limit, offset, next_cursor, next}",
               .query = page_query(true)},
+             // The home page's read: served from context.responses, as the FRF points and the
+             // plots are, until the database changes (a page of 50 rows is 35 kB of JSON).
              [&context](const httplib::Request& req, httplib::Response& res) {
+               std::string key = "samples";
+               for (const auto& [name, value] : req.params)
+                 key.append(1, '\n').append(name).append(1, '=').append(value);
                auto store = context.stores.lease();
-               send_json(res, services::sample_list_json(*store, req.params));
+               const auto body = context.responses.get_or_make(key, store.generation(), [&] {
+                 return dump_json(services::sample_list_json(*store, req.params));
+               });
+               send_shared(res, body, "application/json");
              });
   routes.add(Method::post, "/api/samples", {},
              {.summary = "create a sample: name, kind (rubber, inertia_track, orifice, "
