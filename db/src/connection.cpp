@@ -7,6 +7,7 @@
 #include <thread>
 #include <utility>
 
+#include "hem_db/statement_observer.hpp"
 #include "sqlite_error.hpp"
 
 namespace hem::db {
@@ -25,6 +26,7 @@ Connection::Connection(const std::filesystem::path& path, const ConnectionOption
     throw DatabaseError(message, result);
   }
   sqlite3_extended_result_codes(db_, 1);
+  detail::install_statement_observer(db_);
   try {
     // The busy timeout first: switching to WAL takes a lock another process may hold.
     sqlite3_busy_timeout(db_, static_cast<int>(options.busy_timeout.count()));

@@ -3,15 +3,14 @@
 // against offset pages, and every query through an index (EXPLAIN QUERY PLAN).
 
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <algorithm>
-#include <regex>
 #include <set>
 
 #include "db_test_data.hpp"
 #include "hem_db/store.hpp"
 #include "hem_test.hpp"
+#include "query_plans.hpp"
 
 using hem::MountKind;
 using hem::db::Page;
@@ -204,24 +203,15 @@ TEST(StoreLists, ASamplesRowsPageByIdEitherWay) {
   EXPECT_THROW(store.runs_of_sample(sample.id + 1, newest), hem::NotFound);
 }
 
-// Every query the API makes, recorded as the Store prepares it (sqlite3_trace_v2), then asked
-// for its plan. A query may read a table whole only where it cannot help it and says so below;
-// otherwise it seeks through an index, or walks one in the order it asks for up to its LIMIT,
-// or counts a whole table (SQLite counts a b-tree from its pages).
-TEST(StoreLists, EveryQueryOfTheApiUsesAnIndex) {
+// Every query of the Store's list and read methods, with every sort and filter, through an
+// index (tests/support/query_plans.hpp says what a statement may read whole, and why); the
+// server's test_query_plans.cpp does the same for every route.
+TEST(StoreLists, EveryQueryOfTheStoreUsesAnIndex) {
+  hem::test::StatementRecorder recorder;
   Store store(hem::test::scratch_dir() / "hem.sqlite");
   fill(store);
-  std::set<std::string> statements;
-  sqlite3_trace_v2(
-      store.connection().handle(), SQLITE_TRACE_STMT,
-      [](unsigned, void* context, void*, void* sql) {
-        const std::string text(static_cast<const char*>(sql));
-        if (!text.starts_with("--")) static_cast<std::set<std::string>*>(context)->insert(text);
-        return 0;
-      },
-      &statements);
+  recorder.start();
 
-  // What the routes call (server/src/api_*.cpp), with every sort and filter of the list.
   const auto sample = store.create_sample(hem::db::test::awkward_sample());
   const auto run = store.add_run(sample.id, hem::db::test::awkward_run(3, 16));
   const auto identification = store.add_identification(sample.id, {"pim", "{}"});
@@ -272,35 +262,10 @@ TEST(StoreLists, EveryQueryOfTheApiUsesAnIndex) {
   patch.notes = "n";
   store.update_sample(sample.id, patch);
   store.delete_sample(sample.id);
-  sqlite3_trace_v2(store.connection().handle(), 0, nullptr, nullptr);
-  ASSERT_GT(statements.size(), 30u);
+  recorder.stop();
 
-  // The one query allowed to read every row, and why: a name search of one or two characters,
-  // which the trigram index cannot take (8 ms at 10^5 samples, docs/api.md).
-  const std::regex allowed_whole_read(R"(instr\(lower\(s\.name\))");
-  const std::regex scan(R"(^SCAN (\w+))");
-  int checked = 0;
-  for (const auto& sql : statements) {
-    if (!sql.starts_with("SELECT") && !sql.starts_with("UPDATE") && !sql.starts_with("DELETE"))
-      continue;
-    auto plan = store.connection().prepare("EXPLAIN QUERY PLAN " + sql);
-    ++checked;
-    while (plan.step()) {
-      const std::string detail = plan.column_text(3);
-      if (!std::regex_search(detail, scan)) continue;
-      // An index, or the table itself in id order when nothing filters: LIMIT rows read.
-      const bool ordered_walk =
-          sql.find(" LIMIT ") != std::string::npos &&
-          (detail.find(" USING ") != std::string::npos || sql.find(" WHERE ") == std::string::npos);
-      const bool whole_count = sql.starts_with("SELECT COUNT(*)") &&
-                               detail.find("COVERING INDEX") != std::string::npos &&
-                               sql.find(" WHERE ") == std::string::npos;
-      const bool virtual_lookup = detail.find("VIRTUAL TABLE INDEX") != std::string::npos;
-      const bool subquery_result = detail.find("SCAN CONSTANT ROW") != std::string::npos;
-      EXPECT_TRUE(ordered_walk || whole_count || virtual_lookup || subquery_result ||
-                  std::regex_search(sql, allowed_whole_read))
-          << "a full scan: " << detail << "\n  of " << sql;
-    }
-  }
-  EXPECT_GT(checked, 25);
+  const auto check = hem::test::check_query_plans(store.connection(), recorder.statements());
+  EXPECT_GT(check.checked, 25);
+  for (const auto& scan : check.scans)
+    ADD_FAILURE() << "a full scan: " << scan;
 }
