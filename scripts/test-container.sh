@@ -167,6 +167,11 @@ if ! start_hem "$prefix-a" -e HEM_API_TOKEN="$token" -v "$prefix-data:/srv/hem/d
 fi
 check "it starts with a token and answers" wait_ready "$prefix-a"
 count() { curl -fsS "$url/api/samples" | python3 -c 'import json, sys; print(len(json.load(sys.stdin)["samples"]))' || echo none; }
+# The server answers at once and makes the demo data in the background (health: "seeding").
+for _ in $(seq 1 300); do
+  curl -fsS "$url/api/health" | grep -q '"seeding"' || break
+  sleep 1
+done
 samples=$(count)
 check "it seeded the demo data ($samples samples)" test "$samples" = 18
 uid=$($engine exec "$prefix-a" id -u || echo none)

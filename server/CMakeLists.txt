@@ -29,6 +29,7 @@ add_library(hem_server
   src/api_routes.cpp
   src/api_rig.cpp
   src/api_samples.cpp
+  src/background_seeding.cpp
   src/core_json.cpp
   src/connection_server.cpp
   src/http_server.cpp

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "api_routes.hpp"
+#include "background_seeding.hpp"
 #include "hem/measurement/measurement.hpp"
 #include "hem_db/records.hpp"
 #include "http_common.hpp"
@@ -20,8 +21,11 @@ struct ApiContext {
   StorePool stores;
   // Bodies of GET /api/samples/{id}/frf and /plots/..., valid for one generation of `stores`.
   ResponseCache responses;
-  // Diagnoses in progress; last, so that it stops (and joins its worker) before the stores go.
+  // Diagnoses in progress; after the stores, so that it stops (and joins its worker) before
+  // they go.
   JobQueue jobs;
+  // The demo data being made, if they are; last, so that it stops first.
+  BackgroundSeeding seeding;
 };
 
 using services::iso_time;
@@ -41,7 +45,11 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context);
 void register_rig_routes(ApiRoutes& routes, ApiContext& context);
 void register_identify_routes(ApiRoutes& routes, ApiContext& context);
 void register_diagnose_routes(ApiRoutes& routes, ApiContext& context);
-// Stores demo samples made by the virtual rig if the database has none.
-void seed_demo_data(ApiContext& context, std::ostream* log);
+// Whether the database has no sample yet (then the demo data are made).
+bool needs_demo_data(ApiContext& context);
+// Stores the demo samples made by the virtual rig, one by one in Table 2's order, each as soon
+// as it is made; stops after the sample it is making when `stop` is set.
+void seed_demo_data(ApiContext& context, std::ostream* log, const std::atomic<bool>& stop,
+                    const BackgroundSeeding::Progress& progress);
 
 }  // namespace hem::server::http

@@ -159,13 +159,15 @@ void register_rig_routes(ApiRoutes& routes, ApiContext& context) {
       [&context](const httplib::Request& req, httplib::Response& res) { rig(context, req, res); });
 }
 
-void seed_demo_data(ApiContext& context, std::ostream* log) {
-  {
-    auto store = context.stores.lease();
-    db::SampleQuery any;
-    any.page.limit = 1;
-    if (store->list_samples(any).total > 0) return;
-  }
+bool needs_demo_data(ApiContext& context) {
+  auto store = context.stores.lease();
+  db::SampleQuery any;
+  any.page.limit = 1;
+  return store->list_samples(any).total == 0;
+}
+
+void seed_demo_data(ApiContext& context, std::ostream* log, const std::atomic<bool>& stop,
+                    const BackgroundSeeding::Progress& progress) {
   // The paper's Table 2: two samples of every configuration, a few percent apart.
   struct Configuration {
     const char* preset;
@@ -195,15 +197,15 @@ void seed_demo_data(ApiContext& context, std::ostream* log) {
       requests.push_back(std::move(request));
     }
   }
-  // The rig runs on every core (the thread pool, over the samples and within each over its
-  // dwells); the samples are stored in Table 2's order.
-  std::vector<std::optional<RigRun>> runs(requests.size());
-  parallel_for(requests.size(), [&](std::size_t i) {
-    runs[i] = run_rig(requests[i].params, requests[i].plan, requests[i].options);
-  });
-  for (std::size_t i = 0; i < requests.size(); ++i) {
-    store_rig_run(context, requests[i], *runs[i]);
-    if (log != nullptr) *log << "hem serve: demo " << requests[i].name << " stored\n" << std::flush;
+  // One sample after the other, each stored as soon as it is made (the dashboard shows them
+  // as they come); the rig runs each sample's dwells on every core (the thread pool).
+  const int total = static_cast<int>(requests.size());
+  progress(0, total);
+  for (int i = 0; i < total && !stop; ++i) {
+    const RigRequest& request = requests[static_cast<std::size_t>(i)];
+    store_rig_run(context, request, run_rig(request.params, request.plan, request.options));
+    progress(i + 1, total);
+    if (log != nullptr) *log << "hem serve: demo " << request.name << " stored\n" << std::flush;
   }
 }
 

@@ -284,11 +284,15 @@ struct HttpServer::Impl {
 
     http::ApiRoutes routes(http);
     routes.add(http::Method::get, "/api/health", {},
-               {.summary = "liveness and version",
-                .success = "{status, version}",
+               {.summary = "liveness and version; while the demo data are made, how far",
+                .success = "{status, version, seeding: {done, total} while the demo data are made}",
                 .error_responses = false},
-               [](const httplib::Request&, httplib::Response& res) {
-                 http::send_json(res, {{"status", "ok"}, {"version", HEM_VERSION}});
+               [this](const httplib::Request&, httplib::Response& res) {
+                 nlohmann::json health = {{"status", "ok"}, {"version", HEM_VERSION}};
+                 // While the demo data are being made: how many samples are stored, of how many.
+                 if (const auto seeding = api->seeding.running())
+                   health["seeding"] = {{"done", seeding->done}, {"total", seeding->total}};
+                 http::send_json(res, health);
                });
     http::register_model_routes(routes);
     http::register_effects_routes(routes);
@@ -349,7 +353,17 @@ HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>(std
   // GET /api/health answers at once while a diagnosis holds every core.
   set_compute_nice(http::kComputeNice);
   impl_->api = std::make_unique<http::ApiContext>(o.database);
-  if (o.seed_demo_data) http::seed_demo_data(*impl_->api, o.log);
+  // The demo data in the background: the server answers while they are made (health says how
+  // far), and a restart on a seeded file makes none.
+  if (o.seed_demo_data && http::needs_demo_data(*impl_->api)) {
+    http::ApiContext& api = *impl_->api;
+    api.seeding.start(
+        [&api, log = o.log](const std::atomic<bool>& stop,
+                            const http::BackgroundSeeding::Progress& progress) {
+          http::seed_demo_data(api, log, stop, progress);
+        },
+        o.log);
+  }
   impl_->configure();
   if (o.port == 0) {
     impl_->port = impl_->http.bind_to_any_port(o.host);

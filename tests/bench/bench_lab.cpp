@@ -63,6 +63,15 @@ class Server {
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
   int port() const { return server_->port(); }
+  // The demo data are made in the background: until health no longer reports them.
+  void wait_for_demo_data() const {
+    httplib::Client c("127.0.0.1", port());
+    for (;;) {
+      const auto health = c.Get("/api/health");
+      if (health && !nlohmann::json::parse(health->body).contains("seeding")) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
 
  private:
   std::unique_ptr<hem::server::HttpServer> server_;
@@ -86,7 +95,10 @@ const fs::path& demo_database() {
       const fs::path partial = data_dir() / "demo-v1.partial.sqlite";
       for (const char* suffix : {"", "-wal", "-shm"})
         fs::remove(partial.string() + suffix);
-      { Server seeding(partial, true); }
+      {
+        Server seeding(partial, true);
+        seeding.wait_for_demo_data();
+      }
       fs::rename(partial, p);
     }
     return p;

@@ -68,4 +68,14 @@ inline nlohmann::json json_of(const httplib::Result& r) {
   return nlohmann::json::parse(r->body);
 }
 
+// Waits until GET /api/health no longer reports the demo data being made (a guard of 10 min
+// against a server that never finishes, not a measure of time).
+inline void wait_for_demo_data(const TestServer& server) {
+  for (int i = 0; i < 6000; ++i) {
+    if (!json_of(server.client().Get("/api/health")).contains("seeding")) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  throw std::runtime_error("the demo data were still being made after 10 minutes");
+}
+
 }  // namespace hem::test

@@ -278,6 +278,12 @@ TEST(HttpStore, DemoDataOnFirstStart) {
   ServerOptions o = options_at(test::scratch_dir() / "hem.sqlite");
   o.seed_demo_data = true;
   TestServer server(o);
+  // The server answers from its first second: health says the demo data are being made.
+  const auto health = json_of(server.client().Get("/api/health"));
+  ASSERT_TRUE(health.contains("seeding")) << health.dump();
+  EXPECT_EQ(health["seeding"]["total"], 18);
+  EXPECT_LT(health["seeding"]["done"].get<int>(), 18);
+  test::wait_for_demo_data(server);
   const auto samples = json_of(server.client().Get("/api/samples"))["samples"];
   ASSERT_EQ(samples.size(), 18u);  // Table 2: nine configurations, two samples each
   EXPECT_EQ(samples[0]["name"], "sample 1 (inertia-track-216)");

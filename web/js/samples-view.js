@@ -40,6 +40,9 @@ export async function samplesView() {
   const holder = h('div', { class: 'table-wrap' });
   const heading = h('h2', { id: 'samples-title', tabindex: '-1' }, 'Samples');
   const status = h('p', { class: 'pager-status', role: 'status', 'aria-live': 'polite' });
+  // While hem serve makes the demo data (its first start on a new database), how far it is; the
+  // list reloads until they are all stored.
+  const seeding = h('p', { class: 'seeding', role: 'status', hidden: true });
   const previous = h('button', { type: 'button', class: 'pager-previous', onclick: () => turn(-1) }, '← Previous');
   const next = h('button', { type: 'button', class: 'pager-next', onclick: () => turn(1) }, 'Next →');
   const search = h('input', {
@@ -79,8 +82,14 @@ export async function samplesView() {
   async function load() {
     const request = ++shown;
     sessionStorage.setItem(storageKey, JSON.stringify(state));
-    const page = await getJson(listPath(state));
+    const [page, health] = await Promise.all([getJson(listPath(state)), getJson('/api/health')]);
     if (request !== shown) return;  // a newer query answered first
+    seeding.hidden = !health.seeding;
+    if (health.seeding) {
+      seeding.textContent = `Making the demo data on the virtual rig: ${health.seeding.done} of `
+        + `${health.seeding.total} samples stored; they appear as they come.`;
+      setTimeout(() => { if (holder.isConnected && request === shown) load(); }, 2000);
+    }
     if (!page.samples.length && state.offset > 0 && page.total > 0) {
       state.offset = Math.floor((page.total - 1) / pageSize) * pageSize;  // past the end: the last page
       await load();
@@ -124,6 +133,7 @@ export async function samplesView() {
         csvButton(() => holder.querySelector('table'), () => 'hem-samples'),
         h('a', { class: 'button', href: '#/new' }, 'New sample'),
         h('a', { class: 'button', href: '#/rig' }, 'Virtual rig…'))),
+    seeding,
     holder,
     h('nav', { class: 'pager', 'aria-label': 'pages of the sample list' }, previous, status, next));
 }

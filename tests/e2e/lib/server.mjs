@@ -1,5 +1,5 @@
 // Starts `hem serve` on a free port with a fresh database (seeded with the demo data on start,
-// unless args has --no-demo) and stops it again.
+// unless args has --no-demo; returns when they are made) and stops it again.
 
 import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
@@ -24,12 +24,13 @@ export async function startServer({ binary, web, args = [], env = {}, timeoutMs 
     });
     child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`hem serve exited (${code}):\n${log}`)); });
   });
-  // Listening comes after the demo data are stored; health confirms the API answers.
+  // The server answers at once and makes the demo data in the background: the scenarios start
+  // when health no longer reports them being made.
   const deadline = Date.now() + timeoutMs;
   for (;;) {
     try {
       const response = await fetch(`${url}api/health`);
-      if (response.ok) break;
+      if (response.ok && !(await response.json()).seeding) break;
     } catch { /* not yet */ }
     if (Date.now() > deadline) throw new Error(`GET /api/health did not answer:\n${log}`);
     await new Promise((r) => { setTimeout(r, 200); });
