@@ -58,6 +58,8 @@ nlohmann::json json_body(const httplib::Request& req) {
   }
   try {
     return parse_json(req.body, "the body");
+  } catch (const JsonTooLarge& e) {
+    throw HttpError(413, "too_many_values", e.what());
   } catch (const InvalidInput& e) {
     throw HttpError(400, "invalid_json", e.what());
   }

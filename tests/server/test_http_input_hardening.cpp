@@ -59,8 +59,9 @@ TEST(HttpHardening, GeometryOutsideItsRangeIsNotStored) {
 TEST(HttpHardening, MessagesNeverEchoALargeValue) {
   TestServer server(options_at(test::scratch_dir() / "hem.sqlite"));
   auto c = server.client();
-  // A 1 MB array as the value of keys of each reader: the message was 0.8 MB (8 MB for 10 MB).
-  const std::string big = json(std::vector<int>(500000, 1)).dump();
+  // A 1.6 MB array as the value of keys of each reader: the message was 0.8 MB (8 MB for 10 MB).
+  // (Within the 250,000 values a body may hold, so that the readers see it.)
+  const std::string big = json(std::vector<int>(200000, 1234567)).dump();
   ASSERT_GT(big.size(), 1000000u);
   const std::string bodies[] = {
       R"({"preset": "sample1", "freq_hz": "10", "amplitudes_mm": [1], "method": )" + big + "}",
@@ -76,7 +77,7 @@ TEST(HttpHardening, MessagesNeverEchoALargeValue) {
   }
   const auto e = error_of(
       c.Post("/api/samples", R"({"name": "x", "Ai_m2": )" + big + "}", "application/json"));
-  EXPECT_EQ(e.message, "request body: Ai_m2 must be a number, got a list of 500000 items");
+  EXPECT_EQ(e.message, "request body: Ai_m2 must be a number, got a list of 200000 items");
 }
 
 TEST(HttpHardening, TimeDomainWorkIsBudgeted) {
