@@ -23,16 +23,9 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::string> string_list(const json* value, const std::string& key) {
-  std::vector<std::string> out;
-  if (!value) return out;
-  if (!value->is_array()) throw InvalidInput("request body: " + key + " must be a list of ids");
-  for (const auto& item : *value) {
-    if (!item.is_string()) throw InvalidInput("request body: " + key + " must be a list of ids");
-    out.push_back(item.get<std::string>());
-  }
-  return out;
-}
+// Each rubber part is identified on its own and enters the fit: a part is work, and more than a
+// handful adds nothing to the part-to-part scatter.
+constexpr std::size_t kMaxRubberParts = 10;
 
 void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
@@ -44,13 +37,14 @@ void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::
     JsonObjectReader body(body_json, "request body");
     // One rubber part or several (their spread then gives the part-to-part scatter).
     if (const auto one = body.optional_integer("rubber_sample_id")) rubber_ids.push_back(*one);
-    if (auto several = body.optional_id_list("rubber_sample_ids")) {
+    if (auto several = body.optional_id_list("rubber_sample_ids", kMaxRubberParts)) {
       if (!rubber_ids.empty()) {
         throw InvalidInput("request body: give rubber_sample_id or rubber_sample_ids, not both");
       }
       rubber_ids = std::move(*several);
     }
-    request.candidates = string_list(body.raw("candidates"), "candidates");
+    request.candidates =
+        body.optional_string_list("candidates").value_or(std::vector<std::string>{});
     request.pairs = body.optional_boolean("pairs").value_or(true);
     request.part_scatter = body.optional_number("part_scatter");
     body.finish();

@@ -1,6 +1,7 @@
 // POST /api/samples/{id}/identify: the PIM and the global fit on the sample's stored points,
 // stored as an identification with the identified model.
 
+#include <algorithm>
 #include <cmath>
 
 #include "api_common.hpp"
@@ -13,6 +14,10 @@
 
 namespace hem::server::http {
 namespace {
+
+// Each track sample is identified on its own (Ku and Ap are averaged over them): a track is
+// work, and the paper's method takes one.
+constexpr std::size_t kMaxTrackSamples = 10;
 
 void identify_sample(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
@@ -27,7 +32,12 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     JsonObjectReader body(request_json, "request body");
     rubber_id = body.optional_integer("rubber_sample_id");
     if (const auto one = body.optional_integer("track_sample_id")) track_ids.push_back(*one);
-    if (const auto several = body.optional_id_list("track_sample_ids")) {
+    if (const auto several = body.optional_id_list("track_sample_ids", kMaxTrackSamples)) {
+      if (!track_ids.empty() &&
+          std::find(several->begin(), several->end(), track_ids[0]) != several->end()) {
+        throw InvalidInput("request body: track_sample_ids names " + std::to_string(track_ids[0]) +
+                           ", the track_sample_id, again; give each once");
+      }
       track_ids.insert(track_ids.end(), several->begin(), several->end());
     }
     global_fit = body.optional_boolean("global_fit").value_or(true);

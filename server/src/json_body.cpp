@@ -90,9 +90,11 @@ std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const 
   return numbers;
 }
 
-std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const std::string& key) {
+std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const std::string& key,
+                                                                         std::size_t max_items) {
   const auto numbers = optional_number_list(key);
   if (!numbers) return std::nullopt;
+  require_at_most(key, numbers->size(), max_items);
   std::vector<long long> ids;
   for (const double v : *numbers) {
     if (!(v >= 1 && v == std::floor(v) && v < 9e15)) {
@@ -100,7 +102,37 @@ std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const s
     }
     ids.push_back(static_cast<long long>(v));
   }
+  refuse_repeats(key, ids, [](long long id) { return std::to_string(id); });
   return ids;
+}
+
+std::optional<std::vector<std::string>> JsonObjectReader::optional_string_list(
+    const std::string& key, std::size_t max_items) {
+  const auto* value = raw(key);
+  if (value == nullptr) return std::nullopt;
+  if (!value->is_array()) {
+    throw InvalidInput(where_ + ": " + key + " must be a list of strings, got " +
+                       json_excerpt(*value));
+  }
+  require_at_most(key, value->size(), max_items);
+  std::vector<std::string> strings;
+  for (const auto& item : *value) {
+    if (!item.is_string()) {
+      throw InvalidInput(where_ + ": " + key + " must be a list of strings, got " +
+                         json_excerpt(item));
+    }
+    strings.push_back(item.get<std::string>());
+  }
+  refuse_repeats(key, strings, [](const std::string& s) { return hem::quoted(s); });
+  return strings;
+}
+
+void JsonObjectReader::require_at_most(const std::string& key, std::size_t count,
+                                       std::size_t max_items) const {
+  if (count > max_items) {
+    throw InvalidInput(where_ + ": " + key + " holds " + std::to_string(count) +
+                       " items, at most " + std::to_string(max_items));
+  }
 }
 
 std::vector<double> JsonObjectReader::number_list(const std::string& key) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hem/support/error.hpp"
+
 namespace hem::server {
 
 class JsonObjectReader {
@@ -25,13 +27,33 @@ class JsonObjectReader {
   std::vector<double> number_list(const std::string& key);
   std::optional<std::vector<double>> optional_number_list(const std::string& key);
   // A list of record ids (whole numbers >= 1): "<where>: <key> must hold sample ids" otherwise.
-  std::optional<std::vector<long long>> optional_id_list(const std::string& key);
+  // Each id at most once and at most `max_items` of them: work is done per item, and a repeated
+  // item would only repeat it ("<where>: <key> names 5 twice").
+  std::optional<std::vector<long long>> optional_id_list(const std::string& key,
+                                                         std::size_t max_items = kMaxListItems);
+  // A list of strings (effect ids...), each at most once, at most `max_items`.
+  std::optional<std::vector<std::string>> optional_string_list(
+      const std::string& key, std::size_t max_items = kMaxListItems);
+  // The default bound on a list of ids: far above any test plan (2-5 rubber parts, 1-3 tracks).
+  static constexpr std::size_t kMaxListItems = 100;
   // The raw value (marked as known), or nullptr if absent.
   const nlohmann::json* raw(const std::string& key);
   // Throws InvalidInput naming the first key that no getter asked for.
   void finish() const;
 
  private:
+  void require_at_most(const std::string& key, std::size_t count, std::size_t max_items) const;
+  // Throws InvalidInput naming the first item of `items` that appears twice.
+  template <typename Item, typename Name>
+  void refuse_repeats(const std::string& key, const std::vector<Item>& items, Name name) const {
+    std::set<Item> seen;
+    for (const auto& item : items) {
+      if (!seen.insert(item).second) {
+        throw InvalidInput(where_ + ": " + key + " names " + name(item) + " twice; give each once");
+      }
+    }
+  }
+
   const nlohmann::json& object_;
   std::string where_;
   std::set<std::string> known_;
