@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -220,6 +221,9 @@ auto& slot(Report& report, Property property) {
 
 // Throws InvalidInput for options out of their range.
 void check_options(const FixedPointOptions& o);
+// Throws TooCostly when `amplitudes` exceeds o.max_amplitudes (`what` begins the message).
+void check_amplitude_count(std::size_t amplitudes, const FixedPointOptions& o,
+                           std::string_view what);
 std::string format_short(double v);
 std::string amplitudes_text(std::span<const double> amplitudes_m);
 // "P 1 (6 crossings), Q 1 (6), ..." for the message.

@@ -4,6 +4,7 @@
 
 #include "fixed_point_stages.hpp"
 #include "hem/support/error.hpp"
+#include "hem/support/step_budget.hpp"
 #include "hem/support/units.hpp"
 
 namespace hem::fixed_point_stages {
@@ -26,6 +27,16 @@ void check_options(const FixedPointOptions& o) {
         "fixed points: same_value_rel must be non-negative, cluster_gap_rel and "
         "model_grid_step_hz positive");
   }
+}
+
+void check_amplitude_count(std::size_t amplitudes, const FixedPointOptions& o,
+                           std::string_view what) {
+  if (amplitudes <= o.max_amplitudes) return;
+  throw TooCostly(std::string(what) + ": " + std::to_string(amplitudes) +
+                  " distinct amplitudes, more than the " + std::to_string(o.max_amplitudes) +
+                  " fixed points are computed for (every pair of curves is compared: " +
+                  std::to_string(amplitudes * (amplitudes - 1) / 2) +
+                  " pairs); give fewer amplitudes");
 }
 
 std::string format_short(double v) {
@@ -141,6 +152,7 @@ FixedPointReport find_fixed_points(std::span<const FrfPoint> points,
     check_point(points[i], i);
   FixedPointReport report;
   const auto curves = group_into_curves(points, options.same_value_rel);
+  check_amplitude_count(curves.size(), options, "fixed points");
   for (const auto& c : curves)
     report.amplitudes_m.push_back(c.amplitude_m);
   if (!points.empty()) {

@@ -34,6 +34,7 @@ FixedPointReport predicted_fixed_points(const MountParams& params,
                   [&](double a, double b) { return same(a, b, options.same_value_rel); }),
       report.amplitudes_m.end());
   const auto& amps = report.amplitudes_m;
+  check_amplitude_count(amps.size(), options, "predicted fixed points");
   if (amps.size() < 2) {
     report.message =
         "fewer than two distinct amplitudes: the model's curves have no crossings to predict";

@@ -3,8 +3,11 @@
 #include <algorithm>
 
 #include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/identify.hpp"
+#include "hem/identification/pim.hpp"
 #include "hem/support/error.hpp"
+#include "hem/support/step_budget.hpp"
 #include "hem_server/diagnosis_json.hpp"
 
 namespace hem::server::services {
@@ -14,6 +17,14 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
   PreparedDiagnosis prepared;
   prepared.input.known = std::move(request.known);
   prepared.input.points = average_repeated_points(request.points);
+  // The fixed points of the report compare every pair of amplitudes: refused now, not after the
+  // fit (FixedPointOptions::max_amplitudes).
+  const std::size_t amplitudes = distinct_amplitudes(prepared.input.points).size();
+  if (const std::size_t most = FixedPointOptions{}.max_amplitudes; amplitudes > most) {
+    throw TooCostly(request.name + ": " + std::to_string(amplitudes) +
+                    " distinct amplitudes, more than the " + std::to_string(most) +
+                    " a diagnosis takes; give fewer amplitudes");
+  }
   for (std::size_t j = 0; j < request.rubber_parts.size(); ++j) {
     const auto part = average_repeated_points(request.rubber_parts[j]);
     if (part.empty())

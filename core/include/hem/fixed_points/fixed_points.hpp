@@ -71,6 +71,10 @@ struct FixedPointOptions {
   // predicted_fixed_points: the model's curves are scanned on this step, then every change of
   // sign is refined on the model itself to machine precision.
   double model_grid_step_hz = 0.05;
+  // Fixed points compare every pair of curves, so their work grows with the square of the
+  // amplitudes: more distinct amplitudes than this are refused (TooCostly) rather than
+  // compared (5000 amplitudes took 25 s). A test plan has 2-10; 64 compare in milliseconds.
+  std::size_t max_amplitudes = 64;
 };
 
 // One crossing of the curves of two amplitudes.
