@@ -11,8 +11,16 @@ export function download(fileName, text, type) {
   setTimeout(() => URL.revokeObjectURL(url), 0);
 }
 
+// A spreadsheet reads a cell that begins with = + - @ (or a tab or return) as a formula (CSV
+// injection, OWASP): such a cell, a sample's name say, gets a leading ' and stays text. Numbers
+// such as -1.5 stay numbers.
+const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+export function csvSafe(value) {
+  return /^[=+\-@\t\r]/.test(value) && !NUMBER.test(value) ? `'${value}` : value;
+}
+
 function csvCell(text) {
-  const value = String(text).replace(/\s+/g, ' ').trim();
+  const value = csvSafe(String(text).replace(/\s+/g, ' ').trim());
   return /[",\n]/.test(value) ? `"${value.replace(/"/g, '""')}"` : value;
 }
 

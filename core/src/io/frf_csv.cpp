@@ -5,6 +5,7 @@
 #include <complex>
 #include <optional>
 
+#include "hem/io/csv_safety.hpp"
 #include "hem/io/text.hpp"
 #include "hem/measurement/dynamic_properties.hpp"
 #include "hem/support/error.hpp"
@@ -89,14 +90,14 @@ void write_frf_csv(std::ostream& out, const std::vector<FrfPoint>& rows,
                    const FrfCsvOptions& options) {
   out << "# hem-frf v1\n";
   for (const auto& [key, value] : options.metadata)
-    out << "# " << key << ": " << value << '\n';
+    out << csv_safe_line("# " + key + ": " + value) << '\n';
   out << "amplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm";
   if (options.derived_properties) out << ",modulus_n_per_mm,loss_angle_deg,damping_ns_per_mm";
   if (options.uncertainty_columns) out << ",k_uncertainty_n_per_mm,k2_uncertainty_n_per_mm";
   if (options.thd_column) out << ",thd";
   if (options.n_periods_column) out << ",n_periods";
   for (const auto& column : options.extra_columns)
-    out << ',' << column;
+    out << ',' << csv_safe_cell(column);
   out << '\n';
   for (const auto& row : rows) {
     const auto props = dynamic_properties(row.stiffness_n_per_m, row.frequency_hz);

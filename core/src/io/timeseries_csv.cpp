@@ -5,6 +5,7 @@
 #include <string_view>
 #include <utility>
 
+#include "hem/io/csv_safety.hpp"
 #include "hem/io/frf_csv.hpp"
 #include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
@@ -114,7 +115,7 @@ TimeseriesCsv read_timeseries_csv(std::istream& in, const TimeseriesCsvReadOptio
 void write_timeseries_csv_header(std::ostream& out, const TimeseriesCsvOptions& options) {
   out << "# hem-timeseries v1\n";
   for (const auto& [key, value] : options.metadata)
-    out << "# " << key << ": " << value << '\n';
+    out << csv_safe_line("# " + key + ": " + value) << '\n';
   out << kColumns << '\n';
 }
 
