@@ -37,6 +37,7 @@ add_library(hem_server
   src/json_text.cpp
   src/property_plot.cpp
   src/svg_plot.cpp
+  src/text_fields.cpp
   src/params_json.cpp
   src/services/diagnosis_service.cpp
   src/services/fixed_points_service.cpp

@@ -16,6 +16,7 @@
 #include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_server/svg_plot.hpp"
+#include "hem_server/text_fields.hpp"
 #include "services/diagnosis_service.hpp"
 
 namespace hem::server::http {
@@ -138,6 +139,8 @@ void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Resp
   if (!params) throw InvalidInput("request body: params (a hem-params object) is required");
   const std::string source = body.optional_string("source").value_or("adopted");
   const std::string label = body.optional_string("label").value_or(source);
+  check_text_field(source, "request body", "source", kNameLimit);
+  check_text_field(label, "request body", "label", kNameLimit);
   body.finish();
   const MountParams checked = params_from_json(*params, "params").params.complete();
   auto store = context.stores.lease();

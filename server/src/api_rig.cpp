@@ -20,6 +20,7 @@
 #include "hem_server/effects_json.hpp"
 #include "hem_server/json_body.hpp"
 #include "hem_server/params_json.hpp"
+#include "hem_server/text_fields.hpp"
 
 namespace hem::server::http {
 namespace {
@@ -97,6 +98,7 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
   }
   if (const auto kind = body.optional_string("kind")) request.kind = mount_kind_from_string(*kind);
   request.name = body.optional_string("name").value_or(preset_name.value_or("rig sample"));
+  check_text_field(request.name, "request body", "name", kNameLimit);
   if (request.name.empty()) throw InvalidInput("request body: name may not be empty");
   request.notes = body.optional_string("notes").value_or("");
   request.protocol = body.optional_string("protocol").value_or("paper-table3");

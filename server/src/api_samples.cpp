@@ -21,6 +21,7 @@
 #include "hem_server/params_json.hpp"
 #include "hem_server/property_plot.hpp"
 #include "hem_server/svg_plot.hpp"
+#include "hem_server/text_fields.hpp"
 #include "services/fixed_points_service.hpp"
 #include "services/measured_run.hpp"
 
@@ -74,6 +75,8 @@ SampleFields sample_fields(const nlohmann::json& body, bool allow_null) {
   for (const auto& [key, value] : body.items()) {
     if (key == "name" || key == "kind" || key == "notes") {
       if (!value.is_string()) throw InvalidInput("request body: " + key + " must be a string");
+      check_text_field(value.get_ref<const std::string&>(), "request body", key,
+                       key == "notes" ? kNotesLimit : kNameLimit);
       (key == "name"   ? fields.name
        : key == "kind" ? fields.kind
                        : fields.notes) = value.get<std::string>();
@@ -167,6 +170,8 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
   options.keep_signals = true;
   services::MeasuredRun measured = services::read_measured_run(
       [&body] { return std::make_unique<std::istringstream>(body); }, options);
+  check_text_field(file_name, "query", "file_name", kFileNameLimit);
+  check_text_field(protocol, "query", "protocol", kNameLimit);
   db::NewRun run;
   run.protocol = protocol;
   run.source = db::RunSource::upload;

@@ -7,14 +7,23 @@
 #include <limits>
 #include <string_view>
 
+#include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
 
 namespace hem::server {
 namespace {
 
-std::string escape(std::string_view text) {
+// Text as XML 1.0 character data: markup escaped, ill-formed UTF-8 and the control characters
+// XML does not allow even as references (all below U+0020 but tab, line feed and return) as
+// U+FFFD, so that a sample named "a\x01b" still gives a document every parser reads.
+std::string escape(std::string_view raw) {
+  const std::string text = to_valid_utf8(raw);
   std::string out;
   for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
+      out.append("\xEF\xBF\xBD");
+      continue;
+    }
     switch (c) {
       case '&':
         out.append("&amp;");
