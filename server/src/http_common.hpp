@@ -30,16 +30,26 @@ nlohmann::json json_body(const httplib::Request& req);
 // The numeric id in path capture `index` (400 if it is not a positive whole number).
 long long path_id(const httplib::Request& req, std::size_t index = 1);
 
+// Sent with every answer (Content-Security-Policy, X-Frame-Options, X-Content-Type-Options,
+// Referrer-Policy).
+httplib::Headers security_headers();
+
 // An error with an HTTP status, for the cases hem's exception hierarchy does not cover.
 class HttpError : public std::runtime_error {
  public:
-  HttpError(int status, std::string code, const std::string& message)
-      : std::runtime_error(message), status_(status), code_(std::move(code)) {}
+  // `retry_after_s` > 0: sent as Retry-After (a 503 that passes).
+  HttpError(int status, std::string code, const std::string& message, int retry_after_s = 0)
+      : std::runtime_error(message),
+        status_(status),
+        retry_after_s_(retry_after_s),
+        code_(std::move(code)) {}
   int status() const { return status_; }
+  int retry_after_s() const { return retry_after_s_; }
   const std::string& code() const { return code_; }
 
  private:
   int status_;
+  int retry_after_s_;
   std::string code_;
 };
 

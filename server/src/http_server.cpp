@@ -75,6 +75,16 @@ long long path_id(const httplib::Request& req, std::size_t index) {
   return id;
 }
 
+// The dashboard loads nothing but its own files (no inline script or style, no other origin),
+// no other site may frame it (clickjacking Diagnose and Adopt), no answer is sniffed into
+// another type, and no address of hem leaks to the sites a Help page links to.
+httplib::Headers security_headers() {
+  return {{"Content-Security-Policy", "default-src 'self'; frame-ancestors 'none'"},
+          {"X-Frame-Options", "DENY"},
+          {"X-Content-Type-Options", "nosniff"},
+          {"Referrer-Policy", "no-referrer"}};
+}
+
 }  // namespace http
 
 namespace {
@@ -202,6 +212,7 @@ struct HttpServer::Impl {
   }
 
   void configure() {
+    http.set_default_headers(http::security_headers());
     http.set_payload_max_length(options.max_body_bytes);
     http.set_keep_alive_max_count(http.limits().max_requests_per_connection);
     http.set_tcp_nodelay(true);  // small JSON answers must not wait for delayed ACKs (40 ms)
@@ -240,6 +251,8 @@ struct HttpServer::Impl {
           try {
             std::rethrow_exception(error);
           } catch (const http::HttpError& e) {
+            if (e.retry_after_s() > 0)
+              res.set_header("Retry-After", std::to_string(e.retry_after_s()));
             http::send_error(res, e.status(), e.code(), e.what());
           } catch (const TooCostly& e) {
             http::send_error(res, 422, "too_costly", e.what());

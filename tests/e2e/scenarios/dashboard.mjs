@@ -39,6 +39,16 @@ export const scenarios = [
       const csv = await downloaded(page, () => page.getByRole('button', { name: 'Export CSV' }).click());
       assert.equal(csv.text.split('\n')[0], '#,name,kind,runs,last change');
       assert.equal(csv.text.trim().split('\n').length, 5);
+      // Cells a spreadsheet would run as formulas are kept text; numbers stay numbers.
+      const safe = await page.evaluate(async () => {
+        const { csvSafe } = await import('/js/export.js');
+        return ['=1+1', '+A1', '-A1', '@SUM(A1)', '-1.5', '+3e-4', 'S1'].map(csvSafe);
+      });
+      assert.deepEqual(safe, ["'=1+1", "'+A1", "'-A1", "'@SUM(A1)", '-1.5', '+3e-4', 'S1']);
+      // Served with the headers that keep other origins out (a CSP violation fails the run).
+      const headers = (await page.request.get(url)).headers();
+      assert.equal(headers['content-security-policy'], "default-src 'self'; frame-ancestors 'none'");
+      assert.equal(headers['x-content-type-options'], 'nosniff');
       // Keyboard only: Tab to a sample's link, Enter opens its page.
       await page.selectOption('#kind-filter', '');
       await page.locator('#kind-filter').focus();
