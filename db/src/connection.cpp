@@ -13,7 +13,9 @@ namespace hem::db {
 
 Connection::Connection(const std::filesystem::path& path, const ConnectionOptions& options)
     : path_(path) {
-  const int flags = SQLITE_OPEN_READWRITE | (options.create_if_missing ? SQLITE_OPEN_CREATE : 0);
+  const int flags = options.read_only ? SQLITE_OPEN_READONLY
+                                      : SQLITE_OPEN_READWRITE |
+                                            (options.create_if_missing ? SQLITE_OPEN_CREATE : 0);
   const int result = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
   if (result != SQLITE_OK) {
     // sqlite3_open_v2 allocates a handle even on failure, to carry the message.
@@ -28,7 +30,7 @@ Connection::Connection(const std::filesystem::path& path, const ConnectionOption
   try {
     // The busy timeout first: switching to WAL takes a lock another process may hold.
     sqlite3_busy_timeout(db_, static_cast<int>(options.busy_timeout.count()));
-    switch_to_wal(options.busy_timeout);
+    if (!options.read_only) switch_to_wal(options.busy_timeout);
     // WAL is durable against application crashes with NORMAL; only a power loss may lose the
     // last commits, never corrupt the file.
     execute("PRAGMA synchronous = NORMAL");

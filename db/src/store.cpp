@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "hem/support/error.hpp"
+#include "hem_db/database_identity.hpp"
 #include "hem_db/migrations.hpp"
 #include "hem_db/transaction.hpp"
 #include "store_detail.hpp"
@@ -108,9 +109,10 @@ void bind_sample_fields(Statement& statement, const Sample& sample) {
 }  // namespace
 
 Store::Store(const std::filesystem::path& path, const ConnectionOptions& options)
-    : Store(Connection(path, options)) {}
+    : Store(open_hem_database(path, options)) {}
 
 Store::Store(Connection connection) : connection_(std::move(connection)) {
+  claim_hem_database(connection_);  // before any write: another program's file stays as it was
   migrate(connection_);
 }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "hem/support/error.hpp"
+#include "hem_db/error.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/http_server.hpp"
@@ -90,6 +91,16 @@ void require_writable_database(const std::filesystem::path& database) {
       "), use a named volume, or choose another --db");
 }
 
+// A database hem cannot use (corrupt, another program's, of a newer schema) is the caller's
+// choice of --db, not a failure of hem's: exit 2 with the reason, as for any bad input.
+HttpServer open_server(const ServerOptions& options) {
+  try {
+    return HttpServer(options);
+  } catch (const db::DatabaseError& e) {
+    throw InvalidInput("cannot use the database " + options.database.string() + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostream& err) {
@@ -127,7 +138,7 @@ int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostr
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  HttpServer server(options);
+  HttpServer server = open_server(options);
   err << "hem serve: listening on http://" << options.host << ':' << server.port() << "/ (db "
       << options.database.string() << ")\n"
       << std::flush;

@@ -23,6 +23,9 @@ struct ConnectionOptions {
   std::chrono::milliseconds busy_timeout{5000};
   // Create the file if it does not exist (otherwise opening a missing file is an error).
   bool create_if_missing = true;
+  // Open for reading only, the file's journal mode left as it is (nothing is written: for
+  // looking at a file before it is known to be hem's).
+  bool read_only = false;
 };
 
 class Connection {
