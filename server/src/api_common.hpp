@@ -15,7 +15,7 @@
 namespace hem::server::http {
 
 struct ApiContext {
-  explicit ApiContext(std::filesystem::path database) : stores(std::move(database)) {}
+  explicit ApiContext(std::filesystem::path database) : stores(std::move(database)), jobs(stores) {}
   StorePool stores;
   // Bodies of GET /api/samples/{id}/frf and /plots/..., valid for one generation of `stores`.
   ResponseCache responses;

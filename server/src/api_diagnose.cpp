@@ -173,14 +173,25 @@ void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
       [&context](const httplib::Request& req, httplib::Response& res) {
         start_diagnosis(context, req, res);
       });
-  routes.add(Method::get, "/api/jobs/{id}", {matching("id", "[A-Za-z0-9]+", "j1")},
+  const std::vector<PathParameter> job_id{matching("id", "[A-Za-z0-9]+", "j1")};
+  routes.add(Method::get, "/api/jobs/{id}", job_id,
              {.summary = "a job: status (queued, running, done, failed), progress 0-1, stage; "
-                         "when done diagnosis_id and result (the diagnosis); when failed error",
+                         "when done diagnosis_id and result (the diagnosis); when failed error "
+                         "(code interrupted: the server stopped before it finished; cancelled)",
               .success = "the job"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const auto job = context.jobs.find(req.matches[1].str());
                if (!job) throw NotFound("no job " + req.matches[1].str());
                send_json(res, *job);
+             });
+  routes.add(Method::delete_, "/api/jobs/{id}", job_id,
+             {.summary = "cancel a job: a queued one fails at once (200, error cancelled), a "
+                         "running one at its next progress report (202, cancel_requested); 409 "
+                         "for a job that has finished",
+              .success = "the job"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const auto cancellation = context.jobs.cancel(req.matches[1].str());
+               send_json(res, cancellation.job, cancellation.stopped ? 200 : 202);
              });
   routes.add(Method::get, "/api/samples/{id}/diagnoses", sample_id,
              {.summary = "stored diagnoses of a sample",

@@ -30,6 +30,8 @@ TEST(Migrations, AreNumberedWithoutGaps) {
   for (std::size_t i = 0; i < migrations.size(); ++i) {
     EXPECT_EQ(migrations[i].version, static_cast<int>(i + 1));
     EXPECT_FALSE(migrations[i].name.empty());
+    // A number held for a migration of another branch holds nothing until that is merged.
+    if (migrations[i].name == "reserved") continue;
     EXPECT_NE(migrations[i].sql.find("CREATE TABLE"), std::string_view::npos);
   }
 }
@@ -44,7 +46,7 @@ TEST(Migrations, FromEmptyThenReopenIsIdempotent) {
     EXPECT_EQ(hem::db::schema_version(connection), latest);
     EXPECT_EQ(table_names(connection),
               (std::set<std::string>{"samples", "runs", "run_metadata", "dwells", "dwell_extras",
-                                     "identifications", "models", "diagnoses"}));
+                                     "identifications", "models", "diagnoses", "jobs"}));
   }
   for (int reopen = 0; reopen < 2; ++reopen) {
     hem::db::Store store(path);  // migrates at open: nothing left to do

@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hem/measurement/measurement.hpp"
@@ -166,6 +167,33 @@ struct Diagnosis {
   std::string cause;
   std::string result_json;
   Timestamp created_at;
+};
+
+// ---- jobs (db/migrations/004_jobs.sql): long work a client polls, one record a job
+
+enum class JobStatus { queued, running, done, failed };
+std::string_view to_string(JobStatus status);
+
+struct JobRecord {
+  Id id = 0;
+  Id sample_id = 0;
+  std::string kind;  // "diagnosis"
+  JobStatus status = JobStatus::queued;
+  double progress = 0;  // 0-1, at the last change of status
+  std::string stage;
+  std::optional<Id> diagnosis_id;         // when done
+  std::string error_code, error_message;  // when failed
+  Timestamp created_at;
+  Timestamp updated_at;
+};
+
+// A job's change of status (Store::update_job).
+struct JobUpdate {
+  JobStatus status = JobStatus::running;
+  double progress = 0;
+  std::string stage;
+  std::optional<Id> diagnosis_id;
+  std::string error_code, error_message;
 };
 
 }  // namespace hem::db

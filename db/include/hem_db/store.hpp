@@ -53,6 +53,18 @@ class Store {
   std::vector<Diagnosis> diagnoses_of_sample(Id sample_id);
   Diagnosis diagnosis(Id id);
 
+  // ---- jobs (store_jobs.cpp)
+  // A new job, queued; its id is never given to another job (nor after a restart).
+  JobRecord add_job(Id sample_id, std::string_view kind);
+  JobRecord job(Id id);  // NotFound if unknown (or pruned)
+  // Returns false if the job is gone (its sample was deleted meanwhile).
+  bool update_job(Id id, const JobUpdate& update);
+  // Every job still queued or running becomes failed with `error_code` and `error_message`:
+  // at start-up, for the jobs of a server that stopped without finishing them. Returns how many.
+  std::int64_t fail_unfinished_jobs(std::string_view error_code, std::string_view error_message);
+  // Deletes the finished jobs but the newest `kept` of them.
+  void prune_finished_jobs(std::int64_t kept);
+
   // For what the repository does not cover (and for tests that count rows).
   Connection& connection() noexcept { return connection_; }
 

@@ -1,0 +1,186 @@
+// Jobs as durable records (issue 29, item 5), on a real server on loopback and a real file:
+// DELETE /api/jobs/{id} cancels a queued job at once and a running one at its next progress
+// report; a full queue's 503 says when to come back (Retry-After); a `hem serve` killed with
+// SIGKILL while a job ran leaves the job failed, "interrupted", for the next server to tell,
+// and job ids are never given twice across restarts.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "api_error_reply.hpp"
+#include "http_test_server.hpp"
+
+extern char** environ;
+
+namespace hem::server {
+namespace {
+
+using nlohmann::json;
+using test::api_error;
+using test::json_of;
+using test::TestServer;
+
+// A rig sample of sample 1 (the paper's Table 3 protocol), stored by the server; its id.
+long long stored_rig_sample(httplib::Client& c) {
+  const auto r =
+      c.Post("/api/rig", R"({"preset": "sample1", "noise": 0.01, "seed": 5})", "application/json");
+  if (!r || r->status != 201) throw std::runtime_error("POST /api/rig failed");
+  return json_of(r)["sample"]["id"].get<long long>();
+}
+
+json start_diagnosis(httplib::Client& c, long long sample) {
+  const auto r =
+      c.Post("/api/samples/" + std::to_string(sample) + "/diagnose", "{}", "application/json");
+  if (!r || r->status != 202) throw std::runtime_error("POST diagnose: " + (r ? r->body : ""));
+  return json_of(r)["job"];
+}
+
+// Polls the job until `done` says so (or it has ended); the job as last read.
+template <typename Predicate>
+json poll_job(httplib::Client& c, const std::string& id, Predicate done) {
+  for (int i = 0; i < 3000; ++i) {
+    const json job = json_of(c.Get("/api/jobs/" + id));
+    if (done(job) || job["status"] == "done" || job["status"] == "failed") return job;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("job " + id + " did not get there in 60 s");
+}
+
+bool is_running(const json& job) {
+  return job["status"] == "running";
+}
+
+long long job_number(const json& job) {
+  return std::stoll(job["id"].get<std::string>().substr(1));
+}
+
+TEST(HttpJobsDurable, DeleteCancelsQueuedAndRunningJobsAndAFullQueueSaysWhenToRetry) {
+  TestServer server(test::scratch_options());
+  auto c = server.client();
+  const long long sample = stored_rig_sample(c);
+  const json running = start_diagnosis(c, sample);
+  const std::string running_id = running["id"];
+  ASSERT_EQ(poll_job(c, running_id, is_running)["status"], "running");
+  // Behind it, the queue fills: 8 wait, the 9th is refused with Retry-After.
+  std::vector<std::string> queued;
+  for (int i = 0; i < 8; ++i)
+    queued.push_back(start_diagnosis(c, sample)["id"]);
+  const auto full =
+      c.Post("/api/samples/" + std::to_string(sample) + "/diagnose", "{}", "application/json");
+  EXPECT_EQ(full->status, 503);
+  EXPECT_EQ(api_error(full).code, "busy");
+  EXPECT_EQ(full->get_header_value("Retry-After"), "10");
+  // A queued job is dropped at once and reads failed, cancelled.
+  for (const auto& id : queued) {
+    const auto r = c.Delete("/api/jobs/" + id);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(json_of(r)["status"], "failed");
+    EXPECT_EQ(json_of(r)["error"]["code"], "cancelled");
+    EXPECT_EQ(json_of(c.Get("/api/jobs/" + id))["error"]["code"], "cancelled");
+  }
+  // The running one stops at its next progress report.
+  const auto r = c.Delete("/api/jobs/" + running_id);
+  ASSERT_EQ(r->status, 202) << r->body;
+  EXPECT_EQ(json_of(r)["cancel_requested"], true);
+  const json stopped = poll_job(c, running_id, [](const json&) { return false; });
+  EXPECT_EQ(stopped["status"], "failed");
+  EXPECT_EQ(stopped["error"]["code"], "cancelled") << stopped.dump();
+  EXPECT_TRUE(test::contains(stopped["error"]["message"], "while it ran"));
+  // Nothing was stored; a finished job cannot be cancelled; unknown ids are 404.
+  EXPECT_EQ(
+      json_of(c.Get("/api/samples/" + std::to_string(sample) + "/diagnoses"))["diagnoses"].size(),
+      0u);
+  const auto again = api_error(c.Delete("/api/jobs/" + running_id));
+  EXPECT_EQ(again.status, 409);
+  EXPECT_EQ(again.code, "job_finished");
+  EXPECT_EQ(c.Delete("/api/jobs/j999999")->status, 404);
+  EXPECT_EQ(c.Delete("/api/jobs/nonsense")->status, 404);
+}
+
+// `hem serve` as its own process, for a test that kills it.
+class ServeProcess {
+ public:
+  explicit ServeProcess(const std::filesystem::path& database) {
+    const auto log = test::test_dir() / "serve.err";
+    std::filesystem::remove(log);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const std::string db = database.string();
+    const char* argv[] = {HEM_BINARY,  "serve", "--port",   "0",
+                          "--no-demo", "--db",  db.c_str(), nullptr};
+    const int spawned =
+        posix_spawn(&pid_, HEM_BINARY, &actions, nullptr, const_cast<char* const*>(argv), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) throw std::runtime_error("cannot start hem serve");
+    // "hem serve: listening on http://127.0.0.1:PORT/ (db ...)"
+    const std::string prefix = "listening on http://127.0.0.1:";
+    for (int i = 0; i < 1000 && port_ == 0; ++i) {
+      const std::string text = test::read_file(log);
+      if (const auto at = text.find(prefix); at != std::string::npos)
+        port_ = std::atoi(text.c_str() + at + prefix.size());
+      if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (port_ == 0) {
+      kill_hard();
+      throw std::runtime_error("hem serve did not say its port: " + test::read_file(log));
+    }
+  }
+  ~ServeProcess() { kill_hard(); }
+  ServeProcess(const ServeProcess&) = delete;
+  ServeProcess& operator=(const ServeProcess&) = delete;
+
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  // kill -9: no destructor, no cleanup, as a crash or the OOM killer ends it.
+  void kill_hard() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
+};
+
+TEST(HttpJobsDurable, AJobRunningWhenTheServerIsKilledReadsInterruptedAfter) {
+  const auto database = test::scratch_dir() / "hem.sqlite";
+  std::string job_id;
+  long long sample = 0;
+  {
+    ServeProcess serve(database);
+    auto c = serve.client();
+    sample = stored_rig_sample(c);
+    job_id = start_diagnosis(c, sample)["id"];
+    ASSERT_EQ(poll_job(c, job_id, is_running)["status"], "running");
+    serve.kill_hard();
+  }
+  TestServer server(test::options_at(database));
+  auto c = server.client();
+  const json job = json_of(c.Get("/api/jobs/" + job_id));
+  EXPECT_EQ(job["status"], "failed") << job.dump();
+  EXPECT_EQ(job["error"]["code"], "interrupted");
+  EXPECT_EQ(job["sample_id"], sample);
+  // The next job gets a new id: a client polling the old one never reads another's result.
+  const json next = start_diagnosis(c, sample);
+  EXPECT_GT(job_number(next), job_number(job));
+  EXPECT_EQ(json_of(c.Get("/api/jobs/" + job_id))["error"]["code"], "interrupted");
+  const auto cancel = c.Delete("/api/jobs/" + next["id"].get<std::string>());
+  EXPECT_TRUE(cancel->status == 200 || cancel->status == 202) << cancel->body;
+}
+
+}  // namespace
+}  // namespace hem::server
