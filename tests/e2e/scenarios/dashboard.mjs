@@ -46,9 +46,9 @@ export const scenarios = [
       });
       assert.deepEqual(safe, ["'=1+1", "'+A1", "'-A1", "'@SUM(A1)", '-1.5', '+3e-4', 'S1']);
       // Served with the headers that keep other origins out (a CSP violation fails the run).
-      const headers = (await page.request.get(url)).headers();
-      assert.equal(headers['content-security-policy'], "default-src 'self'; frame-ancestors 'none'");
-      assert.equal(headers['x-content-type-options'], 'nosniff');
+      const served = (await page.request.get(url)).headers();
+      assert.equal(served['content-security-policy'], "default-src 'self'; frame-ancestors 'none'");
+      assert.equal(served['x-content-type-options'], 'nosniff');
       // Keyboard only: Tab to a sample's link, Enter opens its page.
       await page.selectOption('#kind-filter', '');
       await page.locator('#kind-filter').focus();
