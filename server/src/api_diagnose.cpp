@@ -166,7 +166,8 @@ void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
                   "hem diagnose --json); body may name rubber_sample_id, part_scatter "
                   "(the rubber part's part-to-part scatter, a fraction, default 0.03), "
                   "candidates (effect ids), pairs (boolean); answers 202 {job} with Location "
-                  "/api/jobs/{job id}; 503 when the queue is full",
+                  "/api/jobs/{job id}; 503 with Retry-After when the queue is full; "
+                  "rubber_sample_ids at most 10, each id once",
        .success = "{job}",
        .success_status = 202,
        .request_body = "{rubber_sample_id, part_scatter, candidates, pairs}"},

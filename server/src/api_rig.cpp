@@ -101,6 +101,7 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
   check_text_field(request.name, "request body", "name", kNameLimit);
   if (request.name.empty()) throw InvalidInput("request body: name may not be empty");
   request.notes = body.optional_string("notes").value_or("");
+  check_text_field(request.notes, "request body", "notes", kNotesLimit);
   request.protocol = body.optional_string("protocol").value_or("paper-table3");
   const auto amplitudes = body.optional_number_list("amplitudes_mm");
   const auto range = body.optional_string("freq_hz");

@@ -166,12 +166,12 @@ db::NewRun parse_upload(const std::string& body, const std::string& file_name,
         1 + std::count(body.begin(), body.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
     require_utf8(body.substr(*bad, 1), "line " + std::to_string(line));
   }
+  check_text_field(file_name, "query", "file_name", kFileNameLimit);
+  check_text_field(protocol, "query", "protocol", kNameLimit);
   services::MeasuredRunOptions options;
   options.keep_signals = true;
   services::MeasuredRun measured = services::read_measured_run(
       [&body] { return std::make_unique<std::istringstream>(body); }, options);
-  check_text_field(file_name, "query", "file_name", kFileNameLimit);
-  check_text_field(protocol, "query", "protocol", kNameLimit);
   db::NewRun run;
   run.protocol = protocol;
   run.source = db::RunSource::upload;
