@@ -124,6 +124,10 @@ TEST(CliDiagnose, BadInputIsAClearError) {
   r = run_hem("diagnose " + f.data + " --geometry " + f.geometry + " --candidates gremlins");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("gremlins"), std::string::npos) << r.err;
+  r = run_hem("diagnose " + f.data + " --geometry " + f.geometry +
+              " --candidates drive_point_mass,drive_point_mass");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("candidates names 'drive_point_mass' twice"), std::string::npos) << r.err;
   r = run_hem("diagnose /nonexistent.csv --geometry " + f.geometry);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("nonexistent"), std::string::npos) << r.err;

@@ -1,11 +1,13 @@
 #include "services/diagnosis_service.hpp"
 
 #include <algorithm>
+#include <set>
 
 #include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/identify.hpp"
 #include "hem/identification/pim.hpp"
+#include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/step_budget.hpp"
 #include "hem_server/diagnosis_json.hpp"
@@ -42,8 +44,16 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
                          " a diagnosis needs");
     }
   }
-  for (const auto& candidate : request.candidates)
+  std::set<std::string> named;
+  for (const auto& candidate : request.candidates) {
     (void)effect_candidate(candidate);  // an unknown id is the caller's mistake
+    // A candidate named twice would be fitted twice (hem diagnose --candidates; REST refuses
+    // the repeat as it reads the body).
+    if (!named.insert(candidate).second) {
+      throw InvalidInput(request.name + ": candidates names " + hem::quoted(candidate) +
+                         " twice; give each once");
+    }
+  }
   prepared.options.candidates = std::move(request.candidates);
   prepared.options.pairs = request.pairs;
   if (const auto scatter = request.part_scatter) {
