@@ -18,6 +18,16 @@ std::string job_id_text(db::Id id) {
   return text;
 }
 
+// What every answer about a job has, live or from its record.
+nlohmann::json job_json(db::Id id, db::JobStatus status, double progress, const std::string& stage,
+                        long long sample_id) {
+  return {{"id", job_id_text(id)},
+          {"status", to_string(status)},
+          {"progress", progress},
+          {"stage", stage},
+          {"sample_id", sample_id}};
+}
+
 // "j12" -> 12; nothing for any other text.
 std::optional<db::Id> job_row_id(const std::string& text) {
   if (text.size() < 2 || text.front() != 'j') return std::nullopt;
@@ -76,21 +86,14 @@ JobQueue::~JobQueue() {
 }
 
 nlohmann::json JobQueue::to_json(db::Id id, const LiveJob& job) {
-  nlohmann::json j{{"id", job_id_text(id)},
-                   {"status", to_string(job.status)},
-                   {"progress", job.progress},
-                   {"stage", job.stage},
-                   {"sample_id", job.sample_id}};
+  nlohmann::json j = job_json(id, job.status, job.progress, job.stage, job.sample_id);
   if (job.cancel_requested) j["cancel_requested"] = true;
   return j;
 }
 
 nlohmann::json JobQueue::to_json(const db::JobRecord& record) {
-  nlohmann::json j{{"id", job_id_text(record.id)},
-                   {"status", to_string(record.status)},
-                   {"progress", record.progress},
-                   {"stage", record.stage},
-                   {"sample_id", record.sample_id}};
+  nlohmann::json j =
+      job_json(record.id, record.status, record.progress, record.stage, record.sample_id);
   if (record.status == db::JobStatus::done && record.diagnosis_id) {
     auto store = stores_.lease();
     j["result"] = nlohmann::json::parse(store->diagnosis(*record.diagnosis_id).result_json);
