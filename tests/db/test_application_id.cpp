@@ -17,7 +17,7 @@
 namespace hem::db {
 namespace {
 
-std::int64_t pragma(Connection& connection, const std::string& name) {
+std::int64_t pragma_of(Connection& connection, const std::string& name) {
   auto statement = connection.prepare("PRAGMA " + name);
   statement.step();
   return statement.column_int64(0);
@@ -37,7 +37,7 @@ TEST(ApplicationId, HemMarksTheFilesItCreates) {
   {
     Store store(path);
     (void)store.create_sample(test::awkward_sample());
-    EXPECT_EQ(pragma(store.connection(), "application_id"), kHemApplicationId);
+    EXPECT_EQ(pragma_of(store.connection(), "application_id"), kHemApplicationId);
   }
   Store reopened(path);  // its own mark: accepted
   EXPECT_EQ(reopened.list_samples().size(), 1u);
@@ -51,7 +51,7 @@ TEST(ApplicationId, AFileOfAnEarlierHemIsAcceptedAndMarked) {
     store.connection().execute("PRAGMA application_id = 0");  // as hem wrote it before the mark
   }
   Store store(path);
-  EXPECT_EQ(pragma(store.connection(), "application_id"), kHemApplicationId);
+  EXPECT_EQ(pragma_of(store.connection(), "application_id"), kHemApplicationId);
   EXPECT_EQ(store.list_samples().size(), 1u);
 }
 
@@ -72,8 +72,8 @@ TEST(ApplicationId, AnotherProgramsFileIsRefusedAndLeftAsItWas) {
   EXPECT_TRUE(hem::test::contains(message, path.string() + " is not hem's")) << message;
   EXPECT_TRUE(hem::test::contains(message, "'users'")) << message;
   Connection after(path);
-  EXPECT_EQ(pragma(after, "user_version"), 0);  // not migrated
-  EXPECT_EQ(pragma(after, "application_id"), 0);
+  EXPECT_EQ(pragma_of(after, "user_version"), 0);  // not migrated
+  EXPECT_EQ(pragma_of(after, "application_id"), 0);
   auto tables = after.prepare("SELECT group_concat(name) FROM sqlite_schema WHERE type='table'");
   tables.step();
   EXPECT_EQ(tables.column_text(0), "users");
@@ -100,7 +100,7 @@ TEST(ApplicationId, AnotherMarkOrForeignTablesBesideHemsAreRefused) {
   const auto empty = hem::test::scratch_dir() / "empty.sqlite";
   hem::test::write_file(empty, "");
   Store store(empty);
-  EXPECT_EQ(pragma(store.connection(), "application_id"), kHemApplicationId);
+  EXPECT_EQ(pragma_of(store.connection(), "application_id"), kHemApplicationId);
 }
 
 }  // namespace
