@@ -47,6 +47,7 @@ json wait_for(httplib::Client& c, const std::string& location) {
 TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
   const auto database = test::scratch_dir() / "hem.sqlite";
   long long diagnosis_id = 0, sample = 0;
+  std::string job_location;
   {
     TestServer server(options_at(database));
     auto c = server.client();
@@ -62,6 +63,7 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
     EXPECT_TRUE(job["status"] == "queued" || job["status"] == "running");
     const std::string location = r->get_header_value("Location");
     EXPECT_EQ(location, "/api/jobs/" + job["id"].get<std::string>());
+    job_location = location;
     const json done = wait_for(c, location);
     ASSERT_EQ(done["status"], "done") << done.dump();
     EXPECT_DOUBLE_EQ(done["progress"].get<double>(), 1.0);
@@ -110,6 +112,11 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
   const json stored = json_of(c.Get("/api/diagnoses/" + std::to_string(diagnosis_id)));
   EXPECT_EQ(stored["cause"], "drive_point_mass");
   EXPECT_EQ(stored["sample_id"], sample);
+  // And the job, which is a record too: done, with its diagnosis.
+  const json job = json_of(c.Get(job_location));
+  EXPECT_EQ(job["status"], "done");
+  EXPECT_EQ(job["diagnosis_id"], diagnosis_id);
+  EXPECT_EQ(job["result"]["cause"], "drive_point_mass");
 }
 
 // Several rubber-only parts (rubber_sample_ids): their spread is the part-to-part scatter the
