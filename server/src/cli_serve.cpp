@@ -97,7 +97,10 @@ HttpServer open_server(const ServerOptions& options) {
   try {
     return HttpServer(options);
   } catch (const db::DatabaseError& e) {
-    throw InvalidInput("cannot use the database " + options.database.string() + ": " + e.what());
+    const std::string path = options.database.string(), what = e.what();
+    // Most messages name the file already; SQLite's own ("file is not a database") do not.
+    if (what.find(path) != std::string::npos) throw InvalidInput(what);
+    throw InvalidInput("cannot use the database " + path + ": " + what);
   }
 }
 

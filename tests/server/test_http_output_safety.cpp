@@ -166,17 +166,18 @@ TEST(OutputSafety, ServeRefusesADatabaseItCannotUseWithExit2) {
   }
   const struct {
     std::filesystem::path path;
-    const char* says;
+    std::string says;
   } cases[] = {{other, "is not hem's: it holds 1 table(s), such as 'users'"},
-               {corrupt, "file is not a database"},
+               {corrupt, "cannot use the database " + corrupt.string() + ": " +
+                             "executing SQL: file is not a database"},
                {newer, "has schema version 999, newer than"}};
   for (const auto& each : cases) {
     const auto before = test::read_file(each.path);
     const auto result =
         test::run_hem("serve --port 0 --no-demo --db \"" + each.path.string() + "\"");
     EXPECT_EQ(result.exit_code, 2) << result.err;
-    EXPECT_TRUE(test::contains(result.err, "cannot use the database " + each.path.string()))
-        << result.err;
+    EXPECT_TRUE(test::contains(result.err, "hem serve: error: ")) << result.err;
+    EXPECT_TRUE(test::contains(result.err, each.path.string())) << result.err;
     EXPECT_TRUE(test::contains(result.err, each.says)) << result.err;
     EXPECT_EQ(test::read_file(each.path), before) << each.path;  // neither migrated nor seeded
   }
