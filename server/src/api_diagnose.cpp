@@ -16,6 +16,7 @@
 #include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
 #include "hem_server/svg_plot.hpp"
+#include "hem_server/text_fields.hpp"
 #include "services/diagnosis_service.hpp"
 #include "services/list_service.hpp"
 
@@ -24,16 +25,9 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::string> string_list(const json* value, const std::string& key) {
-  std::vector<std::string> out;
-  if (!value) return out;
-  if (!value->is_array()) throw InvalidInput("request body: " + key + " must be a list of ids");
-  for (const auto& item : *value) {
-    if (!item.is_string()) throw InvalidInput("request body: " + key + " must be a list of ids");
-    out.push_back(item.get<std::string>());
-  }
-  return out;
-}
+// Each rubber part is identified on its own and enters the fit: a part is work, and more than a
+// handful adds nothing to the part-to-part scatter.
+constexpr std::size_t kMaxRubberParts = 10;
 
 void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
@@ -45,13 +39,14 @@ void start_diagnosis(ApiContext& context, const httplib::Request& req, httplib::
     JsonObjectReader body(body_json, "request body");
     // One rubber part or several (their spread then gives the part-to-part scatter).
     if (const auto one = body.optional_integer("rubber_sample_id")) rubber_ids.push_back(*one);
-    if (auto several = body.optional_id_list("rubber_sample_ids")) {
+    if (auto several = body.optional_id_list("rubber_sample_ids", kMaxRubberParts)) {
       if (!rubber_ids.empty()) {
         throw InvalidInput("request body: give rubber_sample_id or rubber_sample_ids, not both");
       }
       rubber_ids = std::move(*several);
     }
-    request.candidates = string_list(body.raw("candidates"), "candidates");
+    request.candidates =
+        body.optional_string_list("candidates").value_or(std::vector<std::string>{});
     request.pairs = body.optional_boolean("pairs").value_or(true);
     request.part_scatter = body.optional_number("part_scatter");
     body.finish();
@@ -145,6 +140,8 @@ void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Resp
   if (!params) throw InvalidInput("request body: params (a hem-params object) is required");
   const std::string source = body.optional_string("source").value_or("adopted");
   const std::string label = body.optional_string("label").value_or(source);
+  check_text_field(source, "request body", "source", kNameLimit);
+  check_text_field(label, "request body", "label", kNameLimit);
   body.finish();
   const MountParams checked = params_from_json(*params, "params").params.complete();
   auto store = context.stores.lease();
@@ -170,21 +167,52 @@ void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
                   "hem diagnose --json); body may name rubber_sample_id, part_scatter "
                   "(the rubber part's part-to-part scatter, a fraction, default 0.03), "
                   "candidates (effect ids), pairs (boolean); answers 202 {job} with Location "
-                  "/api/jobs/{job id}; 503 when the queue is full",
+                  "/api/jobs/{job id}; 503 with Retry-After when the queue is full; "
+                  "rubber_sample_ids at most 10, each id once",
        .success = "{job}",
        .success_status = 202,
        .request_body = "{rubber_sample_id, part_scatter, candidates, pairs}"},
       [&context](const httplib::Request& req, httplib::Response& res) {
         start_diagnosis(context, req, res);
       });
-  routes.add(Method::get, "/api/jobs/{id}", {matching("id", "[A-Za-z0-9]+", "j1")},
+  const std::vector<PathParameter> job_id{matching("id", "[A-Za-z0-9]+", "j1")};
+  routes.add(Method::get, "/api/jobs/{id}", job_id,
              {.summary = "a job: status (queued, running, done, failed), progress 0-1, stage; "
-                         "when done diagnosis_id and result (the diagnosis); when failed error",
+                         "when done diagnosis_id and result (the diagnosis); when failed error "
+                         "(code interrupted: the server stopped before it finished; cancelled)",
               .success = "the job"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                const auto job = context.jobs.find(req.matches[1].str());
                if (!job) throw NotFound("no job " + req.matches[1].str());
                send_json(res, *job);
+             });
+  routes.add(Method::delete_, "/api/jobs/{id}", job_id,
+             {.summary = "cancel a job: a queued one fails at once (200, error cancelled), a "
+                         "running one at its next progress report (202, cancel_requested); 409 "
+                         "for a job that has finished",
+              .success = "the job"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const auto cancellation = context.jobs.cancel(req.matches[1].str());
+               send_json(res, cancellation.job, cancellation.stopped ? 200 : 202);
+             });
+  routes.add(Method::get, "/api/samples/{id}/jobs", sample_id,
+             {.summary = "the jobs of a sample (its diagnoses being made or made), oldest first "
+                         "(sort=-id: newest first), a page at a time; each without its result "
+                         "(GET /api/jobs/{id} has it)",
+              .success = "{jobs: [...], total, limit, offset, next_cursor, next}",
+              .query = page_query()},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               const db::PageRequest page = services::id_page_from(req.params);
+               db::Page<db::JobRecord> jobs;
+               {
+                 auto store = context.stores.lease();
+                 jobs = store->jobs_of_sample(id, page);
+               }
+               send_json(res, services::page_json(
+                                  "jobs", jobs,
+                                  [&](const db::JobRecord& j) { return context.jobs.summary(j); },
+                                  page, req.params, req.path));
              });
   routes.add(Method::get, "/api/samples/{id}/diagnoses", sample_id,
              {.summary = "stored diagnoses of a sample, oldest first (sort=-id: newest first), "

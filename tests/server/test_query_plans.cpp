@@ -1,7 +1,7 @@
 // Every query the API makes reads through an index: a real server on a real file, every read
 // route of the OpenAPI document called on stored data (a sample with runs, an identification,
-// a model), the sample list with each sort and filter, and every statement the store ran on
-// the way recorded and asked for its plan (tests/support/query_plans.hpp: what may read a
+// a model, a job), the sample list with each sort and filter, and every statement the store
+// ran on the way recorded and asked for its plan (tests/support/query_plans.hpp: what may read a
 // table whole, and why).
 
 #include <httplib.h>
@@ -45,6 +45,14 @@ TEST(QueryPlans, EveryRouteReadsThroughAnIndex) {
   c.Post("/api/samples/" + id + "/models",
          nlohmann::json{{"params", params}, {"label", "adopted"}}.dump(), "application/json");
 
+  // A diagnosis job, cancelled: its record written, changed, pruned, listed.
+  const auto job = c.Post("/api/samples/" + id + "/diagnose", "{}", "application/json");
+  ASSERT_TRUE(job && job->status == 202) << (job ? job->body : "");
+  const std::string job_id = json_of(job)["job"]["id"];
+  c.Delete("/api/jobs/" + job_id);
+  for (int i = 0; i < 3000 && json_of(c.Get("/api/jobs/" + job_id))["status"] != "failed"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+
   const std::map<std::string, std::string> values{{"id", id}, {"property", "K"}, {"page", "api"}};
   const auto document = json_of(c.Get("/api/openapi.json"));
   int reads = 0;
@@ -67,7 +75,7 @@ TEST(QueryPlans, EveryRouteReadsThroughAnIndex) {
     EXPECT_TRUE(page.contains("samples")) << query << ": " << page.dump();
     if (!page["next"].is_null()) c.Get(page["next"].get<std::string>());
   }
-  for (const char* list : {"runs", "identifications", "models", "diagnoses"})
+  for (const char* list : {"runs", "identifications", "models", "diagnoses", "jobs"})
     c.Get("/api/samples/" + id + "/" + list + "?sort=-id&limit=1");
   recorder.stop();
 

@@ -1,10 +1,15 @@
 #include "services/diagnosis_service.hpp"
 
 #include <algorithm>
+#include <set>
 
 #include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/identify.hpp"
+#include "hem/identification/pim.hpp"
+#include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
+#include "hem/support/step_budget.hpp"
 #include "hem_server/diagnosis_json.hpp"
 
 namespace hem::server::services {
@@ -14,6 +19,14 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
   PreparedDiagnosis prepared;
   prepared.input.known = std::move(request.known);
   prepared.input.points = average_repeated_points(request.points);
+  // The fixed points of the report compare every pair of amplitudes: refused now, not after the
+  // fit (FixedPointOptions::max_amplitudes).
+  const std::size_t amplitudes = distinct_amplitudes(prepared.input.points).size();
+  if (const std::size_t most = FixedPointOptions{}.max_amplitudes; amplitudes > most) {
+    throw TooCostly(request.name + ": " + std::to_string(amplitudes) +
+                    " distinct amplitudes, more than the " + std::to_string(most) +
+                    " a diagnosis takes; give fewer amplitudes");
+  }
   for (std::size_t j = 0; j < request.rubber_parts.size(); ++j) {
     const auto part = average_repeated_points(request.rubber_parts[j]);
     if (part.empty())
@@ -31,8 +44,16 @@ PreparedDiagnosis prepare_diagnosis(DiagnosisRequest request) {
                          " a diagnosis needs");
     }
   }
-  for (const auto& candidate : request.candidates)
+  std::set<std::string> named;
+  for (const auto& candidate : request.candidates) {
     (void)effect_candidate(candidate);  // an unknown id is the caller's mistake
+    // A candidate named twice would be fitted twice (hem diagnose --candidates; REST refuses
+    // the repeat as it reads the body).
+    if (!named.insert(candidate).second) {
+      throw InvalidInput(request.name + ": candidates names " + hem::quoted(candidate) +
+                         " twice; give each once");
+    }
+  }
   prepared.options.candidates = std::move(request.candidates);
   prepared.options.pairs = request.pairs;
   if (const auto scatter = request.part_scatter) {

@@ -52,6 +52,16 @@ export const scenarios = [
       const csv = await downloaded(page, () => page.getByRole('button', { name: 'Export CSV' }).click());
       assert.equal(csv.text.split('\n')[0], '#,name,kind,runs,last change');
       assert.equal(csv.text.trim().split('\n').length, 5);
+      // Cells a spreadsheet would run as formulas are kept text; numbers stay numbers.
+      const safe = await page.evaluate(async () => {
+        const { csvSafe } = await import('/js/export.js');
+        return ['=1+1', '+A1', '-A1', '@SUM(A1)', '-1.5', '+3e-4', 'S1'].map(csvSafe);
+      });
+      assert.deepEqual(safe, ["'=1+1", "'+A1", "'-A1", "'@SUM(A1)", '-1.5', '+3e-4', 'S1']);
+      // Served with the headers that keep other origins out (a CSP violation fails the run).
+      const served = (await page.request.get(url)).headers();
+      assert.equal(served['content-security-policy'], "default-src 'self'; frame-ancestors 'none'");
+      assert.equal(served['x-content-type-options'], 'nosniff');
       await page.selectOption('#kind-filter', '');
       await page.fill('#sample-search', 'RUBB');
       await page.locator('.pager-status', { hasText: '1–2 of 2' }).waitFor();
