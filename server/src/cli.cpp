@@ -14,6 +14,7 @@
 #include "hem/support/error.hpp"
 #include "hem/support/thread_pool.hpp"
 #include "hem_server/params_json.hpp"
+#include "hem_server/text_table.hpp"
 
 namespace hem::server {
 namespace {
@@ -52,15 +53,17 @@ int presets_command(std::span<const std::string> args, std::ostream& out) {
     out << params_to_json(preset(args[0]).params).dump(2) << '\n';
     return kExitOk;
   }
-  out << std::left << std::setw(24) << "name" << std::setw(16) << "kind" << std::setw(10) << "fn_hz"
-      << "description\n";
+  TextTable table({TextTable::Align::left, TextTable::Align::left, TextTable::Align::right,
+                   TextTable::Align::left});
+  table.row({"name", "kind", "fn_hz", "description"});
   for (const auto& p : presets()) {
     const std::string fn =
         p.params.Ap_m2 > 0 ? format_number(std::round(natural_frequency_hz(p.params) * 100) / 100)
                            : "-";
-    out << std::setw(24) << p.name << std::setw(16) << to_string(p.kind) << std::setw(10) << fn
-        << p.description << '\n';
+    table.row(
+        {std::string(p.name), std::string(to_string(p.kind)), fn, std::string(p.description)});
   }
+  table.print(out);
   return kExitOk;
 }
 

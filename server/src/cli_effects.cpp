@@ -13,6 +13,7 @@
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
 #include "hem_server/effect_catalogue_json.hpp"
+#include "hem_server/text_table.hpp"
 
 namespace hem::server {
 namespace {
@@ -67,11 +68,11 @@ std::string wrapped(std::string_view text, std::size_t width = 96) {
 }
 
 void print_list(std::ostream& out) {
-  out << std::left << std::setw(26) << "id" << std::setw(17) << "kind"
-      << "where it shows\n";
-  for (const auto& e : effect_catalogue()) {
-    out << std::setw(26) << e.id << std::setw(17) << to_string(e.kind) << e.summary << '\n';
-  }
+  TextTable table({TextTable::Align::left, TextTable::Align::left, TextTable::Align::left});
+  table.row({"id", "kind", "where it shows"});
+  for (const auto& e : effect_catalogue())
+    table.row({std::string(e.id), std::string(to_string(e.kind)), std::string(e.summary)});
+  table.print(out);
   out << "\nhem effects ID for one effect's physics, parameters, units and ranges.\n";
 }
 
@@ -82,15 +83,14 @@ void print_one(const EffectInfo& e, std::ostream& out) {
       << "realistic range: " << e.range << '\n'
       << "where it shows:  " << e.shows << "\n\nparameters (hem-params key, SI unit; typed in; "
       << "typical for the paper's mounts; default):\n";
+  TextTable parameters({TextTable::Align::left, TextTable::Align::left, TextTable::Align::left});
   for (const auto& p : e.parameters) {
-    out << "  " << std::left << std::setw(24) << key_path(p) << std::setw(10) << p.unit_si
-        << p.label << " in " << p.unit_display << ", " << typical(p);
-    if (p.optional) {
-      out << ", optional\n";
-    } else {
-      out << ", default " << display(p.default_si, p) << '\n';
-    }
+    parameters.row({key_path(p), std::string(p.unit_si),
+                    std::string(p.label) + " in " + std::string(p.unit_display) + ", " +
+                        typical(p) +
+                        (p.optional ? ", optional" : ", default " + display(p.default_si, p))});
   }
+  parameters.print(out, "  ");
   out << "\nin a hem-params file: \"effects\": {\"" << e.id
       << "\": " << effect_example_params(e).dump() << "}\n";
 }

@@ -23,6 +23,7 @@
 #include "hem_server/cli_args.hpp"
 #include "hem_server/cli_common.hpp"
 #include "hem_server/core_json.hpp"
+#include "hem_server/text_table.hpp"
 #include "services/fixed_points_service.hpp"
 
 namespace hem::server {
@@ -64,22 +65,21 @@ std::string number(double value, int precision) {
 
 void print_table(std::ostream& out, const FixedPointReport& report, std::string_view title) {
   out << title << '\n';
-  out << std::left << std::setw(4) << "" << std::setw(6) << "prop" << std::right << std::setw(11)
-      << "f_hz" << std::setw(9) << "+-" << std::setw(12) << "value" << std::setw(10) << "+-"
-      << "  " << std::left << std::setw(8) << "unit" << std::right << std::setw(10) << "spread_hz"
-      << std::setw(10) << "crossings" << '\n';
+  using Align = TextTable::Align;
+  TextTable table({Align::left, Align::left, Align::right, Align::right, Align::right, Align::right,
+                   Align::left, Align::right, Align::right, Align::left});
+  table.row({"", "prop", "f_hz", "+-", "value", "+-", "unit", "spread_hz", "crossings"});
   for (const Property property : kProperties) {
     for (const auto& fp : report.of(property)) {
-      out << std::left << std::setw(4) << fixed_point_label(property) << std::setw(6)
-          << to_string(property) << std::right << std::setw(11) << number(fp.frequency_hz, 3)
-          << std::setw(9) << number(fp.frequency_uncertainty_hz, 3) << std::setw(12)
-          << number(to_display_units(property, fp.value), 3) << std::setw(10)
-          << number(to_display_units(property, fp.value_uncertainty), 3) << "  " << std::left
-          << std::setw(8) << display_unit(property) << std::right << std::setw(10)
-          << number(fp.spread_hz, 3) << std::setw(10) << fp.crossings
-          << (fp.closed_form ? "  closed form" : "") << '\n';
+      table.row({std::string(1, fixed_point_label(property)), std::string(to_string(property)),
+                 number(fp.frequency_hz, 3), number(fp.frequency_uncertainty_hz, 3),
+                 number(to_display_units(property, fp.value), 3),
+                 number(to_display_units(property, fp.value_uncertainty), 3),
+                 std::string(display_unit(property)), number(fp.spread_hz, 3),
+                 std::to_string(fp.crossings), fp.closed_form ? "closed form" : ""});
     }
   }
+  table.print(out);
   out << report.message << '\n';
 }
 

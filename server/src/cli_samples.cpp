@@ -13,6 +13,7 @@
 #include "hem_db/store.hpp"
 #include "hem_server/cli.hpp"
 #include "hem_server/cli_args.hpp"
+#include "hem_server/text_table.hpp"
 #include "services/list_service.hpp"
 
 namespace hem::server {
@@ -40,22 +41,6 @@ constexpr std::string_view kSamplesUsage =
     "                   [--limit N] [--offset N | --cursor C] [--json]\n"
     "Lists the samples of a hem database a page at a time: the same filters, sorts and pages as\n"
     "GET /api/samples (docs/api.md), whose query parameters these options are, with dashes.\n";
-
-// The table's columns sized to their widest cell.
-void print_table(std::ostream& out, const std::vector<std::array<std::string, 5>>& rows) {
-  std::array<std::size_t, 5> width{};
-  for (const auto& row : rows)
-    for (std::size_t c = 0; c < row.size(); ++c)
-      width[c] = std::max(width[c], row[c].size());
-  for (const auto& row : rows) {
-    std::string line;
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      line.append(row[c]);
-      if (c + 1 < row.size()) line.append(width[c] - row[c].size() + 2, ' ');
-    }
-    out << line << '\n';
-  }
-}
 
 }  // namespace
 
@@ -87,14 +72,16 @@ int samples_command(std::span<const std::string> args_in, std::ostream& out, std
     out << page.dump(2) << '\n';
     return kExitOk;
   }
-  std::vector<std::array<std::string, 5>> rows{{"id", "name", "kind", "runs", "last change"}};
+  using Align = TextTable::Align;
+  TextTable table({Align::right, Align::left, Align::left, Align::right, Align::left});
+  table.row({"id", "name", "kind", "runs", "last change"});
   for (const auto& sample : page["samples"]) {
-    rows.push_back({std::to_string(sample["id"].get<long long>()),
-                    sample["name"].get<std::string>(), sample["kind"].get<std::string>(),
-                    std::to_string(sample["run_count"].get<long long>()),
-                    sample["last_change_at"].get<std::string>()});
+    table.row({std::to_string(sample["id"].get<long long>()), sample["name"].get<std::string>(),
+               sample["kind"].get<std::string>(),
+               std::to_string(sample["run_count"].get<long long>()),
+               sample["last_change_at"].get<std::string>()});
   }
-  print_table(out, rows);
+  table.print(out);
   const auto shown = static_cast<long long>(page["samples"].size());
   const long long first = page["offset"].get<long long>() + 1;
   if (query.count("cursor"))  // a cursor's page has no position to say
