@@ -7,6 +7,7 @@
 #include <set>
 
 #include "diagnosis_stages.hpp"
+#include "hem/identification/pim.hpp"
 #include "hem/model/effect_catalogue.hpp"
 #include "hem/support/units.hpp"
 
