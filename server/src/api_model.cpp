@@ -46,6 +46,12 @@ void simulate(const httplib::Request& req, httplib::Response& res) {
   if (const auto list = body.optional_number_list("frequencies_hz")) frequencies = *list;
   if (const auto range = body.optional_string("freq_hz")) {
     if (!frequencies.empty()) throw InvalidInput("request body: give frequencies_hz or freq_hz");
+    // Counted before it is made: the grid's bound below must hold before the grid exists.
+    if (range_point_count(*range, "freq_hz") >
+        kMaxEquivalentLinearPoints / std::max<std::size_t>(amplitudes_mm.size(), 1)) {
+      throw TooCostly("request body: freq_hz by amplitudes_mm asks for more than " +
+                      std::to_string(kMaxEquivalentLinearPoints) + " points");
+    }
     frequencies = parse_range(*range, "freq_hz");
   }
   const std::string method = body.optional_string("method").value_or("equivalent-linear");

@@ -24,6 +24,9 @@
 namespace hem::server::http {
 namespace {
 
+// Dwells one rig run may have (a dwell's simulation costs milliseconds to seconds).
+constexpr std::size_t kMaxRigDwells = 400;
+
 struct RigRequest {
   std::string name;
   MountKind kind = MountKind::inertia_track;
@@ -105,6 +108,16 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
   if (request.protocol == "custom") {
     if (!amplitudes || !range)
       throw InvalidInput("request body: custom needs amplitudes_mm and freq_hz");
+    if (amplitudes->empty()) throw InvalidInput("request body: amplitudes_mm may not be empty");
+    // Counted before the plan is made: 300 amplitudes by 10^6 frequencies made 4.8 GB of it.
+    const std::size_t frequency_count = range_point_count(*range, "freq_hz");
+    if (amplitudes->size() > kMaxRigDwells ||
+        frequency_count > kMaxRigDwells / amplitudes->size()) {
+      throw TooCostly("request body: at most " + std::to_string(kMaxRigDwells) +
+                      " dwells per rig run, and amplitudes_mm (" +
+                      std::to_string(amplitudes->size()) + ") by freq_hz (" +
+                      std::to_string(frequency_count) + ") ask for more");
+    }
     std::vector<double> a_m;
     for (const double a : *amplitudes) {
       if (!(a > 0)) throw InvalidInput("request body: amplitudes_mm must be positive");
@@ -115,8 +128,6 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
       if (!(f > 0)) throw InvalidInput("request body: frequencies must be positive");
     }
     request.plan = protocol_grid(a_m, frequencies);
-    if (request.plan.size() > 400)
-      throw InvalidInput("request body: at most 400 dwells per rig run");
   } else {
     if (amplitudes || range)
       throw InvalidInput("request body: amplitudes_mm and freq_hz go with protocol custom");

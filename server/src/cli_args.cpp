@@ -107,8 +107,16 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view wh
   return values;
 }
 
-std::vector<double> parse_range(std::string_view text, std::string_view what) {
-  if (text.find(':') == std::string_view::npos) return parse_number_list(text, what);
+namespace {
+
+// LO:HI:STEP taken apart, its point count found without making the points.
+struct RangeSpec {
+  double lo = 0;
+  double step = 0;
+  double count = 0;
+};
+
+RangeSpec parse_range_spec(std::string_view text, std::string_view what) {
   const auto parts = split(text, ':');
   if (parts.size() != 3) {
     throw InvalidInput(std::string(what) + ": '" + std::string(text) +
@@ -119,11 +127,27 @@ std::vector<double> parse_range(std::string_view text, std::string_view what) {
   const double step = parse_number(parts[2], std::string(what) + " STEP");
   if (!(step > 0)) throw InvalidInput(std::string(what) + ": STEP must be positive");
   if (hi < lo) throw InvalidInput(std::string(what) + ": HI must not be below LO");
-  const double count = std::floor((hi - lo) / step * (1 + 1e-12) + 1e-9) + 1;
-  if (count > 1e6) throw InvalidInput(std::string(what) + ": more than a million points");
+  return {lo, step, std::floor((hi - lo) / step * (1 + 1e-12) + 1e-9) + 1};
+}
+
+}  // namespace
+
+std::size_t range_point_count(std::string_view text, std::string_view what) {
+  if (text.find(':') == std::string_view::npos) {
+    return static_cast<std::size_t>(std::count(text.begin(), text.end(), ',')) + 1;
+  }
+  const double count = parse_range_spec(text, what).count;
+  constexpr double kSaturated = 1e18;  // "more than any limit", as an integer
+  return static_cast<std::size_t>(std::min(count, kSaturated));
+}
+
+std::vector<double> parse_range(std::string_view text, std::string_view what) {
+  if (text.find(':') == std::string_view::npos) return parse_number_list(text, what);
+  const RangeSpec range = parse_range_spec(text, what);
+  if (range.count > 1e6) throw InvalidInput(std::string(what) + ": more than a million points");
   std::vector<double> values;
-  for (int i = 0; i < static_cast<int>(count); ++i)
-    values.push_back(lo + i * step);
+  for (int i = 0; i < static_cast<int>(range.count); ++i)
+    values.push_back(range.lo + i * range.step);
   return values;
 }
 

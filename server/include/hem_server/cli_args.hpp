@@ -39,6 +39,9 @@ double parse_number(std::string_view text, std::string_view what);
 std::vector<double> parse_number_list(std::string_view text, std::string_view what);
 // "LO:HI:STEP" (inclusive, LO <= HI, STEP > 0), or a comma list, or one number.
 std::vector<double> parse_range(std::string_view text, std::string_view what);
+// How many values parse_range(text, what) gives, found without making them (a grid is checked
+// by its size before it is built). Throws as parse_range does for a range that is not one.
+std::size_t range_point_count(std::string_view text, std::string_view what);
 
 // The option table as help text.
 std::string options_help(std::span<const OptionSpec> spec);
