@@ -32,6 +32,7 @@ add_library(hem_server
   src/connection_server.cpp
   src/http_server.cpp
   src/request_guard.cpp
+  src/request_head.cpp
   src/identify_json.cpp
   src/json_body.cpp
   src/json_text.cpp

@@ -19,7 +19,7 @@
 namespace hem::server {
 namespace {
 
-constexpr std::array<OptionSpec, 9> kServeOptions{{
+constexpr std::array<OptionSpec, 10> kServeOptions{{
     {"port", true, "TCP port (default 8080; 0 picks a free one and prints it)"},
     {"host", true, "address to listen on (default 127.0.0.1; others need HEM_API_TOKEN)"},
     {"db", true, "SQLite file (default data/hem.sqlite, created with demo data)"},
@@ -28,6 +28,9 @@ constexpr std::array<OptionSpec, 9> kServeOptions{{
      "that exists, as where hem is installed, else the project's web/)"},
     {"threads", true, "worker threads: requests served at once (default 64)"},
     {"max-body-mb", true, "largest request body in MiB (default 64)"},
+    {"body-budget-mb", true,
+     "request bodies read at once, in MiB over all connections (default 256; at least "
+     "--max-body-mb)"},
     {"no-demo", false, "do not seed demo data into an empty database"},
     {"allowed-host", true,
      "names the Host header may give besides loopback and --host, comma-separated"},
@@ -39,7 +42,13 @@ constexpr std::string_view kServeUsage =
     "Serves the dashboard, its Help (docs/ beside the web folder) and the REST API\n"
     "(docs/api.md). Writes need\n"
     "Authorization: Bearer $HEM_API_TOKEN when the token is set, and it must be set to listen\n"
-    "on any address other than loopback.\n";
+    "on any address other than loopback.\n"
+    "Limits (README: \"What hem overrides in httplib and why\"): a body is read only while the\n"
+    "bodies being read fit in the body budget (else 503 with Retry-After); a body or an answer\n"
+    "slower than 32 KiB/s after 10 s is dropped; one client address holds at most half the\n"
+    "worker threads; a Range is served on static files only, at most 8 ranges and no more bytes\n"
+    "than the file; a body on GET, HEAD or DELETE is a 400, and the connection closes after any\n"
+    "refused request.\n";
 
 int whole_number(const Arguments& args, std::string_view name, int fallback, int lo, int hi) {
   const auto text = args.value(name);
@@ -106,6 +115,11 @@ int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostr
   options.threads = whole_number(args, "threads", ServerOptions{}.threads, 1, 256);
   options.max_body_bytes = static_cast<std::size_t>(whole_number(args, "max-body-mb", 64, 1, 4096))
                            << 20;
+  options.body_budget_bytes =
+      static_cast<std::size_t>(whole_number(args, "body-budget-mb", 256, 1, 65536)) << 20;
+  if (options.body_budget_bytes < options.max_body_bytes) {
+    throw InvalidInput("--body-budget-mb must be at least --max-body-mb");
+  }
   options.seed_demo_data = !args.has("no-demo");
   if (const auto hosts = args.value("allowed-host")) {
     std::string_view rest = *hosts;

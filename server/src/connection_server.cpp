@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <nlohmann/json.hpp>
 #include <string_view>
+#include <variant>
 
 namespace hem::server::http {
 
@@ -60,23 +62,90 @@ std::string peer_address(int sock) {
   return ip;
 }
 
+std::string_view reason_phrase(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 408:
+      return "Request Timeout";
+    case 411:
+      return "Length Required";
+    case 413:
+      return "Payload Too Large";
+    case 414:
+      return "URI Too Long";
+    case 416:
+      return "Range Not Satisfiable";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 501:
+      return "Not Implemented";
+    case 503:
+      return "Service Unavailable";
+    case 505:
+      return "HTTP Version Not Supported";
+    default:
+      return "Error";
+  }
+}
+
 // A whole answer written directly, for the cases where no request reached httplib (a head too
-// slow or too large, a client over its cap). Best effort: the connection closes after it.
-void send_canned(int sock, int status, std::string_view reason, std::string_view code,
-                 std::string_view message) {
-  std::string body = R"({"error":{"code":")";
-  body.append(code).append(R"(","message":")").append(message).append("\"}}");
-  std::string answer = "HTTP/1.1 " + std::to_string(status) + " ";
-  answer.append(reason).append("\r\nContent-Type: application/json\r\nConnection: close\r\n");
-  if (status == 503) answer += "Retry-After: 1\r\n";
+// slow, too large or refused, a client over its cap, a body over the budget). Best effort: the
+// connection closes after it.
+void send_canned(int sock, const Refusal& refusal) {
+  const nlohmann::json error = {{"error", {{"code", refusal.code}, {"message", refusal.message}}}};
+  const std::string body = error.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string answer = "HTTP/1.1 " + std::to_string(refusal.status) + " ";
+  answer.append(reason_phrase(refusal.status));
+  answer.append("\r\nContent-Type: application/json\r\nConnection: close\r\n");
+  if (refusal.status == 503) answer += "Retry-After: 1\r\n";
   answer.append("Content-Length: ").append(std::to_string(body.size())).append("\r\n\r\n");
   answer += body;
   std::size_t sent = 0;
   while (sent < answer.size() && wait_for(sock, POLLOUT, 1000) > 0) {
-    const ssize_t n = ::send(sock, answer.data() + sent, answer.size() - sent, MSG_NOSIGNAL);
+    const ssize_t n =
+        ::send(sock, answer.data() + sent, answer.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
     if (n <= 0) break;
     sent += static_cast<std::size_t>(n);
   }
+}
+
+const Refusal kHeadTimeout{408, "request_timeout", "the request's headers did not arrive in time"};
+
+// When a transfer that began with its first read or write is due to have moved its next byte:
+// after the grace period, at the minimum rate on average.
+class TransferPace {
+ public:
+  TransferPace(std::chrono::milliseconds grace, std::size_t min_bytes_per_s)
+      : grace_(grace), min_bytes_per_s_(std::max<std::size_t>(min_bytes_per_s, 1)) {}
+
+  Clock::time_point next_byte_due() {
+    if (!started_) {
+      started_ = true;
+      start_ = Clock::now();
+    }
+    const auto pace = std::chrono::microseconds(static_cast<long long>(
+        static_cast<double>(moved_ + 1) * 1e6 / static_cast<double>(min_bytes_per_s_)));
+    return start_ + grace_ + pace;
+  }
+  void moved(std::size_t bytes) { moved_ += bytes; }
+
+ private:
+  std::chrono::milliseconds grace_;
+  std::size_t min_bytes_per_s_;
+  bool started_ = false;
+  Clock::time_point start_;
+  std::size_t moved_ = 0;
+};
+
+// httplib percent-decoded every header value it read: `req` gets them as they were sent (a
+// token with %41 in it is compared as sent; framing was checked on the bytes sent).
+void use_headers_as_sent(httplib::Request& req, const RequestHead& head) {
+  for (const auto& [name, value] : head.headers)
+    req.headers.erase(name);
+  for (const auto& [name, value] : head.headers)
+    req.headers.emplace(name, value);
 }
 
 }  // namespace
@@ -85,7 +154,14 @@ struct ConnectionServer::Connection {
   Connection(ConnectionServer& owner, int socket, std::string address)
       : server(owner), sock(socket), client(std::move(address)) {}
   ~Connection() {
-    ::shutdown(sock, SHUT_RDWR);
+    if (dropped) {
+      // A reset: the answer still queued for a peer that does not read it is discarded, not
+      // kept in the kernel (megabytes a peer) until the peer reads or the kernel gives up.
+      const linger abort{1, 0};
+      ::setsockopt(sock, SOL_SOCKET, SO_LINGER, &abort, sizeof abort);
+    } else {
+      ::shutdown(sock, SHUT_RDWR);
+    }
     ::close(sock);
     server.release(client);
   }
@@ -120,14 +196,22 @@ struct ConnectionServer::Connection {
   bool head_started = false;  // bytes of the next request have arrived
   std::size_t served = 0;
   bool close_after = false;
+  // The peer was too slow for a read or write of a request: it is reset, not closed.
+  bool dropped = false;
+  // Parked until its client has a worker free (not polled: it may be readable all along).
+  bool waiting_for_worker = false;
 };
 
 // The stream httplib reads a request from and writes its answer to: the connection's buffer
-// first, then the socket, every wait bounded by the I/O timeout.
+// first, then the socket. Every wait is bounded by the I/O timeout and by the transfer's pace:
+// a body that arrives, or an answer that is taken, slower than the minimum rate fails.
 class ConnectionStream final : public httplib::Stream {
  public:
-  ConnectionStream(ConnectionServer::Connection& connection, std::chrono::milliseconds timeout)
-      : c_(connection), timeout_ms_(static_cast<int>(timeout.count())) {}
+  ConnectionStream(ConnectionServer::Connection& connection, const ConnectionLimits& limits)
+      : c_(connection),
+        timeout_ms_(static_cast<int>(limits.io_timeout.count())),
+        read_pace_(limits.transfer_grace, limits.min_transfer_bytes_per_s),
+        write_pace_(limits.transfer_grace, limits.min_transfer_bytes_per_s) {}
 
   bool is_readable() const override {
     return !c_.unread().empty() || wait_for(c_.sock, POLLIN, timeout_ms_) > 0;
@@ -139,20 +223,25 @@ class ConnectionStream final : public httplib::Stream {
       const std::size_t n = std::min(size, bytes.size());
       std::copy_n(bytes.data(), n, ptr);
       c_.consumed += n;
+      read_pace_.moved(n);
       return static_cast<ssize_t>(n);
     }
-    if (wait_for(c_.sock, POLLIN, timeout_ms_) <= 0) return -1;
     for (;;) {
-      const ssize_t n = ::recv(c_.sock, ptr, size, 0);
-      if (n >= 0 || errno != EINTR) return n;
+      if (wait_for(c_.sock, POLLIN, wait_ms(read_pace_)) <= 0) return drop();
+      const ssize_t n = ::recv(c_.sock, ptr, size, MSG_DONTWAIT);
+      if (n > 0) read_pace_.moved(static_cast<std::size_t>(n));
+      if (n >= 0 || (errno != EINTR && errno != EAGAIN)) return n;
     }
   }
 
+  // Never blocks in send(2) (a blocking send of a whole answer to a peer that reads nothing
+  // would hold the worker for good): what the socket takes now, after a bounded wait.
   ssize_t write(const char* ptr, size_t size) override {
-    if (!is_writable()) return -1;
     for (;;) {
-      const ssize_t n = ::send(c_.sock, ptr, size, MSG_NOSIGNAL);
-      if (n >= 0 || errno != EINTR) return n;
+      if (wait_for(c_.sock, POLLOUT, wait_ms(write_pace_)) <= 0) return drop();
+      const ssize_t n = ::send(c_.sock, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) write_pace_.moved(static_cast<std::size_t>(n));
+      if (n >= 0 || (errno != EINTR && errno != EAGAIN)) return n;
     }
   }
 
@@ -165,8 +254,19 @@ class ConnectionStream final : public httplib::Stream {
   socket_t socket() const override { return c_.sock; }
 
  private:
+  int wait_ms(TransferPace& pace) const {
+    return std::min(timeout_ms_, milliseconds_until(pace.next_byte_due()));
+  }
+  // The peer moved nothing in time: the request fails, and the connection is reset.
+  ssize_t drop() {
+    c_.dropped = true;
+    return -1;
+  }
+
   ConnectionServer::Connection& c_;
   int timeout_ms_;
+  TransferPace read_pace_;
+  TransferPace write_pace_;
 };
 
 // The workers, as httplib's task queue: shutting it down (when listening ends) first stops the
@@ -188,7 +288,16 @@ class ConnectionServer::Tasks final : public httplib::TaskQueue {
   httplib::ThreadPool pool_;
 };
 
-ConnectionServer::ConnectionServer(ConnectionLimits limits) : limits_(limits) {
+ConnectionServer::ConnectionServer(ConnectionLimits limits)
+    : limits_(limits), body_budget_(limits.body_budget_bytes) {
+  // httplib keeps a connection open after it refused a request (a body too large or too slow,
+  // a Range it cannot serve), and reads whatever of that request is left as the next one.
+  set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    if (res.status < 400) return;
+    close_after_this_request();
+    res.headers.erase("Keep-Alive");
+    if (res.get_header_value("Connection") != "close") res.set_header("Connection", "close");
+  });
   new_task_queue = [this]() -> httplib::TaskQueue* {
     auto* tasks = new Tasks(*this, limits_.threads);
     int pipe_ends[2];
@@ -220,37 +329,107 @@ int ConnectionServer::open_connections() const {
 
 bool ConnectionServer::process_and_close_socket(socket_t sock) {
   std::string client = peer_address(sock);
+  bool has_worker = false;
   {
     const std::lock_guard lock(mutex_);
-    int& of_client = connections_per_client_[client];
-    if (of_client >= limits_.max_connections_per_client ||
+    ClientCounts& of_client = clients_[client];
+    if (of_client.connections >= limits_.max_connections_per_client ||
         connections_ >= limits_.max_connections) {
-      if (of_client == 0) connections_per_client_.erase(client);
-      send_canned(sock, 503, "Service Unavailable", "too_many_connections",
-                  "too many open connections from this client or in all; close some first");
+      if (of_client.connections == 0 && of_client.workers == 0) clients_.erase(client);
+      send_canned(sock, Refusal{503, "too_many_connections",
+                                "too many open connections from this client or in all; close some "
+                                "first"});
       ::shutdown(sock, SHUT_RDWR);
       ::close(sock);
       return false;
     }
-    ++of_client;
+    ++of_client.connections;
     ++connections_;
+    has_worker = take_worker_locked(client);
   }
   auto connection = std::make_unique<Connection>(*this, sock, std::move(client));
   connection->deadline = Clock::now() + limits_.idle_timeout;
-  serve(std::move(connection));
+  if (has_worker) {
+    serve(std::move(connection));
+  } else {
+    connection->waiting_for_worker = true;
+    connection->deadline = Clock::now() + limits_.head_timeout;
+    park(std::move(connection));
+  }
   return true;
 }
 
 void ConnectionServer::release(const std::string& client) {
   const std::lock_guard lock(mutex_);
   --connections_;
-  if (const auto it = connections_per_client_.find(client);
-      it != connections_per_client_.end() && --it->second <= 0) {
-    connections_per_client_.erase(it);
+  if (const auto it = clients_.find(client); it != clients_.end()) {
+    --it->second.connections;
+    if (it->second.connections <= 0 && it->second.workers <= 0) clients_.erase(it);
   }
 }
 
+bool ConnectionServer::take_worker_locked(const std::string& client) {
+  ClientCounts& counts = clients_[client];
+  if (counts.workers >= limits_.max_workers_per_client) return false;
+  ++counts.workers;
+  return true;
+}
+
+void ConnectionServer::return_worker(const std::string& client) {
+  bool wake = false;
+  {
+    const std::lock_guard lock(mutex_);
+    if (const auto it = clients_.find(client); it != clients_.end()) {
+      --it->second.workers;
+      if (it->second.connections <= 0 && it->second.workers <= 0) clients_.erase(it);
+    }
+    wake = waiting_for_worker_ > 0 && parking_;
+  }
+  if (wake) {
+    const char byte = 1;
+    [[maybe_unused]] const ssize_t written = ::write(wake_write_, &byte, 1);
+  }
+}
+
+bool ConnectionServer::serve_request(Connection& c) {
+  const auto parsed = parse_request_head(c.unread(), limits_.head);
+  if (const auto* refusal = std::get_if<Refusal>(&parsed)) {
+    send_canned(c.sock, *refusal);
+    return false;
+  }
+  const auto& head = std::get<RequestHead>(parsed);
+  if (auto refusal = check_body_length(head.content_length, limits_.max_body_bytes)) {
+    send_canned(c.sock, *refusal);
+    return false;
+  }
+  const auto reservation = body_budget_.reserve(head.content_length);
+  if (!reservation) {
+    send_canned(
+        c.sock,
+        Refusal{503, "server_busy",
+                "the server is receiving as many request bodies as it holds at once (" +
+                    std::to_string(limits_.body_budget_bytes >> 20) + " MiB in all); try again"});
+    return false;
+  }
+  ConnectionStream stream(c, limits_);
+  const bool last = c.served + 1 >= limits_.max_requests_per_connection;
+  bool connection_closed = false;
+  current_connection = &c;
+  const bool ok = process_request(stream, last, connection_closed, [&head](httplib::Request& req) {
+    use_headers_as_sent(req, head);
+  });
+  current_connection = nullptr;
+  ++c.served;
+  return ok && !last && !connection_closed && !c.close_after;
+}
+
 void ConnectionServer::serve(std::unique_ptr<Connection> c) {
+  // Runs on a worker taken for c's client (take_worker_locked), given back however this ends.
+  struct WorkerReturn {
+    ConnectionServer& server;
+    std::string client;
+    ~WorkerReturn() { server.return_worker(client); }
+  } const worker_return{*this, c->client};
   // A client that is not slow sends its next request within this time of our answer (or of its
   // connect): waiting for it here costs a worker less than a round trip through the poller. The
   // rest of a head that has begun is never waited for here, so that a client dribbling bytes
@@ -260,14 +439,7 @@ void ConnectionServer::serve(std::unique_ptr<Connection> c) {
     for (;;) {
       if (svr_sock_ == INVALID_SOCKET) return;  // stopping
       if (c->has_whole_head()) {
-        ConnectionStream stream(*c, limits_.io_timeout);
-        const bool last = c->served + 1 >= limits_.max_requests_per_connection;
-        bool connection_closed = false;
-        current_connection = c.get();
-        const bool ok = process_request(stream, last, connection_closed, nullptr);
-        current_connection = nullptr;
-        ++c->served;
-        if (!ok || last || connection_closed || c->close_after) return;
+        if (!serve_request(*c)) return;
         c->compact();
         c->scanned = 0;
         c->head_started = !c->unread().empty();
@@ -276,15 +448,13 @@ void ConnectionServer::serve(std::unique_ptr<Connection> c) {
         continue;
       }
       if (c->unread().size() > limits_.max_head_bytes) {
-        send_canned(c->sock, 431, "Request Header Fields Too Large", "head_too_large",
-                    "the request line and headers are larger than the server accepts");
+        send_canned(c->sock,
+                    Refusal{431, "head_too_large",
+                            "the request line and headers are larger than the server accepts"});
         return;
       }
       if (Clock::now() >= c->deadline) {
-        if (c->head_started) {
-          send_canned(c->sock, 408, "Request Timeout", "request_timeout",
-                      "the request's headers did not arrive in time");
-        }
+        if (c->head_started) send_canned(c->sock, kHeadTimeout);
         return;
       }
       const int linger = c->head_started ? 0 : kLingerMs;
@@ -321,6 +491,7 @@ void ConnectionServer::park(std::unique_ptr<Connection> connection) {
   {
     const std::lock_guard lock(mutex_);
     if (!parking_) return;  // stopping: the connection closes here
+    if (connection->waiting_for_worker) ++waiting_for_worker_;
     parked_.push_back(std::move(connection));
   }
   const char byte = 1;
@@ -329,7 +500,8 @@ void ConnectionServer::park(std::unique_ptr<Connection> connection) {
 
 void ConnectionServer::poll_parked() {
   std::vector<pollfd> fds;
-  std::vector<std::unique_ptr<Connection>> ready;
+  std::vector<const Connection*> polled;  // fds[i + 1] is polled[i]'s
+  std::vector<const Connection*> readable;
   std::vector<std::unique_ptr<Connection>> expired;
   for (;;) {
     Clock::time_point next_deadline = Clock::now() + std::chrono::seconds(1);
@@ -337,9 +509,12 @@ void ConnectionServer::poll_parked() {
       const std::lock_guard lock(mutex_);
       if (!parking_) break;
       fds.assign(1, pollfd{wake_read_, POLLIN, 0});
+      polled.clear();
       for (const auto& c : parked_) {
-        fds.push_back(pollfd{c->sock, POLLIN, 0});
         next_deadline = std::min(next_deadline, c->deadline);
+        if (c->waiting_for_worker) continue;
+        fds.push_back(pollfd{c->sock, POLLIN, 0});
+        polled.push_back(c.get());
       }
     }
     const int n = ::poll(fds.data(), fds.size(), milliseconds_until(next_deadline) + 1);
@@ -349,33 +524,47 @@ void ConnectionServer::poll_parked() {
       while (::read(wake_read_, drain, sizeof drain) > 0) {
       }
     }
+    readable.clear();
+    for (std::size_t i = 0; i < polled.size(); ++i) {
+      if (fds[i + 1].revents != 0) readable.push_back(polled[i]);
+    }
     {
       const std::lock_guard lock(mutex_);
       if (!parking_) break;
       const auto now = Clock::now();
-      // parked_ only grows while the lock was released: the first fds.size() - 1 are the polled.
       std::size_t kept = 0;
-      for (std::size_t i = 0; i < parked_.size(); ++i) {
-        const bool polled = i + 1 < fds.size();
-        if (polled && fds[i + 1].revents != 0) {
-          ready.push_back(std::move(parked_[i]));
-        } else if (parked_[i]->deadline <= now) {
-          expired.push_back(std::move(parked_[i]));
-        } else {
-          parked_[kept++] = std::move(parked_[i]);
+      for (auto& c : parked_) {
+        const bool ready = c->waiting_for_worker ||
+                           std::find(readable.begin(), readable.end(), c.get()) != readable.end();
+        if (ready && take_worker_locked(c->client)) {
+          if (c->waiting_for_worker) --waiting_for_worker_;
+          c->waiting_for_worker = false;
+          auto* raw = c.release();
+          tasks_->enqueue([this, raw] { serve(std::unique_ptr<Connection>(raw)); });
+          continue;
         }
+        if (ready && !c->waiting_for_worker) {
+          // Its client holds all its workers: it waits for one, up to a head's time.
+          c->waiting_for_worker = true;
+          ++waiting_for_worker_;
+          c->deadline = now + limits_.head_timeout;
+        }
+        if (c->deadline <= now) {
+          if (c->waiting_for_worker) --waiting_for_worker_;
+          expired.push_back(std::move(c));
+          continue;
+        }
+        parked_[kept++] = std::move(c);
       }
       parked_.resize(kept);
-      for (auto& c : ready) {
-        auto* raw = c.release();
-        tasks_->enqueue([this, raw] { serve(std::unique_ptr<Connection>(raw)); });
-      }
-      ready.clear();
     }
     for (auto& c : expired) {
-      if (c->head_started) {
-        send_canned(c->sock, 408, "Request Timeout", "request_timeout",
-                    "the request's headers did not arrive in time");
+      if (c->waiting_for_worker) {
+        send_canned(c->sock, Refusal{503, "server_busy",
+                                     "this client's other requests hold all the workers it may "
+                                     "use; try again"});
+      } else if (c->head_started) {
+        send_canned(c->sock, kHeadTimeout);
       }
     }
     expired.clear();  // closes them, outside the lock (release() takes it)

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <mutex>
 #include <ostream>
+#include <utility>
 
 #include "api_common.hpp"
 #include "connection_server.hpp"
@@ -138,6 +139,12 @@ http::ConnectionLimits connection_limits(const ServerOptions& o) {
   limits.head_timeout = std::chrono::seconds(o.head_timeout_s);
   limits.io_timeout = std::chrono::seconds(o.timeout_s);
   limits.max_connections_per_client = o.max_connections_per_client;
+  limits.max_workers_per_client =
+      o.max_workers_per_client > 0 ? o.max_workers_per_client : std::max(1, o.threads / 2);
+  limits.transfer_grace = std::chrono::seconds(o.transfer_grace_s);
+  limits.min_transfer_bytes_per_s = o.min_transfer_bytes_per_s;
+  limits.max_body_bytes = o.max_body_bytes;
+  limits.body_budget_bytes = o.body_budget_bytes;
   return limits;
 }
 
@@ -176,6 +183,10 @@ struct HttpServer::Impl {
 
   // Files below the web root only: the decoded path may not climb out (.., symlinks).
   void serve_static(const httplib::Request& req, httplib::Response& res) {
+    // The ranges asked are put back only once the file is known and they fit it (httplib
+    // applies them to whatever is answered, errors included).
+    auto& request_ranges = const_cast<httplib::Request&>(req).ranges;
+    httplib::Ranges ranges = std::exchange(request_ranges, {});
     std::string relative = req.path;
     if (relative.empty() || relative.back() == '/') relative += "index.html";
     if (relative.find('\0') != std::string::npos || relative.find("..") != std::string::npos) {
@@ -196,6 +207,12 @@ struct HttpServer::Impl {
     }
     std::ifstream in(file, std::ios::binary);
     std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (auto refusal = http::fit_ranges(ranges, body.size())) {
+      res.set_header("Content-Range", "bytes */" + std::to_string(body.size()));
+      http::send_error(res, refusal->status, refusal->code, refusal->message);
+      return;
+    }
+    request_ranges = std::move(ranges);
     res.set_content(std::move(body), content_type_of(file).c_str());
   }
 
@@ -221,8 +238,15 @@ struct HttpServer::Impl {
       // send them as they are. hem serves loopback and a LAN, where those bytes cost less, so
       // the offer is withdrawn before httplib reads it. (httplib hands its own non-const
       // Request here as const.)
-      const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+      auto& request = const_cast<httplib::Request&>(req);
+      request.headers.erase("Accept-Encoding");
+      // httplib would cut any answer to the ranges asked, error answers included, and build a
+      // multipart answer of them in memory (1000 ranges of a 10 MB answer: 10 GB); it also
+      // read past the end of a content provider's data for a range beyond it. Ranges are for
+      // the static files (serve_static checks them): the API answers whole.
+      if (req.path.rfind("/api/", 0) == 0) request.ranges.clear();
       if (auto refusal = http::check_request(req, options)) {
+        request.ranges.clear();
         // The body, if any, is unread: it must not be taken for the next request.
         res.set_header("Connection", "close");
         http::ConnectionServer::close_after_this_request();
@@ -336,6 +360,15 @@ HttpServer::HttpServer(ServerOptions options) : impl_(std::make_unique<Impl>(std
   if (o.timeout_s < 1 || o.head_timeout_s < 1) throw InvalidInput("timeouts must be >= 1 s");
   if (o.max_connections_per_client < 1) {
     throw InvalidInput("max_connections_per_client must be >= 1");
+  }
+  if (o.max_workers_per_client < 0 || o.max_workers_per_client > o.threads) {
+    throw InvalidInput("max_workers_per_client must be from 0 (half the threads) to threads");
+  }
+  if (o.body_budget_bytes < o.max_body_bytes) {
+    throw InvalidInput("the body budget must hold at least one body of the largest size");
+  }
+  if (o.transfer_grace_s < 1 || o.min_transfer_bytes_per_s < 1) {
+    throw InvalidInput("the transfer grace must be >= 1 s and the minimum rate >= 1 byte/s");
   }
   // The static handler serves every file below the web folder: the database (and its -wal
   // and -shm files) must not be one of them.

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "hem/io/text.hpp"
+#include "request_head.hpp"
 
 namespace hem::server::http {
 
@@ -32,12 +33,7 @@ std::optional<Refusal> check_framing(const httplib::Request& req, std::size_t ma
         400, "bad_content_length",
         "Content-Length must be a whole number of bytes, got '" + excerpt(text, 24) + "'"};
   }
-  if (std::stoull(text) > max_body_bytes) {
-    return Refusal{413, "payload_too_large",
-                   "the body (" + text + " bytes) is larger than the server accepts (" +
-                       std::to_string(max_body_bytes) + " bytes)"};
-  }
-  return std::nullopt;
+  return check_body_length(std::stoull(text), max_body_bytes);
 }
 
 std::string host_name_of(std::string_view host_header) {
@@ -77,6 +73,32 @@ bool constant_time_equal(std::string_view a, std::string_view b) {
     difference = static_cast<unsigned char>(difference | (x ^ y));
   }
   return difference == 0;
+}
+
+std::optional<Refusal> fit_ranges(httplib::Ranges& ranges, std::size_t size) {
+  const auto refuse = [&](std::string message) {
+    return Refusal{416, "range_not_satisfiable", std::move(message)};
+  };
+  const auto length = static_cast<ssize_t>(size);
+  std::size_t asked = 0;
+  for (auto& [first, last] : ranges) {
+    if (first < 0) {  // the last `last` bytes
+      first = std::max<ssize_t>(0, length - last);
+      last = length - 1;
+    } else if (last < 0 || last >= length) {
+      last = length - 1;
+    }
+    if (first >= length || last < first) {
+      return refuse("a range begins at or beyond the end of the file (" + std::to_string(size) +
+                    " bytes)");
+    }
+    asked += static_cast<std::size_t>(last - first + 1);
+  }
+  if (ranges.size() > 1 && asked > size) {
+    return refuse("the ranges ask for " + std::to_string(asked) + " bytes of a file of " +
+                  std::to_string(size) + ": overlapping ranges are not served");
+  }
+  return std::nullopt;
 }
 
 std::optional<Refusal> check_request(const httplib::Request& req, const ServerOptions& options) {

@@ -12,14 +12,9 @@
 #include <string_view>
 
 #include "hem_server/http_server.hpp"
+#include "refusal.hpp"
 
 namespace hem::server::http {
-
-struct Refusal {
-  int status;
-  std::string code;
-  std::string message;
-};
 
 // Content-Length once, in decimal digits, at most `max_body_bytes`; required on POST, PUT and
 // PATCH; no Transfer-Encoding (httplib would read a chunked body without a size limit).
@@ -34,6 +29,11 @@ bool host_allowed(std::string_view host_header, const ServerOptions& options);
 
 // Equal in a time that depends on the lengths only, not on where the texts differ.
 bool constant_time_equal(std::string_view a, std::string_view b);
+
+// `ranges` (as httplib parsed them) made explicit for a body of `size` bytes: suffixes and open
+// ends resolved, ends cut to the body. A 416 if one begins beyond the body or, together, they ask
+// for more bytes than the body has (a multipart answer is built in memory).
+std::optional<Refusal> fit_ranges(httplib::Ranges& ranges, std::size_t size);
 
 // All of the checks above for `req` (and the path and query's UTF-8), or nothing.
 std::optional<Refusal> check_request(const httplib::Request& req, const ServerOptions& options);

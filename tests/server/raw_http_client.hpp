@@ -25,9 +25,15 @@ struct RawResponse {
 
 class RawHttpClient {
  public:
-  explicit RawHttpClient(int port, const std::string& source = "127.0.0.1") {
+  // A receive buffer of `receive_buffer_bytes` (0: the system's) makes a client that reads
+  // slowly: the server's writes stall once that and its own send buffer are full.
+  explicit RawHttpClient(int port, const std::string& source = "127.0.0.1",
+                         int receive_buffer_bytes = 0) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
     if (fd_ < 0) throw std::runtime_error("socket failed");
+    if (receive_buffer_bytes > 0) {
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof receive_buffer_bytes);
+    }
     sockaddr_in from{};
     from.sin_family = AF_INET;
     ::inet_pton(AF_INET, source.c_str(), &from.sin_addr);
@@ -65,6 +71,14 @@ class RawHttpClient {
       if (auto response = take_response()) return response;
       if (!receive_until(deadline)) return std::nullopt;
     }
+  }
+
+  // Whether the server resets the connection within `timeout`, seen without reading what it
+  // sent before.
+  bool reset_within(std::chrono::milliseconds timeout) {
+    pollfd fd{fd_, 0, 0};  // POLLERR and POLLHUP are reported whatever is asked
+    return ::poll(&fd, 1, static_cast<int>(timeout.count())) > 0 &&
+           (fd.revents & (POLLERR | POLLHUP)) != 0;
   }
 
   // Whether the server closes the connection within `timeout` (bytes it sends meanwhile are

@@ -32,6 +32,10 @@ struct ServerOptions {
   std::vector<std::string> allowed_hosts;
   // Request bodies above this many bytes are refused with 413.
   std::size_t max_body_bytes = std::size_t{64} << 20;
+  // The bytes of request bodies read at once, over all connections (each is held whole while
+  // it is parsed): a body that does not fit beside those being read is refused at once with
+  // 503 and Retry-After. At least max_body_bytes.
+  std::size_t body_budget_bytes = std::size_t{256} << 20;
   // Worker threads serving requests (a bounded pool). A worker is busy only while a request is
   // read, served or written; idle and slow connections wait in one poller thread
   // (connection_server.hpp), so this bounds the requests in progress, not the connections.
@@ -42,6 +46,13 @@ struct ServerOptions {
   int head_timeout_s = 10;
   // Open connections one client address may hold (503 beyond).
   int max_connections_per_client = 128;
+  // Workers one client address may hold at once (0: half of `threads`); its other ready
+  // connections wait for one of them, so that other clients are always served.
+  int max_workers_per_client = 0;
+  // A body must arrive, and an answer be read, at min_transfer_bytes_per_s on average from
+  // transfer_grace_s after it began; a slower peer is dropped.
+  int transfer_grace_s = 10;
+  std::size_t min_transfer_bytes_per_s = 32 * 1024;
   // On first start with an empty database, store demo samples made by the virtual rig.
   bool seed_demo_data = true;
   // Where one line per request is logged (nullptr: nowhere).
