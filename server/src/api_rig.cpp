@@ -103,7 +103,7 @@ void rig(ApiContext& context, const httplib::Request& req, httplib::Response& re
   if (request.name.empty()) throw InvalidInput("request body: name may not be empty");
   request.notes = body.optional_string("notes").value_or("");
   request.protocol = body.optional_string("protocol").value_or("paper-table3");
-  const auto amplitudes = body.optional_number_list("amplitudes_mm");
+  const auto amplitudes = body.optional_number_list("amplitudes_mm", kMaxRigDwells);
   const auto range = body.optional_string("freq_hz");
   if (request.protocol == "custom") {
     if (!amplitudes || !range)

@@ -4,6 +4,7 @@
 
 #include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
+#include "hem/support/step_budget.hpp"
 #include "hem_server/json_text.hpp"
 
 namespace hem::server {
@@ -72,12 +73,17 @@ std::optional<bool> JsonObjectReader::optional_boolean(const std::string& key) {
   return value->get<bool>();
 }
 
-std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const std::string& key) {
+std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const std::string& key,
+                                                                          std::size_t max_items) {
   const auto* value = raw(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_array()) {
     throw InvalidInput(where_ + ": " + key + " must be a list of numbers, got " +
                        json_excerpt(*value));
+  }
+  if (value->size() > max_items) {
+    throw TooCostly(where_ + ": " + key + " has " + std::to_string(value->size()) +
+                    " items, at most " + std::to_string(max_items) + " are taken");
   }
   std::vector<double> numbers;
   for (const auto& item : *value) {
@@ -90,8 +96,9 @@ std::optional<std::vector<double>> JsonObjectReader::optional_number_list(const 
   return numbers;
 }
 
-std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const std::string& key) {
-  const auto numbers = optional_number_list(key);
+std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const std::string& key,
+                                                                         std::size_t max_items) {
+  const auto numbers = optional_number_list(key, max_items);
   if (!numbers) return std::nullopt;
   std::vector<long long> ids;
   for (const double v : *numbers) {
@@ -103,8 +110,8 @@ std::optional<std::vector<long long>> JsonObjectReader::optional_id_list(const s
   return ids;
 }
 
-std::vector<double> JsonObjectReader::number_list(const std::string& key) {
-  if (auto v = optional_number_list(key)) return *v;
+std::vector<double> JsonObjectReader::number_list(const std::string& key, std::size_t max_items) {
+  if (auto v = optional_number_list(key, max_items)) return *v;
   throw InvalidInput(where_ + ": missing " + key);
 }
 

@@ -120,6 +120,14 @@ TEST(HttpBudgets, PlansAndGridsAreCountedBeforeTheyAreMade) {
   ASSERT_TRUE(s);
   EXPECT_EQ(s->status, 422);
   EXPECT_TRUE(test::contains(s->body, "more than 200000 points")) << s->body;
+  // A list in a body is counted before it is copied.
+  nlohmann::json listed = {{"preset", "sample1"}, {"amplitudes_mm", {1.0}}};
+  listed["frequencies_hz"] = std::vector<double>(200'001, 10.0);
+  const auto l = c.Post("/api/simulate", listed.dump(), "application/json");
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->status, 422);
+  EXPECT_TRUE(test::contains(l->body, "frequencies_hz has 200001 items, at most 200000"))
+      << l->body;
   EXPECT_EQ(json_of(c.Get("/api/samples"))["samples"].size(), 0u);
 }
 

@@ -2,6 +2,7 @@
 // Strict reading of JSON request bodies: every key must be known, every value of its type.
 // Errors are hem::InvalidInput naming the key, so the API answers 400 with a useful message.
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -22,10 +23,17 @@ class JsonObjectReader {
   std::optional<double> optional_number(const std::string& key);
   std::optional<long long> optional_integer(const std::string& key);
   std::optional<bool> optional_boolean(const std::string& key);
-  std::vector<double> number_list(const std::string& key);
-  std::optional<std::vector<double>> optional_number_list(const std::string& key);
+  // Lists are counted before they are copied: more than `max_items` is TooCostly (HTTP 422).
+  // The default is the largest grid a request may ask for (POST /api/simulate).
+  static constexpr std::size_t kMaxListItems = 200'000;
+  // Each id is a sample a request loads whole.
+  static constexpr std::size_t kMaxIdListItems = 1'000;
+  std::vector<double> number_list(const std::string& key, std::size_t max_items = kMaxListItems);
+  std::optional<std::vector<double>> optional_number_list(const std::string& key,
+                                                          std::size_t max_items = kMaxListItems);
   // A list of record ids (whole numbers >= 1): "<where>: <key> must hold sample ids" otherwise.
-  std::optional<std::vector<long long>> optional_id_list(const std::string& key);
+  std::optional<std::vector<long long>> optional_id_list(const std::string& key,
+                                                         std::size_t max_items = kMaxIdListItems);
   // The raw value (marked as known), or nullptr if absent.
   const nlohmann::json* raw(const std::string& key);
   // Throws InvalidInput naming the first key that no getter asked for.
