@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <strings.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -141,11 +142,21 @@ class TransferPace {
 
 // httplib percent-decoded every header value it read: `req` gets them as they were sent (a
 // token with %41 in it is compared as sent; framing was checked on the bytes sent).
+constexpr const char* kAddedByHttplib[] = {"REMOTE_ADDR", "REMOTE_PORT", "LOCAL_ADDR",
+                                           "LOCAL_PORT"};
+
 void use_headers_as_sent(httplib::Request& req, const RequestHead& head) {
-  for (const auto& [name, value] : head.headers)
-    req.headers.erase(name);
-  for (const auto& [name, value] : head.headers)
-    req.headers.emplace(name, value);
+  // The four that httplib adds itself (the addresses) stay as it set them.
+  const auto is_httplibs = [](const std::string& name) {
+    return std::any_of(std::begin(kAddedByHttplib), std::end(kAddedByHttplib),
+                       [&](const char* added) { return ::strcasecmp(name.c_str(), added) == 0; });
+  };
+  for (const auto& [name, value] : head.headers) {
+    if (!is_httplibs(name)) req.headers.erase(name);
+  }
+  for (const auto& [name, value] : head.headers) {
+    if (!is_httplibs(name)) req.headers.emplace(name, value);
+  }
 }
 
 }  // namespace
