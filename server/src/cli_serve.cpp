@@ -29,7 +29,7 @@ constexpr std::array<OptionSpec, 10> kServeOptions{{
     {"threads", true, "worker threads: requests served at once (default 64)"},
     {"max-body-mb", true, "largest request body in MiB (default 64)"},
     {"body-budget-mb", true,
-     "request bodies read at once, in MiB over all connections (default 256; at least "
+     "request bodies read at once, in MiB over all connections (default 128; at least "
      "--max-body-mb)"},
     {"no-demo", false, "do not seed demo data into an empty database"},
     {"allowed-host", true,
@@ -44,7 +44,8 @@ constexpr std::string_view kServeUsage =
     "Authorization: Bearer $HEM_API_TOKEN when the token is set, and it must be set to listen\n"
     "on any address other than loopback.\n"
     "Limits (README: \"What hem overrides in httplib and why\"): a body is read only while the\n"
-    "bodies being read fit in the body budget (else 503 with Retry-After); a body or an answer\n"
+    "bodies being read fit in the body budget, 128 MiB by default (else 503 with Retry-After at\n"
+    "once; a CSV upload is held about 6 times its size while parsed); a body or an answer\n"
     "slower than 32 KiB/s after 10 s is dropped; one client address holds at most half the\n"
     "worker threads; a Range is served on static files only, at most 8 ranges and no more bytes\n"
     "than the file; a body on GET, HEAD or DELETE is a 400, and the connection closes after any\n"
@@ -116,7 +117,7 @@ int serve_command(std::span<const std::string> raw, std::ostream& out, std::ostr
   options.max_body_bytes = static_cast<std::size_t>(whole_number(args, "max-body-mb", 64, 1, 4096))
                            << 20;
   options.body_budget_bytes =
-      static_cast<std::size_t>(whole_number(args, "body-budget-mb", 256, 1, 65536)) << 20;
+      static_cast<std::size_t>(whole_number(args, "body-budget-mb", 128, 1, 65536)) << 20;
   if (options.body_budget_bytes < options.max_body_bytes) {
     throw InvalidInput("--body-budget-mb must be at least --max-body-mb");
   }

@@ -428,6 +428,8 @@ bool ConnectionServer::serve_request(Connection& c) {
   current_connection = &c;
   const bool ok = process_request(stream, last, connection_closed, [&head](httplib::Request& req) {
     use_headers_as_sent(req, head);
+    // httplib appends the body as it comes: without this, a 63 MiB body grew to 128 MiB.
+    req.body.reserve(head.content_length);
   });
   current_connection = nullptr;
   ++c.served;

@@ -64,7 +64,7 @@ struct ConnectionLimits {
   std::size_t min_transfer_bytes_per_s = 32 * 1024;
   // The largest body (413 beyond), and the bytes of bodies read at once in all (503 beyond).
   std::size_t max_body_bytes = std::size_t{64} << 20;
-  std::size_t body_budget_bytes = std::size_t{256} << 20;
+  std::size_t body_budget_bytes = std::size_t{128} << 20;
   HeadLimits head;
   // Requests served on one connection before it is closed.
   std::size_t max_requests_per_connection = 100;

@@ -35,7 +35,7 @@ struct ServerOptions {
   // The bytes of request bodies read at once, over all connections (each is held whole while
   // it is parsed): a body that does not fit beside those being read is refused at once with
   // 503 and Retry-After. At least max_body_bytes.
-  std::size_t body_budget_bytes = std::size_t{256} << 20;
+  std::size_t body_budget_bytes = std::size_t{128} << 20;
   // Worker threads serving requests (a bounded pool). A worker is busy only while a request is
   // read, served or written; idle and slow connections wait in one poller thread
   // (connection_server.hpp), so this bounds the requests in progress, not the connections.
