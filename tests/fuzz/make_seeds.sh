@@ -8,7 +8,7 @@ hem=build/release/hem
 out=tests/fuzz/corpus
 rm -rf "$out"
 mkdir -p "$out"/{fuzz_timeseries_csv,fuzz_frf_csv,fuzz_either_csv,fuzz_params_json}
-mkdir -p "$out"/{fuzz_http_request,fuzz_csv_upload}
+mkdir -p "$out"/{fuzz_http_request,fuzz_csv_upload,fuzz_request_head}
 ts=$out/fuzz_timeseries_csv frf=$out/fuzz_frf_csv json=$out/fuzz_params_json http=$out/fuzz_http_request
 
 # The first DWELLS dwells of a hem-timeseries file, each cut to its first ROWS rows (a seed
@@ -113,5 +113,18 @@ request json_1e400 "POST /api/simulate" application/json '{"preset": "sample1", 
 request json_bare_umlaut "POST /api/samples" application/json "$(printf '{"name": \xc3\xa4}')"
 request upload_file_name_ff "POST /api/samples/1/runs?file_name=a%FF.csv" text/csv \
   "$(cat "$frf/hem_frf_case1.csv")"
+# Heads as sent (fuzz_request_head.cpp): the framing attacks of issue 29 and heads that pass.
+head=$out/fuzz_request_head
+printf 'GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n' >"$head/get_health"
+printf 'POST /api/samples HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: 13\r\nAuthorization: Bearer t%%41k' >"$head/post_token"
+printf 'GET /api/health HTTP/1.1\r\nContent-Length: 48\r\n\r\nDELETE /api/samples/1 HTTP/1.1\r\nHost: x' >"$head/get_with_body"
+printf 'BREW /api/health HTTP/1.1\r\nDELETE /api/samples/1 HTTP/1.1\r\nHost: x' >"$head/bad_line_then_request"
+printf 'POST /api/samples HTTP/1.1\r\nContent-Length: %%35%%36' >"$head/content_length_percent"
+printf 'GET / HTTP/1.1\r\nX: a\r\n folded' >"$head/folded_header"
+printf 'GET /index.html HTTP/1.1\r\nRange: bytes=0-9' >"$head/range_one"
+printf 'GET /index.html HTTP/1.1\r\nRange: bytes=0-99, 500-599,-20' >"$head/range_three"
+printf 'GET /api/runs/1?signals=1 HTTP/1.1\r\nRange: bytes=0-%s' "$(printf ',0-%.0s' {1..999})" >"$head/range_1000"
+printf 'bytes=5-,-5,0-0' >"$head/range_value_only"
+printf 'GET / HTTP/1.1\nHost: x\n' >"$head/bare_lf"
 rm -f /tmp/hem-seed-*
 du -sh "$out"
