@@ -198,10 +198,13 @@ TEST(HttpSlowPeers, SlowReadersAndSlowSendersAreDropped) {
   o.transfer_grace_s = 1;
   o.min_transfer_bytes_per_s = 16 << 20;
   TestServer server(o);
-  auto readers = slow_readers(server, 8, "127.0.0.2");
+  // Twice the workers the address may hold, so that half wait and are served (and dropped)
+  // after the first half; one round in the sanitizer build.
+  constexpr int kEach = HEM_TESTS_SANITIZED ? 4 : 8;
+  auto readers = slow_readers(server, kEach, "127.0.0.2");
   // Senders that announce a body and send one byte of it.
   std::vector<std::unique_ptr<RawHttpClient>> senders;
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < kEach; ++i) {
     senders.push_back(std::make_unique<RawHttpClient>(server.port(), "127.0.0.3"));
     ASSERT_TRUE(senders.back()->send(post_head("/api/samples", 100'000) + "{"));
   }
