@@ -79,8 +79,6 @@ std::string_view reason_phrase(int status) {
       return "Range Not Satisfiable";
     case 431:
       return "Request Header Fields Too Large";
-    case 501:
-      return "Not Implemented";
     case 503:
       return "Service Unavailable";
     case 505:
@@ -541,14 +539,16 @@ void ConnectionServer::poll_parked() {
     for (std::size_t i = 0; i < polled.size(); ++i) {
       if (fds[i + 1].revents != 0) readable.push_back(polled[i]);
     }
+    std::sort(readable.begin(), readable.end(), std::less<>{});  // looked up once a connection
     {
       const std::lock_guard lock(mutex_);
       if (!parking_) break;
       const auto now = Clock::now();
       std::size_t kept = 0;
       for (auto& c : parked_) {
-        const bool ready = c->waiting_for_worker ||
-                           std::find(readable.begin(), readable.end(), c.get()) != readable.end();
+        const bool ready =
+            c->waiting_for_worker ||
+            std::binary_search(readable.begin(), readable.end(), c.get(), std::less<>{});
         if (ready && take_worker_locked(c->client)) {
           if (c->waiting_for_worker) --waiting_for_worker_;
           c->waiting_for_worker = false;
