@@ -171,13 +171,26 @@ std::vector<std::unique_ptr<RawHttpClient>> slow_readers(const TestServer& serve
   return readers;
 }
 
-TEST(HttpSlowPeers, SlowReadersFromOneClientLeaveWorkersForTheOthers) {
+// Senders that announce a body of 100 kB and send one byte of it.
+std::vector<std::unique_ptr<RawHttpClient>> slow_senders(const TestServer& server, int count,
+                                                         const std::string& address) {
+  std::vector<std::unique_ptr<RawHttpClient>> senders;
+  for (int i = 0; i < count; ++i) {
+    senders.push_back(std::make_unique<RawHttpClient>(server.port(), address));
+    EXPECT_TRUE(senders.back()->send(post_head("/api/samples", 100'000) + "{"));
+  }
+  return senders;
+}
+
+TEST(HttpSlowPeers, SlowReadersAndSendersLeaveWorkersForTheOthers) {
   ServerOptions o = test::scratch_options();
   o.web_root = web_with_big_file(std::size_t{8} << 20);
-  o.threads = 8;            // a client may hold 4 of them
-  o.transfer_grace_s = 60;  // the slow readers are not dropped during this test
+  o.threads = 12;
+  o.max_workers_per_client = 4;  // each attacking address holds 4 of them
+  o.transfer_grace_s = 60;       // the slow peers are not dropped during this test
   TestServer server(o);
   auto readers = slow_readers(server, kCrowd, "127.0.0.2");
+  auto senders = slow_senders(server, kCrowd, "127.0.0.3");
   std::this_thread::sleep_for(300ms);  // for their requests to reach the workers
   // Before, they held every worker until they went: a probe waited for them.
   for (int probe = 0; probe < 5; ++probe) {
@@ -185,10 +198,11 @@ TEST(HttpSlowPeers, SlowReadersFromOneClientLeaveWorkersForTheOthers) {
     c.set_read_timeout(20, 0);
     const auto r = c.Get("/api/health");
     ASSERT_TRUE(r) << "health probe " << probe << " not answered while " << kCrowd
-                   << " slow readers were connected";
+                   << " slow readers and " << kCrowd << " slow senders were connected";
     EXPECT_EQ(r->status, 200);
   }
-  readers.clear();  // their workers are free at once (the writes fail)
+  readers.clear();  // their workers are free at once (the reads and writes fail)
+  senders.clear();
 }
 
 TEST(HttpSlowPeers, SlowReadersAndSlowSendersAreDropped) {
@@ -202,12 +216,7 @@ TEST(HttpSlowPeers, SlowReadersAndSlowSendersAreDropped) {
   // after the first half; one round in the sanitizer build.
   constexpr int kEach = HEM_TESTS_SANITIZED ? 4 : 8;
   auto readers = slow_readers(server, kEach, "127.0.0.2");
-  // Senders that announce a body and send one byte of it.
-  std::vector<std::unique_ptr<RawHttpClient>> senders;
-  for (int i = 0; i < kEach; ++i) {
-    senders.push_back(std::make_unique<RawHttpClient>(server.port(), "127.0.0.3"));
-    ASSERT_TRUE(senders.back()->send(post_head("/api/samples", 100'000) + "{"));
-  }
+  auto senders = slow_senders(server, kEach, "127.0.0.3");
   // Before, each was waited for up to the 30 s I/O timeout of every read and write, forever
   // for a reader: now they are closed once behind the minimum rate.
   for (auto& reader : readers)
