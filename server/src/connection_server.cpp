@@ -112,32 +112,6 @@ void send_canned(int sock, const Refusal& refusal) {
 
 const Refusal kHeadTimeout{408, "request_timeout", "the request's headers did not arrive in time"};
 
-// When a transfer that began with its first read or write is due to have moved its next byte:
-// after the grace period, at the minimum rate on average.
-class TransferPace {
- public:
-  TransferPace(std::chrono::milliseconds grace, std::size_t min_bytes_per_s)
-      : grace_(grace), min_bytes_per_s_(std::max<std::size_t>(min_bytes_per_s, 1)) {}
-
-  Clock::time_point next_byte_due() {
-    if (!started_) {
-      started_ = true;
-      start_ = Clock::now();
-    }
-    const auto pace = std::chrono::microseconds(static_cast<long long>(
-        static_cast<double>(moved_ + 1) * 1e6 / static_cast<double>(min_bytes_per_s_)));
-    return start_ + grace_ + pace;
-  }
-  void moved(std::size_t bytes) { moved_ += bytes; }
-
- private:
-  std::chrono::milliseconds grace_;
-  std::size_t min_bytes_per_s_;
-  bool started_ = false;
-  Clock::time_point start_;
-  std::size_t moved_ = 0;
-};
-
 // httplib percent-decoded every header value it read: `req` gets them as they were sent (a
 // token with %41 in it is compared as sent; framing was checked on the bytes sent).
 constexpr const char* kAddedByHttplib[] = {"REMOTE_ADDR", "REMOTE_PORT", "LOCAL_ADDR",
@@ -209,6 +183,33 @@ struct ConnectionServer::Connection {
   bool dropped = false;
   // Parked until its client has a worker free (not polled: it may be readable all along).
   bool waiting_for_worker = false;
+};
+
+// When a transfer that began with its first read or write is due to have moved its next byte:
+// after the grace period, at the minimum rate on average. (Not in the anonymous namespace:
+// ConnectionStream, which holds two, is not either.)
+class TransferPace {
+ public:
+  TransferPace(std::chrono::milliseconds grace, std::size_t min_bytes_per_s)
+      : grace_(grace), min_bytes_per_s_(std::max<std::size_t>(min_bytes_per_s, 1)) {}
+
+  Clock::time_point next_byte_due() {
+    if (!started_) {
+      started_ = true;
+      start_ = Clock::now();
+    }
+    const auto pace = std::chrono::microseconds(static_cast<long long>(
+        static_cast<double>(moved_ + 1) * 1e6 / static_cast<double>(min_bytes_per_s_)));
+    return start_ + grace_ + pace;
+  }
+  void moved(std::size_t bytes) { moved_ += bytes; }
+
+ private:
+  std::chrono::milliseconds grace_;
+  std::size_t min_bytes_per_s_;
+  bool started_ = false;
+  Clock::time_point start_;
+  std::size_t moved_ = 0;
 };
 
 // The stream httplib reads a request from and writes its answer to: the connection's buffer
