@@ -155,9 +155,14 @@ TEST(HttpBudgets, ABodyBeyondTheBudgetIsRefusedAtOnceUntilThereIsRoom) {
   const auto done = first.read_response(10s);
   ASSERT_TRUE(done);
   EXPECT_NE(done->status, 503);
-  const auto again = answer(server, post_head("/api/samples", body.size()) + body);
+  // The first's bytes are given back when its request is done, just after its answer went.
+  std::optional<RawResponse> again;
+  for (int attempt = 0; attempt < 50 && (!again || again->status == 503); ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(20ms);
+    again = answer(server, post_head("/api/samples", body.size()) + body);
+  }
   ASSERT_TRUE(again);
-  EXPECT_NE(again->status, 503);
+  EXPECT_NE(again->status, 503) << "the budget was not given back after the first body";
 }
 
 // Each slow reader asks for a file far larger than the socket buffers hold, and reads nothing.
