@@ -46,8 +46,9 @@ constexpr std::string_view kServeUsage =
     "Limits (README: \"What hem overrides in httplib and why\"): a body is read only while the\n"
     "bodies being read fit in the body budget, 128 MiB by default (else 503 with Retry-After at\n"
     "once; a CSV upload is held about 6 times its size while parsed); a body or an answer\n"
-    "slower than 32 KiB/s after 10 s is dropped; one client address holds at most half the\n"
-    "worker threads; a Range is served on static files only, at most 8 ranges and no more bytes\n"
+    "slower than 32 KiB/s after 10 s is dropped, and one that stalls for 1 s while half the\n"
+    "workers wait on stalled peers; one client address holds at most half the worker\n"
+    "threads; a Range is served on static files only, at most 8 ranges and no more bytes\n"
     "than the file; a body on GET, HEAD or DELETE is a 400, and the connection closes after any\n"
     "refused request.\n";
 

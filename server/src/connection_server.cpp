@@ -217,9 +217,13 @@ class TransferPace {
 // a body that arrives, or an answer that is taken, slower than the minimum rate fails.
 class ConnectionStream final : public httplib::Stream {
  public:
-  ConnectionStream(ConnectionServer::Connection& connection, const ConnectionLimits& limits)
+  ConnectionStream(ConnectionServer::Connection& connection, const ConnectionLimits& limits,
+                   std::atomic<int>& stalled_transfers)
       : c_(connection),
         timeout_ms_(static_cast<int>(limits.io_timeout.count())),
+        stall_after_ms_(static_cast<int>(limits.stall_after.count())),
+        max_stalled_(limits.max_stalled_transfers),
+        stalled_(stalled_transfers),
         read_pace_(limits.transfer_grace, limits.min_transfer_bytes_per_s),
         write_pace_(limits.transfer_grace, limits.min_transfer_bytes_per_s) {}
 
@@ -237,7 +241,7 @@ class ConnectionStream final : public httplib::Stream {
       return static_cast<ssize_t>(n);
     }
     for (;;) {
-      if (wait_for(c_.sock, POLLIN, wait_ms(read_pace_)) <= 0) return drop();
+      if (!wait_paced(POLLIN, read_pace_)) return drop();
       const ssize_t n = ::recv(c_.sock, ptr, size, MSG_DONTWAIT);
       if (n > 0) read_pace_.moved(static_cast<std::size_t>(n));
       if (n >= 0 || (errno != EINTR && errno != EAGAIN)) return n;
@@ -248,7 +252,7 @@ class ConnectionStream final : public httplib::Stream {
   // would hold the worker for good): what the socket takes now, after a bounded wait.
   ssize_t write(const char* ptr, size_t size) override {
     for (;;) {
-      if (wait_for(c_.sock, POLLOUT, wait_ms(write_pace_)) <= 0) return drop();
+      if (!wait_paced(POLLOUT, write_pace_)) return drop();
       const ssize_t n = ::send(c_.sock, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
       if (n > 0) write_pace_.moved(static_cast<std::size_t>(n));
       if (n >= 0 || (errno != EINTR && errno != EAGAIN)) return n;
@@ -267,6 +271,22 @@ class ConnectionStream final : public httplib::Stream {
   int wait_ms(TransferPace& pace) const {
     return std::min(timeout_ms_, milliseconds_until(pace.next_byte_due()));
   }
+  // Whether the socket is ready for `events` before the pace's due time. A wait longer than
+  // stall_after counts as stalled while it lasts, and is not begun when as many transfers as
+  // may are stalled already.
+  bool wait_paced(short events, TransferPace& pace) {
+    const int whole = wait_ms(pace);
+    const int first = std::min(whole, stall_after_ms_);
+    if (wait_for(c_.sock, events, first) > 0) return true;
+    if (first >= whole) return false;
+    if (stalled_.fetch_add(1) >= max_stalled_) {
+      stalled_.fetch_sub(1);
+      return false;
+    }
+    const bool ready = wait_for(c_.sock, events, wait_ms(pace)) > 0;
+    stalled_.fetch_sub(1);
+    return ready;
+  }
   // The peer moved nothing in time: the request fails, and the connection is reset.
   ssize_t drop() {
     c_.dropped = true;
@@ -275,6 +295,9 @@ class ConnectionStream final : public httplib::Stream {
 
   ConnectionServer::Connection& c_;
   int timeout_ms_;
+  int stall_after_ms_;
+  int max_stalled_;
+  std::atomic<int>& stalled_;
   TransferPace read_pace_;
   TransferPace write_pace_;
 };
@@ -421,7 +444,7 @@ bool ConnectionServer::serve_request(Connection& c) {
                     std::to_string(limits_.body_budget_bytes >> 20) + " MiB in all); try again"});
     return false;
   }
-  ConnectionStream stream(c, limits_);
+  ConnectionStream stream(c, limits_, stalled_transfers_);
   const bool last = c.served + 1 >= limits_.max_requests_per_connection;
   bool connection_closed = false;
   current_connection = &c;

@@ -21,7 +21,8 @@
 //  - a body is read only once its length fits in the server's body budget (body_budget.hpp),
 //    else 503 at once;
 //  - a body must arrive, and an answer be taken, at a minimum rate after a grace period: a slow
-//    peer is dropped, not waited for;
+//    peer is dropped, not waited for; and at most max_stalled_transfers workers wait on a
+//    stalled peer at once (peers from many addresses escape any per-client cap);
 //  - after any answer with a status from 400 the connection closes (httplib kept it open and
 //    took what was left of a refused request for the next one).
 //
@@ -62,6 +63,11 @@ struct ConnectionLimits {
   // 32 KiB/s is a poor mobile link's rate.
   std::chrono::milliseconds transfer_grace{10'000};
   std::size_t min_transfer_bytes_per_s = 32 * 1024;
+  // A read or write that waits longer than stall_after on its peer is stalled while it goes
+  // on; past max_stalled_transfers stalled at once, a transfer that stalls is dropped at once
+  // (peers from many addresses, each slow, would otherwise hold every worker for the grace).
+  std::chrono::milliseconds stall_after{1'000};
+  int max_stalled_transfers = 32;
   // The largest body (413 beyond), and the bytes of bodies read at once in all (503 beyond).
   std::size_t max_body_bytes = std::size_t{64} << 20;
   std::size_t body_budget_bytes = std::size_t{128} << 20;
@@ -121,6 +127,7 @@ class ConnectionServer : public httplib::Server {
 
   ConnectionLimits limits_;
   BodyBudget body_budget_;
+  std::atomic<int> stalled_transfers_{0};
   Tasks* tasks_ = nullptr;  // owned by httplib (new_task_queue) while listening
 
   mutable std::mutex mutex_;

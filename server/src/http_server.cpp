@@ -142,6 +142,7 @@ http::ConnectionLimits connection_limits(const ServerOptions& o) {
   limits.max_workers_per_client =
       o.max_workers_per_client > 0 ? o.max_workers_per_client : std::max(1, o.threads / 2);
   limits.transfer_grace = std::chrono::seconds(o.transfer_grace_s);
+  limits.max_stalled_transfers = std::max(1, o.threads / 2);
   limits.min_transfer_bytes_per_s = o.min_transfer_bytes_per_s;
   limits.max_body_bytes = o.max_body_bytes;
   limits.body_budget_bytes = o.body_budget_bytes;

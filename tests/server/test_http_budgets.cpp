@@ -210,6 +210,33 @@ TEST(HttpSlowPeers, SlowReadersAndSendersLeaveWorkersForTheOthers) {
   senders.clear();
 }
 
+// Peers from as many addresses (an IPv6 network has more than any cap counts): no per-client
+// cap applies, and the pace drops them only after its grace; but no more than half the workers
+// wait on stalled peers at once, so the others go on serving.
+TEST(HttpSlowPeers, SlowReadersFromManyAddressesLeaveWorkersForTheOthers) {
+  ServerOptions o = test::scratch_options();
+  o.web_root = web_with_big_file(std::size_t{8} << 20);
+  o.threads = 16;
+  o.transfer_grace_s = 60;
+  TestServer server(o);
+  constexpr int kAddresses = 24;  // more than the workers
+  std::vector<std::unique_ptr<RawHttpClient>> readers;
+  for (int i = 0; i < kAddresses; ++i) {
+    auto more = slow_readers(server, 1, "127.0.1." + std::to_string(10 + i));
+    readers.push_back(std::move(more.front()));
+  }
+  std::this_thread::sleep_for(300ms);  // for their requests to reach the workers
+  for (int probe = 0; probe < 3; ++probe) {
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_read_timeout(20, 0);
+    const auto r = c.Get("/api/health");
+    ASSERT_TRUE(r) << "health probe " << probe << " not answered while " << kAddresses
+                   << " slow readers from as many addresses were connected";
+    EXPECT_EQ(r->status, 200);
+  }
+  readers.clear();
+}
+
 TEST(HttpSlowPeers, SlowReadersAndSlowSendersAreDropped) {
   ServerOptions o = test::scratch_options();
   o.web_root = web_with_big_file(std::size_t{8} << 20);
