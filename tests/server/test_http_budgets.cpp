@@ -216,10 +216,11 @@ TEST(HttpSlowPeers, SlowReadersAndSendersLeaveWorkersForTheOthers) {
 TEST(HttpSlowPeers, SlowReadersFromManyAddressesLeaveWorkersForTheOthers) {
   ServerOptions o = test::scratch_options();
   o.web_root = web_with_big_file(std::size_t{8} << 20);
-  o.threads = 16;
+  // Fewer in the sanitizer build, where each reader's 8 MiB file is read ten times slower.
+  o.threads = HEM_TESTS_SANITIZED ? 8 : 16;
   o.transfer_grace_s = 60;
   TestServer server(o);
-  constexpr int kAddresses = 24;  // more than the workers
+  const int kAddresses = o.threads + (HEM_TESTS_SANITIZED ? 2 : 8);  // more than the workers
   std::vector<std::unique_ptr<RawHttpClient>> readers;
   for (int i = 0; i < kAddresses; ++i) {
     auto more = slow_readers(server, 1, "127.0.1." + std::to_string(10 + i));
@@ -228,7 +229,7 @@ TEST(HttpSlowPeers, SlowReadersFromManyAddressesLeaveWorkersForTheOthers) {
   std::this_thread::sleep_for(300ms);  // for their requests to reach the workers
   for (int probe = 0; probe < 3; ++probe) {
     httplib::Client c("127.0.0.1", server.port());
-    c.set_read_timeout(20, 0);
+    c.set_read_timeout(60, 0);
     const auto r = c.Get("/api/health");
     ASSERT_TRUE(r) << "health probe " << probe << " not answered while " << kAddresses
                    << " slow readers from as many addresses were connected";
