@@ -112,6 +112,9 @@ void send_canned(int sock, const Refusal& refusal) {
 
 const Refusal kHeadTimeout{408, "request_timeout", "the request's headers did not arrive in time"};
 
+// How long the rest of a refused request is read and dropped before the connection closes.
+constexpr std::chrono::milliseconds kDrainTime{2'000};
+
 // httplib percent-decoded every header value it read: `req` gets them as they were sent (a
 // token with %41 in it is compared as sent; framing was checked on the bytes sent).
 constexpr const char* kAddedByHttplib[] = {"REMOTE_ADDR", "REMOTE_PORT", "LOCAL_ADDR",
@@ -183,6 +186,30 @@ struct ConnectionServer::Connection {
   bool dropped = false;
   // Parked until its client has a worker free (not polled: it may be readable all along).
   bool waiting_for_worker = false;
+  // Refused, its answer sent: what the client still sends of the request is read and dropped
+  // in the poller until it closes or the deadline (closing on unread bytes resets the
+  // connection, and a client in the middle of its upload saw a reset, not the answer).
+  bool draining = false;
+  std::size_t drained = 0;
+
+  void start_draining(std::chrono::milliseconds drain_time) {
+    ::shutdown(sock, SHUT_WR);
+    draining = true;
+    deadline = Clock::now() + drain_time;
+  }
+  // Reads and drops what has come, 256 KiB at most a turn (the poller does it for all);
+  // false once the client closed or sent more than kMaxDrainBytes.
+  bool drain() {
+    constexpr std::size_t kMaxDrainBytes = std::size_t{64} << 20;
+    char discard[16 * 1024];
+    for (int chunk = 0; chunk < 16; ++chunk) {
+      const ssize_t n = ::recv(sock, discard, sizeof discard, MSG_DONTWAIT);
+      if (n <= 0) return n < 0 && (errno == EAGAIN || errno == EINTR);
+      drained += static_cast<std::size_t>(n);
+      if (drained > kMaxDrainBytes) return false;
+    }
+    return true;
+  }
 };
 
 // When a transfer that began with its first read or write is due to have moved its next byte:
@@ -425,24 +452,23 @@ void ConnectionServer::return_worker(const std::string& client) {
 }
 
 bool ConnectionServer::serve_request(Connection& c) {
-  const auto parsed = parse_request_head(c.unread(), limits_.head);
-  if (const auto* refusal = std::get_if<Refusal>(&parsed)) {
-    send_canned(c.sock, *refusal);
+  const auto refuse = [&](const Refusal& refusal) {
+    send_canned(c.sock, refusal);
+    c.start_draining(kDrainTime);
     return false;
-  }
+  };
+  const auto parsed = parse_request_head(c.unread(), limits_.head);
+  if (const auto* refusal = std::get_if<Refusal>(&parsed)) return refuse(*refusal);
   const auto& head = std::get<RequestHead>(parsed);
   if (auto refusal = check_body_length(head.content_length, limits_.max_body_bytes)) {
-    send_canned(c.sock, *refusal);
-    return false;
+    return refuse(*refusal);
   }
   const auto reservation = body_budget_.reserve(head.content_length);
   if (!reservation) {
-    send_canned(
-        c.sock,
-        Refusal{503, "server_busy",
-                "the server is receiving as many request bodies as it holds at once (" +
-                    std::to_string(limits_.body_budget_bytes >> 20) + " MiB in all); try again"});
-    return false;
+    return refuse(Refusal{503, "server_busy",
+                          "the server is receiving as many request bodies as it holds at once (" +
+                              std::to_string(limits_.body_budget_bytes >> 20) +
+                              " MiB in all); try again"});
   }
   ConnectionStream stream(c, limits_, stalled_transfers_);
   const bool last = c.served + 1 >= limits_.max_requests_per_connection;
@@ -455,6 +481,7 @@ bool ConnectionServer::serve_request(Connection& c) {
   });
   current_connection = nullptr;
   ++c.served;
+  if (ok && c.close_after) c.start_draining(kDrainTime);  // refused: its body may be unread
   return ok && !last && !connection_closed && !c.close_after;
 }
 
@@ -474,7 +501,10 @@ void ConnectionServer::serve(std::unique_ptr<Connection> c) {
     for (;;) {
       if (svr_sock_ == INVALID_SOCKET) return;  // stopping
       if (c->has_whole_head()) {
-        if (!serve_request(*c)) return;
+        if (!serve_request(*c)) {
+          if (c->draining) park(std::move(c));
+          return;
+        }
         c->compact();
         c->scanned = 0;
         c->head_started = !c->unread().empty();
@@ -573,6 +603,14 @@ void ConnectionServer::poll_parked() {
         const bool ready =
             c->waiting_for_worker ||
             std::binary_search(readable.begin(), readable.end(), c.get(), std::less<>{});
+        if (c->draining) {
+          if ((ready && !c->drain()) || c->deadline <= now) {
+            expired.push_back(std::move(c));
+          } else {
+            parked_[kept++] = std::move(c);
+          }
+          continue;
+        }
         if (ready && take_worker_locked(c->client)) {
           if (c->waiting_for_worker) --waiting_for_worker_;
           c->waiting_for_worker = false;
@@ -596,6 +634,7 @@ void ConnectionServer::poll_parked() {
       parked_.resize(kept);
     }
     for (auto& c : expired) {
+      if (c->draining) continue;  // answered already
       if (c->waiting_for_worker) {
         send_canned(c->sock, Refusal{503, "server_busy",
                                      "this client's other requests hold all the workers it may "

@@ -165,6 +165,23 @@ TEST(HttpBudgets, ABodyBeyondTheBudgetIsRefusedAtOnceUntilThereIsRoom) {
   EXPECT_NE(again->status, 503) << "the budget was not given back after the first body";
 }
 
+// A client that sends its whole upload before it reads (no Expect: 100-continue) must see the
+// refusal: closing on its unread bytes reset the connection in the middle of its send.
+TEST(HttpBudgets, ARefusedUploadIsReadToItsEndSoTheClientSeesTheAnswer) {
+  ServerOptions o = test::scratch_options();
+  o.max_body_bytes = 1 << 20;
+  o.body_budget_bytes = 1 << 20;
+  TestServer server(o);
+  const std::string body(std::size_t{16} << 20, 'x');  // more than the socket buffers hold
+  RawHttpClient raw(server.port());
+  ASSERT_TRUE(raw.send(post_head("/api/samples", body.size()) + body))
+      << "the server closed the connection while the upload was being sent";
+  const auto r = raw.read_response(10s);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413);
+  EXPECT_TRUE(raw.closed_within(5s));
+}
+
 // Each slow reader asks for a file far larger than the socket buffers hold, and reads nothing.
 std::vector<std::unique_ptr<RawHttpClient>> slow_readers(const TestServer& server, int count,
                                                          const std::string& address) {
