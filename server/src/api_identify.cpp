@@ -16,10 +16,6 @@
 namespace hem::server::http {
 namespace {
 
-// Each track sample is identified on its own (Ku and Ap are averaged over them): a track is
-// work, and the paper's method takes one.
-constexpr std::size_t kMaxTrackSamples = 10;
-
 void identify_sample(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
   const long long id = path_id(req);
   std::optional<long long> rubber_id;
@@ -33,7 +29,8 @@ void identify_sample(ApiContext& context, const httplib::Request& req, httplib::
     JsonObjectReader body(request_json, "request body");
     rubber_id = body.optional_integer("rubber_sample_id");
     if (const auto one = body.optional_integer("track_sample_id")) track_ids.push_back(*one);
-    if (const auto several = body.optional_id_list("track_sample_ids", kMaxTrackSamples)) {
+    if (const auto several =
+            body.optional_id_list("track_sample_ids", services::kMaxTrackSamples)) {
       if (!track_ids.empty() &&
           std::find(several->begin(), several->end(), track_ids[0]) != several->end()) {
         throw InvalidInput("request body: track_sample_ids names " + std::to_string(track_ids[0]) +

@@ -1,6 +1,7 @@
 // `hem identify DATA.csv --geometry G.json [--rubber RUBBER.csv] --json`: the paper's PIM, the
 // PIM corrected for the bias of its k_inf, and the global fit (interfaces.md section 3).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -182,6 +183,16 @@ int identify_command(std::span<const std::string> raw, std::ostream& out, std::o
   // --track A.csv,B.csv with --track-geometry GA.json,GB.json: one geometry per track file.
   if (const auto paths = args.value("track")) {
     const auto files = split_list(*paths);
+    // A track named twice would only weigh twice in the average (as REST refuses a repeated
+    // track_sample_ids entry), and at most the REST bound of them.
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (std::find(files.begin(), files.begin() + static_cast<std::ptrdiff_t>(i), files[i]) !=
+          files.begin() + static_cast<std::ptrdiff_t>(i))
+        throw InvalidInput("--track names " + files[i] + " twice; give each file once");
+    }
+    if (files.size() > services::kMaxTrackSamples)
+      throw InvalidInput("--track names " + std::to_string(files.size()) + " files, at most " +
+                         std::to_string(services::kMaxTrackSamples));
     const auto geometries = split_list(args.required("track-geometry"));
     if (geometries.size() != files.size()) {
       throw InvalidInput("--track-geometry needs one file per --track file (" +

@@ -166,6 +166,12 @@ TEST(CliIdentify, BadInput) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(test::contains(r.err, "fluid resonance"));
   EXPECT_TRUE(r.out.empty());
+  // A track named twice (REST refuses a repeated track_sample_ids entry alike).
+  r = run_hem("identify " + data + " --geometry " + geometry + " --track " + data + "," + data +
+              " --track-geometry " + geometry + "," + geometry + " --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(test::contains(r.err, "twice; give each file once")) << r.err;
+  EXPECT_TRUE(r.out.empty());
 }
 
 }  // namespace

@@ -15,6 +15,10 @@
 
 namespace hem::server::services {
 
+// The inertia-track samples an identification may average (REST track_sample_ids, hem identify
+// --track): the paper's three, with room; each is identified whole.
+inline constexpr std::size_t kMaxTrackSamples = 10;
+
 struct IdentificationRequest {
   std::string name;  // the sample's name or file: in the report
   PartialMountParams known;
