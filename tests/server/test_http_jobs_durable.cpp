@@ -4,19 +4,13 @@
 // SIGKILL while a job ran leaves the job failed, "interrupted", for the next server to tell,
 // and job ids are never given twice across restarts.
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <chrono>
 #include <string>
 #include <thread>
 
 #include "api_error_reply.hpp"
 #include "http_test_server.hpp"
-
-extern char** environ;
+#include "serve_process.hpp"
 
 namespace hem::server {
 namespace {
@@ -117,65 +111,12 @@ TEST(HttpJobsDurable, DeleteCancelsQueuedAndRunningJobsAndAFullQueueSaysWhenToRe
     EXPECT_EQ(job["error"]["code"], "cancelled") << job.dump();
 }
 
-// `hem serve` as its own process, for a test that kills it.
-class ServeProcess {
- public:
-  explicit ServeProcess(const std::filesystem::path& database) {
-    const auto log = test::test_dir() / "serve.err";
-    std::filesystem::remove(log);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const std::string db = database.string();
-    const char* argv[] = {HEM_BINARY,  "serve", "--port",   "0",
-                          "--no-demo", "--db",  db.c_str(), nullptr};
-    const int spawned =
-        posix_spawn(&pid_, HEM_BINARY, &actions, nullptr, const_cast<char* const*>(argv), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (spawned != 0) throw std::runtime_error("cannot start hem serve");
-    // "hem serve: listening on http://127.0.0.1:PORT/ (db ...)"
-    const std::string prefix = "listening on http://127.0.0.1:";
-    for (int i = 0; i < 1000 && port_ == 0; ++i) {
-      const std::string text = test::read_file(log);
-      if (const auto at = text.find(prefix); at != std::string::npos)
-        port_ = std::atoi(text.c_str() + at + prefix.size());
-      if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (port_ == 0) {
-      kill_hard();
-      throw std::runtime_error("hem serve did not say its port: " + test::read_file(log));
-    }
-  }
-  ~ServeProcess() { kill_hard(); }
-  ServeProcess(const ServeProcess&) = delete;
-  ServeProcess& operator=(const ServeProcess&) = delete;
-
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(60, 0);
-    return c;
-  }
-  // kill -9: no destructor, no cleanup, as a crash or the OOM killer ends it.
-  void kill_hard() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGKILL);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
-
 TEST(HttpJobsDurable, AJobRunningWhenTheServerIsKilledReadsInterruptedAfter) {
   const auto database = test::scratch_dir() / "hem.sqlite";
   std::string job_id;
   long long sample = 0;
   {
-    ServeProcess serve(database);
+    test::ServeProcess serve(database);
     auto c = serve.client();
     sample = stored_rig_sample(c);
     job_id = start_diagnosis(c, sample)["id"];
