@@ -44,7 +44,10 @@ phase "formatting (.clang-format)" formatting
 benchmarks() {
   local bench
   for bench in build/release/bench/bench_*; do
-    HEM_BENCH_WRK_SECONDS=1 "$bench" --benchmark_min_time=0.05
+    # bench_lab on a fifth of a lab (2*10^4 samples, 2*10^3 runs: 2 s to make, not 11) and three
+    # page loads in the browser, not seven: the README's numbers are the full size's.
+    HEM_BENCH_WRK_SECONDS=1 HEM_BENCH_LAB_SAMPLES=20000 HEM_BENCH_LAB_RUNS=2000 \
+      HEM_BENCH_BROWSER_LOADS=3 "$bench" --benchmark_min_time=0.05
   done
 }
 phase "benchmarks (release build)" benchmarks

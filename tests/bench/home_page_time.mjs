@@ -1,6 +1,7 @@
 // The home page of the dashboard in Debian's Chromium (headless, playwright-core of tests/e2e):
 // the time from navigation to the sample list's first row, interactive, on a lab's database
-// and on the demo's, median of 7 loads each in a fresh context (no cache). Run by bench_lab:
+// and on the demo's, the median of 7 loads each (HEM_BENCH_BROWSER_LOADS) in a fresh context (no
+// cache). Run by bench_lab:
 //   node tests/bench/home_page_time.mjs LAB_URL DEMO_URL
 
 import { createRequire } from 'node:module';
@@ -18,9 +19,11 @@ const browser = await chromium.launch({
     '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-gpu'],
 });
 
+const loads = Number(process.env.HEM_BENCH_BROWSER_LOADS) > 0 ? Number(process.env.HEM_BENCH_BROWSER_LOADS) : 7;
+
 async function interactiveMs(url) {
   const times = [];
-  for (let i = 0; i < 7; i += 1) {
+  for (let i = 0; i < loads; i += 1) {
     const context = await browser.newContext({ viewport: { width: 1366, height: 768 } });
     const page = await context.newPage();
     await page.addInitScript(() => sessionStorage.clear());
@@ -31,13 +34,13 @@ async function interactiveMs(url) {
     await context.close();
   }
   times.sort((a, b) => a - b);
-  return times[3];
+  return times[Math.floor(times.length / 2)];
 }
 
 try {
   const labMs = await interactiveMs(lab);
   const demoMs = await interactiveMs(demo);
-  console.log(`  home page interactive in Chromium (median of 7): lab ${labMs} ms vs demo ${demoMs} ms `
+  console.log(`  home page interactive in Chromium (median of ${loads}): lab ${labMs} ms vs demo ${demoMs} ms `
     + `(target <= 1000 ms): ${labMs <= 1000 ? 'met' : 'NOT met'}`);
 } finally {
   await browser.close();
