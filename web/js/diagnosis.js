@@ -10,6 +10,7 @@ import { effectLabel } from './effects.js';
 import { dateTime, sig } from './format.js';
 import { waitForJob } from './job.js';
 
+// rubber: the rubber parts picker (rubber-parts.js), whose body() the request takes.
 export function diagnosisCard(sample, rubber, { onModelChanged }) {
   const button = h('button', { type: 'button', class: 'primary', onclick: start }, 'Diagnose');
   const progress = h('progress', { max: '1', value: '0', hidden: true, 'aria-label': 'diagnosis progress' });
@@ -32,7 +33,8 @@ export function diagnosisCard(sample, rubber, { onModelChanged }) {
     progress.hidden = false;
     progress.value = 0;
     try {
-      const answer = await send('POST', `/api/samples/${sample.id}/diagnose`, { json: rubber.body() });
+      const body = rubber.body();  // a bad scatter is named before anything is sent
+      const answer = await send('POST', `/api/samples/${sample.id}/diagnose`, { json: body });
       let result = answer.body, diagnosisId = answer.body.diagnosis_id;
       if (answer.body.job) {
         const url = answer.headers.get('Location') || `/api/jobs/${answer.body.job.id}`;

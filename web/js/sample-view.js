@@ -8,6 +8,7 @@ import { fixedPointsCard } from './fixed-points.js';
 import { kindLabel } from './format.js';
 import { identificationCard } from './identification.js';
 import { propertyPlot } from './property-plot.js';
+import { rubberPartsPicker } from './rubber-parts.js';
 import { rubberPicker } from './rubber-picker.js';
 import { trackPicker } from './track-picker.js';
 import { runsCard } from './runs-card.js';
@@ -53,5 +54,5 @@ export async function sampleView(id, { reload }) {
       h('div', { class: 'main-column' }, plot.element, runsCard(sample)),
       h('div', { class: 'side' }, fixedPointsCard(sample), upload)),
     identificationCard(sample, rubber, trackPicker(samples, sample), { onModelChanged: refresh }).element,
-    diagnosisCard(sample, rubberPicker(samples, sample), { onModelChanged: refresh }).element);
+    diagnosisCard(sample, rubberPartsPicker(samples, sample), { onModelChanged: refresh }).element);
 }

@@ -58,6 +58,30 @@ export const scenarios = [
         return ['=1+1', '+A1', '-A1', '@SUM(A1)', '-1.5', '+3e-4', 'S1'].map(csvSafe);
       });
       assert.deepEqual(safe, ["'=1+1", "'+A1", "'-A1", "'@SUM(A1)", '-1.5', '+3e-4', 'S1']);
+      // The Diagnose form's rubber parts: one, several, and their scatter typed (a fraction).
+      const picked = await page.evaluate(async () => {
+        const { rubberPartsPicker } = await import('/js/rubber-parts.js');
+        const samples = [{ id: 7, kind: 'rubber', run_count: 1, name: 'a' }, { id: 8, kind: 'rubber', run_count: 1, name: 'b' },
+          { id: 9, kind: 'rubber', run_count: 0, name: 'no runs' }, { id: 1, kind: 'inertia_track', run_count: 1, name: 'd' }];
+        const picker = rubberPartsPicker(samples, { id: 2 });
+        const boxes = picker.element.querySelectorAll('input[type=checkbox]');
+        const scatter = picker.element.querySelector('input.scatter');
+        const out = [picker.body()];
+        boxes[1].checked = true;
+        out.push(picker.body());
+        scatter.value = '2.5';
+        out.push(picker.body());
+        boxes[0].checked = false;
+        boxes[1].checked = false;
+        out.push(picker.body());
+        scatter.value = '80';
+        try { picker.body(); } catch (error) { out.push(error.message); }
+        return { out, offered: boxes.length };
+      });
+      assert.equal(picked.offered, 2);
+      assert.deepEqual(picked.out, [{ rubber_sample_id: 7 }, { rubber_sample_ids: [7, 8] },
+        { rubber_sample_ids: [7, 8], part_scatter: 0.025 }, { part_scatter: 0.025 },
+        'part-to-part scatter: 80 is not a number from 0 to 50 %']);
       // Served with the headers that keep other origins out (a CSP violation fails the run).
       const served = (await page.request.get(url)).headers();
       assert.equal(served['content-security-policy'], "default-src 'self'; frame-ancestors 'none'");

@@ -27,7 +27,7 @@ export const scenarios = [
       // The picker's default rubber part is the demo's, tested on a rig without this sample's
       // 50 g: with it the rubber part contradicts a mass on the rig, and the report calls the
       // misfit not attributable. This sample's own data are diagnosed.
-      await card.getByLabel('Main rubber for kr, br').selectOption('');
+      for (const box of await card.locator('.rubber-parts input[type=checkbox]').all()) await box.uncheck();
       await card.getByRole('button', { name: 'Diagnose' }).click();
       await card.locator('p.status', { hasText: /^(Queued|Running)/ }).waitFor({ timeout: 10000 })
         .then(() => shot(page, 'diagnosis-00-progress', card)).catch(() => {});
@@ -79,8 +79,10 @@ export const scenarios = [
         await page.goto(`${url}#/samples/${sample.id}`);
         await page.locator('.plot-card svg.plot').waitFor();
         const card = page.locator('section.card:has(> h3:text("Diagnosis: what the model gets wrong"))');
-        const rubber = card.locator('select');
-        assert.match(await rubber.locator('option:checked').textContent(), /sample 7 \(rubber\)/);
+        // One part chosen by default, the first: the demo's sample 7; sample 8 offered beside it.
+        const parts = card.locator('.rubber-parts label.check');
+        assert.deepEqual(await parts.allTextContents(), [' sample 7 (rubber)', ' sample 8 (rubber)']);
+        assert.deepEqual(await card.locator('.rubber-parts input:checked').evaluateAll((b) => b.map((x) => x.value)), ['7']);
         await card.getByRole('button', { name: 'Diagnose' }).click();
         const failed = card.locator('p.status.error');
         await card.locator('.report .cause, p.status.error').first().waitFor({ timeout: 600000 });
