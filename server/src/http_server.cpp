@@ -111,6 +111,26 @@ std::string utc_now() {
   return buffer;
 }
 
+// Text for one log line: control characters and the backslash as \xHH and \\, so that
+// nothing a client sends can end the line or start another.
+std::string loggable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\\') {
+      out.append("\\\\");
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", static_cast<unsigned>(byte));
+      out.append(escaped);
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
 // SQLite's primary result code for a locked database (the extended codes keep it in the low
 // byte); spelled here so that this file needs no <sqlite3.h>.
 constexpr int kSqliteBusy = 5;
@@ -171,12 +191,14 @@ struct HttpServer::Impl {
   std::mutex log_mutex;
 
   // One line a request, flushed so that it shows at once. The line is made before the lock,
-  // which covers one write: the workers queue on it for that alone.
+  // which covers one write: the workers queue on it for that alone. What the client sent is
+  // loggable(): a path with %0A would otherwise write a line of its own choosing.
   void log_request(const httplib::Request& req, const httplib::Response& res) {
     if (options.log == nullptr) return;
     std::string line = utc_now();
-    line.append(" ").append(req.remote_addr).append(" ").append(req.method).append(" ");
-    line.append(excerpt(req.path, 200)).append(" ").append(std::to_string(res.status)).append(" ");
+    line.append(" ").append(loggable(req.remote_addr)).append(" ").append(loggable(req.method));
+    line.append(" ").append(loggable(excerpt(req.path, 200))).append(" ");
+    line.append(std::to_string(res.status)).append(" ");
     const std::string length = res.get_header_value("Content-Length");  // bodies from providers
     line.append(length.empty() ? std::to_string(res.body.size()) : length).append("\n");
     const std::lock_guard lock(log_mutex);
@@ -187,8 +209,9 @@ struct HttpServer::Impl {
   // A failure of the server's own, in full, for whoever runs it.
   void log_failure(const httplib::Request& req, std::string_view what) {
     if (options.log == nullptr) return;
-    std::string line = utc_now() + " error " + req.method + " " + excerpt(req.path, 200) + ": " +
-                       to_valid_utf8(what) + "\n";
+    std::string line = utc_now() + " error " + loggable(req.method) + " " +
+                       loggable(excerpt(req.path, 200)) + ": " + loggable(to_valid_utf8(what)) +
+                       "\n";
     const std::lock_guard lock(log_mutex);
     options.log->write(line.data(), static_cast<std::streamsize>(line.size()));
     options.log->flush();

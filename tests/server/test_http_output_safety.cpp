@@ -148,6 +148,30 @@ TEST(OutputSafety, CsvCellsCannotBeRunAsFormulas) {
   EXPECT_TRUE(test::contains(out.str(), "# operator: two =lines\n")) << out.str();
 }
 
+// A path with %0A (or any control character) cannot write a log line of its own: the log has
+// one line a request, the client's bytes escaped.
+TEST(OutputSafety, ALogLineCannotBeForged) {
+  std::ostringstream log;
+  auto options = test::scratch_options();
+  options.log = &log;
+  {
+    TestServer server(options);
+    auto c = server.client();
+    c.Get("/api/x%0A2026-12-24T00:00:00Z%20127.0.0.1%20DELETE%20/api/samples/1%20204%200");
+    c.Get("/api/y%0D%1B%5C");
+  }
+  std::istringstream lines(log.str());
+  int requests = 0;
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_FALSE(line.starts_with("2026-12-24T00:00:00Z")) << line;  // no forged line
+    if (line.find(" GET /api/") != std::string::npos) ++requests;
+  }
+  EXPECT_GE(requests, 2);
+  EXPECT_TRUE(test::contains(log.str(), "GET /api/x\\x0A2026-12-24T00:00:00Z 127.0.0.1 DELETE"))
+      << log.str();
+  EXPECT_TRUE(test::contains(log.str(), "GET /api/y\\x0D\\x1B\\\\ 404")) << log.str();
+}
+
 TEST(OutputSafety, ServeRefusesADatabaseItCannotUseWithExit2) {
   const auto dir = test::scratch_dir();
   const auto other = dir / "other.sqlite";
