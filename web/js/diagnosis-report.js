@@ -60,7 +60,9 @@ function limitText(limit) {
 function rankingTable(report) {
   const limits = new Map((report.detection_limits || []).map((d) => [d.effect, d]));
   const rows = (report.ranking || []).map((r) => [
-    h('span', { title: r.effect }, effectLink(r.effect), r.note ? h('span', { class: 'note' }, ` (${r.note})`) : null),
+    // The note on demand (it was a paragraph inline, and made the table wider than its card).
+    h('span', { title: r.effect }, effectLink(r.effect),
+      r.note ? h('details', { class: 'note' }, h('summary', {}, 'why'), r.note) : null),
     sig(r.heldout_rms, 3), sig(r.gain, 3),
     r.significant ? 'yes' : 'no', r.identifiable === false ? 'no' : 'yes',
     h('span', { class: 'params' }, fittedText(r)),

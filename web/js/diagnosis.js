@@ -62,10 +62,12 @@ export function diagnosisCard(sample, rubber, { onModelChanged }) {
     report.replaceChildren(diagnosisReport(result, { sample, diagnosisId, adopt: adoptButton(result) }));
   }
 
+  // Only where there is something to adopt: a named cause with its extended model.
   function adoptButton(result) {
+    if (result.cause === 'none' || !result.extended) return null;
     const status = h('span', { class: 'status', role: 'status' });
     const adopt = h('button', {
-      type: 'button', class: 'primary', disabled: result.cause === 'none' || !result.extended,
+      type: 'button', class: 'primary',
       onclick: async () => {
         adopt.disabled = true;
         status.className = 'status';

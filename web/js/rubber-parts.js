@@ -15,7 +15,7 @@ export function rubberPartsPicker(samples, sample) {
   }));
   const scatter = h('input', {
     type: 'number', id: `${id}-scatter`, min: '0', max: '50', step: '0.1', inputmode: 'decimal',
-    placeholder: 'from the parts', class: 'scatter',
+    placeholder: 'estimated', class: 'scatter',
   });
   const element = h('fieldset', { class: 'rubber-parts' },
     h('legend', {}, 'Rubber parts for kr, br'),

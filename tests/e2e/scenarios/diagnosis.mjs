@@ -43,6 +43,10 @@ export const scenarios = [
       // Each candidate's detection limit in these data, beside its ranking.
       assert.match(await page.locator('.report table.ranking thead').textContent(), /named in these data above/);
       assert.match(await page.locator('.report table.ranking tbody').textContent(), /tau_s > \d/);
+      // The candidate table fits its card at 1366 px, each note on demand.
+      const ranking = page.locator('.report table.ranking');
+      assert.ok(await ranking.evaluate((t) => t.scrollWidth <= t.closest('.table-wrap').clientWidth + 1),
+        'the candidate table is wider than its card');
       assert.ok(await page.locator('.report .findings li').count() >= 1, 'what the model gets wrong');
       assert.doesNotMatch(await page.locator('.report').textContent(), /\[object Object\]|undefined|NaN/);
       const charts = page.locator('.report .chart svg.plot');
@@ -89,6 +93,9 @@ export const scenarios = [
         if (await failed.count()) assert.fail(await failed.textContent());
         const cause = card.locator('.report .cause');
         assert.equal(await cause.getAttribute('data-cause'), expected, await cause.textContent());
+        // Adopt shows only where there is something to adopt.
+        assert.equal(await card.getByRole('button', { name: 'Adopt the extended model' }).count(),
+          expected === 'none' ? 0 : 1);
         assert.doesNotMatch(await card.locator('.report').textContent(), /\[object Object\]|undefined|NaN/);
         if (expected === 'none') {
           // The rubber part is compared with this mount's rubber, not forced equal to it.
