@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "hem/io/text.hpp"
 #include "hem_db/store.hpp"
 #include "hem_db/transaction.hpp"
 #include "page_of_sample.hpp"
@@ -52,12 +53,9 @@ std::string_view order_column(SampleOrder order) {
   return "s.id";
 }
 
-// Code points, not bytes: the trigram index needs three characters of the search.
-std::size_t utf8_length(std::string_view text) {
-  std::size_t n = 0;
-  for (const char c : text)
-    n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  return n;
+// Three characters (not bytes) or more: the trigram index can look the search up.
+bool searchable_by_trigrams(std::string_view search) {
+  return utf8_length(search) >= 3;
 }
 
 // The filters of the query as a WHERE clause over "samples AS s", with named parameters ("" for
@@ -67,7 +65,7 @@ std::string sample_filters(const SampleQuery& query) {
   if (!query.name_contains.empty()) {
     // Three characters or more: the names the trigram index matches (a phrase of the search's
     // trigrams, case-insensitive); fewer: every name is read (the index cannot take them).
-    where.append(utf8_length(query.name_contains) >= 3
+    where.append(searchable_by_trigrams(query.name_contains)
                      ? " AND s.id IN (SELECT rowid FROM samples_name_search "
                        "WHERE samples_name_search MATCH :search)"
                      : " AND instr(lower(s.name), lower(:search)) > 0");
@@ -85,7 +83,7 @@ std::string sample_filters(const SampleQuery& query) {
 void bind_sample_filters(Statement& statement, const SampleQuery& query) {
   if (!query.name_contains.empty()) {
     std::string search = query.name_contains;
-    if (utf8_length(search) >= 3) {  // an FTS5 phrase: in double quotes, each " doubled
+    if (searchable_by_trigrams(search)) {  // an FTS5 phrase: in double quotes, each " doubled
       std::string phrase = "\"";
       for (const char c : search)
         phrase.append(c == '"' ? "\"\"" : std::string(1, c));
@@ -159,14 +157,9 @@ Page<SampleSummary> Store::list_samples(const SampleQuery& query) {
   statement.bind_int64(":limit", page.limit + 1);  // one more: does a next page follow?
   statement.bind_int64(":offset", page.offset);
 
-  Page<SampleSummary> out;
-  while (statement.step()) {
-    if (static_cast<std::int64_t>(out.rows.size()) == page.limit) {
-      out.next = cursor_of(out.rows.back(), query.order);
-      break;
-    }
-    out.rows.push_back(detail::read_sample_summary(statement));
-  }
+  Page<SampleSummary> out =
+      detail::read_page(statement, page.limit, detail::read_sample_summary,
+                        [&](const SampleSummary& row) { return cursor_of(row, query.order); });
   auto count = connection_.prepare("SELECT COUNT(*) FROM samples AS s" + filters);
   bind_sample_filters(count, query);
   count.step();

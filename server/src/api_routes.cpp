@@ -156,8 +156,7 @@ void ApiRoutes::add(Method method, std::string path, std::vector<PathParameter> 
   std::transform(where.begin(), where.end(), where.begin(), [](char c) { return c - 'a' + 'A'; });
   handler = [known = std::move(known), where = where + " " + path, handler = std::move(handler)](
                 const httplib::Request& req, httplib::Response& res) {
-    const std::vector<std::string_view> names(known.begin(), known.end());
-    services::require_known_parameters(req.params, names, where);
+    services::require_known_parameters(req.params, known, where);
     handler(req, res);
   };
   switch (method) {

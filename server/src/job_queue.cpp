@@ -59,6 +59,18 @@ db::JobUpdate success(std::optional<db::Id> diagnosis_id) {
   return update;
 }
 
+// A job's record as the API shows it, without its result: diagnosis_id when done, error when
+// failed (to_json adds the result, summary() does not).
+nlohmann::json record_json(const db::JobRecord& record) {
+  nlohmann::json j =
+      job_json(record.id, record.status, record.progress, record.stage, record.sample_id);
+  if (record.status == db::JobStatus::done && record.diagnosis_id)
+    j["diagnosis_id"] = *record.diagnosis_id;
+  if (record.status == db::JobStatus::failed)
+    j["error"] = {{"code", record.error_code}, {"message", record.error_message}};
+  return j;
+}
+
 }  // namespace
 
 JobQueue::JobQueue(StorePool& stores, std::size_t max_pending, std::size_t kept)
@@ -92,16 +104,11 @@ nlohmann::json JobQueue::to_json(db::Id id, const LiveJob& job) {
 }
 
 nlohmann::json JobQueue::to_json(const db::JobRecord& record) {
-  nlohmann::json j =
-      job_json(record.id, record.status, record.progress, record.stage, record.sample_id);
+  nlohmann::json j = record_json(record);
   if (record.status == db::JobStatus::done && record.diagnosis_id) {
     auto store = stores_.lease();
     j["result"] = nlohmann::json::parse(store->diagnosis(*record.diagnosis_id).result_json);
     j["result"]["diagnosis_id"] = *record.diagnosis_id;
-    j["diagnosis_id"] = *record.diagnosis_id;
-  }
-  if (record.status == db::JobStatus::failed) {
-    j["error"] = {{"code", record.error_code}, {"message", record.error_message}};
   }
   return j;
 }
@@ -145,12 +152,7 @@ nlohmann::json JobQueue::summary(const db::JobRecord& record) {
     if (const auto it = live_.find(record.id); it != live_.end())
       return to_json(record.id, it->second);
   }
-  nlohmann::json j =
-      job_json(record.id, record.status, record.progress, record.stage, record.sample_id);
-  if (record.diagnosis_id) j["diagnosis_id"] = *record.diagnosis_id;
-  if (record.status == db::JobStatus::failed)
-    j["error"] = {{"code", record.error_code}, {"message", record.error_message}};
-  return j;
+  return record_json(record);
 }
 
 std::optional<nlohmann::json> JobQueue::find(const std::string& text) {

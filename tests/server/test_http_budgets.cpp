@@ -204,6 +204,19 @@ std::vector<std::unique_ptr<RawHttpClient>> slow_senders(const TestServer& serve
   return senders;
 }
 
+// `probes` health probes, one after the other, each answered 200 within `timeout_s` (a guard,
+// not a measure) while `crowd` (what holds the server meanwhile, for the message).
+void expect_health_answered(const TestServer& server, int probes, int timeout_s,
+                            const std::string& crowd) {
+  for (int probe = 0; probe < probes; ++probe) {
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_read_timeout(timeout_s, 0);
+    const auto r = c.Get("/api/health");
+    ASSERT_TRUE(r) << "health probe " << probe << " not answered while " << crowd;
+    EXPECT_EQ(r->status, 200);
+  }
+}
+
 TEST(HttpSlowPeers, SlowReadersAndSendersLeaveWorkersForTheOthers) {
   ServerOptions o = test::scratch_options();
   o.web_root = web_with_big_file(std::size_t{8} << 20);
@@ -215,14 +228,9 @@ TEST(HttpSlowPeers, SlowReadersAndSendersLeaveWorkersForTheOthers) {
   auto senders = slow_senders(server, kCrowd, "127.0.0.3");
   std::this_thread::sleep_for(300ms);  // for their requests to reach the workers
   // Before, they held every worker until they went: a probe waited for them.
-  for (int probe = 0; probe < 5; ++probe) {
-    httplib::Client c("127.0.0.1", server.port());
-    c.set_read_timeout(20, 0);
-    const auto r = c.Get("/api/health");
-    ASSERT_TRUE(r) << "health probe " << probe << " not answered while " << kCrowd
-                   << " slow readers and " << kCrowd << " slow senders were connected";
-    EXPECT_EQ(r->status, 200);
-  }
+  expect_health_answered(server, 5, 20,
+                         std::to_string(kCrowd) + " slow readers and " + std::to_string(kCrowd) +
+                             " slow senders were connected");
   readers.clear();  // their workers are free at once (the reads and writes fail)
   senders.clear();
 }
@@ -244,14 +252,9 @@ TEST(HttpSlowPeers, SlowReadersFromManyAddressesLeaveWorkersForTheOthers) {
     readers.push_back(std::move(more.front()));
   }
   std::this_thread::sleep_for(300ms);  // for their requests to reach the workers
-  for (int probe = 0; probe < 3; ++probe) {
-    httplib::Client c("127.0.0.1", server.port());
-    c.set_read_timeout(60, 0);
-    const auto r = c.Get("/api/health");
-    ASSERT_TRUE(r) << "health probe " << probe << " not answered while " << kAddresses
-                   << " slow readers from as many addresses were connected";
-    EXPECT_EQ(r->status, 200);
-  }
+  expect_health_answered(
+      server, 3, 60,
+      std::to_string(kAddresses) + " slow readers from as many addresses were connected");
   readers.clear();
 }
 

@@ -5,9 +5,12 @@
 // fixed-points) print through it, so that a long value never runs into the next column.
 // Widths count UTF-8 characters, not bytes (µs, cm³, ±).
 
+#include <algorithm>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "hem/io/text.hpp"
 
 namespace hem::server {
 
@@ -29,11 +32,11 @@ class TextTable {
     std::vector<std::size_t> width(align_.size(), 0);
     for (const auto& cells : rows_)
       for (std::size_t c = 0; c < cells.size(); ++c)
-        width[c] = std::max(width[c], characters(cells[c]));
+        width[c] = std::max(width[c], utf8_length(cells[c]));
     for (const auto& cells : rows_) {
       std::string line = indent;
       for (std::size_t c = 0; c < cells.size(); ++c) {
-        const std::size_t pad = width[c] - characters(cells[c]);
+        const std::size_t pad = width[c] - utf8_length(cells[c]);
         const bool last = c + 1 == cells.size();
         if (align_[c] == Align::right) line.append(pad, ' ');
         line.append(cells[c]);
@@ -47,13 +50,6 @@ class TextTable {
   }
 
  private:
-  static std::size_t characters(const std::string& text) {
-    std::size_t n = 0;
-    for (const char c : text)
-      n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-    return n;
-  }
-
   std::vector<Align> align_;
   std::vector<std::vector<std::string>> rows_;
 };

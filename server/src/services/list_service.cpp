@@ -12,11 +12,6 @@
 namespace hem::server::services {
 namespace {
 
-constexpr std::array<std::string_view, 4> kPageParameters{"limit", "offset", "cursor", "sort"};
-constexpr std::array<std::string_view, 11> kSampleListParameters{
-    "limit",        "offset",         "cursor",       "sort",           "name_contains", "kind",
-    "created_from", "created_before", "changed_from", "changed_before", "min_runs"};
-
 // The sorts of the sample list, by their name in `sort` (a leading - for descending).
 struct SortName {
   std::string_view name;
@@ -112,22 +107,30 @@ std::optional<std::string> text_of_hex(std::string_view hex) {
   return out;
 }
 
+// The sort key a cursor of `sort` carries: the name, a time in Unix ms, or none (the id alone).
+enum class CursorKey { none, text, time };
+CursorKey cursor_key_of(std::string_view sort) {
+  if (sort.starts_with('-')) sort.remove_prefix(1);
+  if (sort == "name") return CursorKey::text;
+  if (sort == "created" || sort == "changed") return CursorKey::time;
+  return CursorKey::none;
+}
+
 // A cursor is "<sort>~<key>~<id>": the sort it was made for (a cursor of another sort would
 // seek to the wrong row), the sort key of the page's last row (a time in Unix ms, the name in
 // hex, nothing for the id), and its id.
-std::string cursor_text(std::string_view sort, const db::PageCursor& cursor, bool key_is_text,
-                        bool key_is_int) {
+std::string cursor_text(std::string_view sort, const db::PageCursor& cursor) {
+  const CursorKey key = cursor_key_of(sort);
   std::string text(sort);
   text.push_back('~');
-  if (key_is_text) text.append(hex_of(cursor.key_text));
-  if (key_is_int) text.append(std::to_string(cursor.key_int));
+  if (key == CursorKey::text) text.append(hex_of(cursor.key_text));
+  if (key == CursorKey::time) text.append(std::to_string(cursor.key_int));
   text.push_back('~');
   text.append(std::to_string(cursor.id));
   return text;
 }
 
-db::PageCursor cursor_from(std::string_view text, std::string_view sort, bool key_is_text,
-                           bool key_is_int) {
+db::PageCursor cursor_from(std::string_view text, std::string_view sort) {
   const auto refuse = [&](std::string_view why) {
     throw InvalidInput("query parameter cursor '" + std::string(text.substr(0, 60)) + "' " +
                        std::string(why) + " (use the next_cursor of a page of this list)");
@@ -138,11 +141,12 @@ db::PageCursor cursor_from(std::string_view text, std::string_view sort, bool ke
   if (text.substr(0, first) != sort) refuse("belongs to another sort than " + std::string(sort));
   const std::string_view key = text.substr(first + 1, second - first - 1);
   db::PageCursor cursor;
-  if (key_is_text) {
+  const CursorKey kind = cursor_key_of(sort);
+  if (kind == CursorKey::text) {
     const auto name = text_of_hex(key);
     if (!name) refuse("is not a cursor");
     cursor.key_text = *name;
-  } else if (key_is_int) {
+  } else if (kind == CursorKey::time) {
     cursor.key_int = whole_number(key, "cursor", std::numeric_limits<std::int64_t>::min(),
                                   std::numeric_limits<std::int64_t>::max());
   } else if (!key.empty()) {
@@ -190,19 +194,12 @@ std::string sort_of(const QueryParameters& query, std::string_view fallback) {
 
 }  // namespace
 
-std::span<const std::string_view> sample_list_parameters() {
-  return kSampleListParameters;
-}
-std::span<const std::string_view> page_parameters() {
-  return kPageParameters;
-}
-
-void require_known_parameters(const QueryParameters& query, std::span<const std::string_view> known,
+void require_known_parameters(const QueryParameters& query, std::span<const std::string> known,
                               std::string_view where) {
   for (auto it = query.begin(); it != query.end(); it = query.upper_bound(it->first)) {
     if (std::find(known.begin(), known.end(), it->first) == known.end()) {
       std::string list;
-      for (const auto name : known)
+      for (const auto& name : known)
         list.append(list.empty() ? "" : ", ").append(name);
       throw InvalidInput("unknown query parameter '" + it->first.substr(0, 40) + "' for " +
                          std::string(where) +
@@ -229,9 +226,7 @@ db::SampleQuery sample_query_from(const QueryParameters& query) {
   out.order = known->order;
   out.page = page_bounds(query, descending);
   if (const auto cursor = one(query, "cursor")) {
-    out.page.after = cursor_from(
-        *cursor, sort, out.order == db::SampleOrder::name,
-        out.order == db::SampleOrder::created || out.order == db::SampleOrder::last_change);
+    out.page.after = cursor_from(*cursor, sort);
   }
   if (const auto name = one(query, "name_contains")) {
     if (name->size() > 200)
@@ -260,8 +255,7 @@ db::PageRequest id_page_from(const QueryParameters& query) {
         sort.substr(0, 40) + "'");
   }
   db::PageRequest page = page_bounds(query, sort == "-id");
-  if (const auto cursor = one(query, "cursor"))
-    page.after = cursor_from(*cursor, sort, false, false);
+  if (const auto cursor = one(query, "cursor")) page.after = cursor_from(*cursor, sort);
   return page;
 }
 
@@ -273,10 +267,7 @@ nlohmann::json page_json(std::string_view key, nlohmann::json rows, std::int64_t
       {"offset", request.offset},          {"next_cursor", nullptr}, {"next", nullptr}};
   if (!next) return out;
   const std::string sort = sort_of(query, "id");
-  const bool text_key = sort == "name" || sort == "-name";
-  const bool int_key =
-      sort == "created" || sort == "-created" || sort == "changed" || sort == "-changed";
-  const std::string cursor = cursor_text(sort, *next, text_key, int_key);
+  const std::string cursor = cursor_text(sort, *next);
   std::string link(path);
   char separator = '?';
   for (const auto& [name, value] : query) {
@@ -294,7 +285,6 @@ nlohmann::json page_json(std::string_view key, nlohmann::json rows, std::int64_t
 
 nlohmann::json sample_list_json(db::Store& store, const QueryParameters& query,
                                 std::string_view path) {
-  require_known_parameters(query, kSampleListParameters, "the sample list");
   const db::SampleQuery sample_query = sample_query_from(query);
   return page_json("samples", store.list_samples(sample_query), sample_summary_json,
                    sample_query.page, query, path);

@@ -22,12 +22,9 @@ namespace hem::server::services {
 // A request's query parameters (httplib's Params is this type).
 using QueryParameters = std::multimap<std::string, std::string>;
 
-// The parameters each list takes (the route's OpenAPI description, the CLI's options).
-std::span<const std::string_view> sample_list_parameters();
-std::span<const std::string_view> page_parameters();  // limit, offset, cursor, sort
-
-// Throws InvalidInput for a parameter that is not in `known` or is given twice.
-void require_known_parameters(const QueryParameters& query, std::span<const std::string_view> known,
+// Throws InvalidInput for a parameter that is not in `known` or is given twice (ApiRoutes asks
+// it of every request, with the names the route declares).
+void require_known_parameters(const QueryParameters& query, std::span<const std::string> known,
                               std::string_view where);
 
 db::SampleQuery sample_query_from(const QueryParameters& query);
@@ -50,7 +47,8 @@ nlohmann::json page_json(std::string_view key, const db::Page<Row>& page, ToJson
   return page_json(key, std::move(rows), page.total, page.next, request, query, path);
 }
 
-// GET /api/samples and `hem samples --json`.
+// GET /api/samples and `hem samples --json`. The caller has refused the parameters the list does
+// not take: ApiRoutes by the route's declaration (page_query), the CLI by its option table.
 nlohmann::json sample_list_json(db::Store& store, const QueryParameters& query,
                                 std::string_view path = "/api/samples");
 

@@ -19,6 +19,15 @@ inline bool is_valid_utf8(std::string_view text) {
   return !first_invalid_utf8(text).has_value();
 }
 
+// The characters of UTF-8 text (the bytes that do not continue a sequence): the width of a
+// table's cell, the length of a search.
+inline std::size_t utf8_length(std::string_view text) {
+  std::size_t n = 0;
+  for (const char c : text)
+    n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return n;
+}
+
 // `text` with every ill-formed byte replaced by U+FFFD, for messages and logs.
 std::string to_valid_utf8(std::string_view text);
 
