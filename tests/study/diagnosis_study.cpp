@@ -134,19 +134,20 @@ int main(int argc, char** argv) {
           {"other form: smooth contact", name, {"decoupler"}, 1, seed, [decoupler, seed] {
              return study::rig_input(decoupler, seed, false, 0.5);
            }});
-      // A first-order low-pass on the force (100 us) instead of a pure delay.
-      cases.push_back(
-          {"other form: low-pass force", name, {"force_sensor_lag"}, 1, seed, [base, seed] {
-             auto input = study::rig_input(base, seed, false);
-             for (auto& p : input.points) {
-               const std::complex<double> h =
-                   1.0 / std::complex<double>(1, 2 * units::kPi * p.frequency_hz * 100e-6);
-               p.stiffness_n_per_m *= h;
-               if (p.k_uncertainty_n_per_m) *p.k_uncertainty_n_per_m *= std::abs(h);
-               if (p.k2_uncertainty_n_per_m) *p.k2_uncertainty_n_per_m *= std::abs(h);
-             }
-             return input;
-           }});
+      // A first-order low-pass on the force (100 us): not a delay, the channel filter's law
+      // (it was the lag's "other form" before that term).
+      cases.push_back({"channel: low-pass force", name, {"channel_filter"}, 1, seed, [base, seed] {
+                         auto input = study::rig_input(base, seed, false);
+                         for (auto& p : input.points) {
+                           const std::complex<double> h =
+                               1.0 /
+                               std::complex<double>(1, 2 * units::kPi * p.frequency_hz * 100e-6);
+                           p.stiffness_n_per_m *= h;
+                           if (p.k_uncertainty_n_per_m) *p.k_uncertainty_n_per_m *= std::abs(h);
+                           if (p.k2_uncertainty_n_per_m) *p.k2_uncertainty_n_per_m *= std::abs(h);
+                         }
+                         return input;
+                       }});
     }
   }
 

@@ -37,14 +37,28 @@ std::vector<std::pair<const ModelScore*, const ModelScore*>> pair_combinations(
   // its bound when fitted alone (a lag at 0 under a mass); the pair's own fit decides.
   for (std::size_t j = 1; j < ranking.size(); ++j)
     combinations.emplace_back(&leader, &ranking[j]);
-  const std::size_t leaders = std::min<std::size_t>(
-      static_cast<std::size_t>(std::max(options.pair_leaders, 0)), ranking.size());
-  for (std::size_t i = 1; i < leaders; ++i) {
-    for (std::size_t j = i + 1; j < leaders; ++j) {
+  // The next leaders, the channel's artefacts counted once: a delay and a low-pass between the
+  // channels imitate each other to first order in w tau, so a second of them behind the first
+  // is the same leader again, not another one (it pushed entrained air out of the three under
+  // rubber viscoelasticity in the orifice).
+  const auto is_rig_artefact = [](const ModelScore& m) {
+    return effect_info(m.effect).kind == EffectKind::rig_artefact;
+  };
+  bool artefact_counted = is_rig_artefact(leader);
+  std::vector<const ModelScore*> next;
+  const auto wanted = static_cast<std::size_t>(std::max(options.pair_leaders - 1, 0));
+  for (std::size_t i = 1; i < ranking.size() && next.size() < wanted; ++i) {
+    if (is_rig_artefact(ranking[i])) {
+      if (artefact_counted) continue;
+      artefact_counted = true;
+    }
+    next.push_back(&ranking[i]);
+  }
+  for (std::size_t i = 0; i < next.size(); ++i) {
+    for (std::size_t j = i + 1; j < next.size(); ++j) {
       // Each fits all data better than the paper's model (BIC), not necessarily by enough
       // alone (entrained air under rubber in the orifice: gain 1.03).
-      if (ranking[i].scored && ranking[j].scored)
-        combinations.emplace_back(&ranking[i], &ranking[j]);
+      if (next[i]->scored && next[j]->scored) combinations.emplace_back(next[i], next[j]);
     }
   }
   return combinations;

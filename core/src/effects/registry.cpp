@@ -18,6 +18,7 @@ std::span<const ModelTerm* const> model_terms() {
       &effects::decoupler_term(),
       &effects::entrained_air_term(),
       &effects::force_sensor_lag_term(),
+      &effects::channel_filter_term(),
       &effects::rubber_amplitude_softening_term(),
       &effects::test_drift_term(),
   };

@@ -14,6 +14,7 @@ const ModelTerm& chamber_wall_damping_term();
 const ModelTerm& decoupler_term();
 const ModelTerm& entrained_air_term();
 const ModelTerm& force_sensor_lag_term();
+const ModelTerm& channel_filter_term();
 const ModelTerm& rubber_amplitude_softening_term();
 const ModelTerm& test_drift_term();
 

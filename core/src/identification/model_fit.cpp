@@ -27,7 +27,8 @@ namespace hem {
 namespace {
 
 // The fit's coordinates start at 1 (Ceres' numeric derivative steps relative to |x|):
-// log: p = p0 exp(x - 1); linear: p = typical (x - 1), x >= 1 (clamped inside).
+// log: p = p0 exp(x - 1); linear: p = typical (x - 1), x >= 1 (clamped inside), or any x for a
+// parameter that takes either sign.
 class Coordinates {
  public:
   Coordinates(const MountParams& start, std::span<const FreeParameter> free)
@@ -47,8 +48,10 @@ class Coordinates {
   std::vector<double> start_x() const {
     std::vector<double> x;
     for (std::size_t i = 0; i < free_.size(); ++i) {
-      x.push_back(free_[i].log_scale ? 1.0
-                                     : 1.0 + std::max(0.0, start_values_[i]) / free_[i].typical);
+      const auto& f = free_[i];
+      x.push_back(f.log_scale             ? 1.0
+                  : f.takes_either_sign() ? 1.0 + start_values_[i] / f.typical
+                                          : 1.0 + std::max(0.0, start_values_[i]) / f.typical);
     }
     return x;
   }
@@ -59,8 +62,9 @@ class Coordinates {
     return p;
   }
   double value(std::size_t i, double x) const {
-    return free_[i].log_scale ? start_values_[i] * std::exp(x - 1.0)
-                              : free_[i].typical * std::max(0.0, x - 1.0);
+    const auto& f = free_[i];
+    if (f.log_scale) return start_values_[i] * std::exp(x - 1.0);
+    return f.typical * (f.takes_either_sign() ? x - 1.0 : std::max(0.0, x - 1.0));
   }
   double derivative(std::size_t i, double x) const {
     return free_[i].log_scale ? value(i, x) : free_[i].typical;
@@ -409,7 +413,7 @@ ModelFitResult fit_model(const ModelFitData& data, const MountParams& start,
     const auto coordinate = [&](double value) {
       return f.log_scale ? 1.0 + std::log(value / v0) : 1.0 + value / f.typical;
     };
-    double lo = f.log_scale ? -1e300 : 1.0;
+    double lo = f.log_scale || f.takes_either_sign() ? -1e300 : 1.0;
     double hi = 1e300;
     if (f.lower && (!f.log_scale || *f.lower > 0)) lo = std::max(lo, coordinate(*f.lower));
     if (f.upper && (!f.log_scale || *f.upper > 0)) hi = std::max(lo, coordinate(*f.upper));

@@ -176,7 +176,7 @@ std::complex<double> EquivalentLinearModel::stiffness_at_fluid_amplitude(
   std::complex<double> k =
       rubber + p.Ap_m2 * p.Ap_m2 * Ku_star -
       p.Ap_m2 * p.Ai_m2 * Ku_star * fluid_transfer(frequency_hz, fluid_amplitude_m);
-  if (terms_.force_delay_s != 0) k *= std::polar(1.0, -omega * terms_.force_delay_s);
+  if (!terms_.channel_response.empty()) k *= terms_.channel_at(omega);
   return k;
 }
 
@@ -187,7 +187,7 @@ std::complex<double> EquivalentLinearModel::rubber_amplitude_change(double frequ
   const double omega = units::hz_to_rad_per_s(frequency_hz);
   std::complex<double> change((scale.stiffness - 1.0) * params_.kr_n_per_m,
                               omega * (scale.damping - 1.0) * params_.br_ns_per_m);
-  if (terms_.force_delay_s != 0) change *= std::polar(1.0, -omega * terms_.force_delay_s);
+  if (!terms_.channel_response.empty()) change *= terms_.channel_at(omega);
   return change;
 }
 

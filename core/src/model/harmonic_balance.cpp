@@ -236,7 +236,7 @@ class OneHarmonicBalance {
     out.amplitudes = a;
     const Linear s = solve_linear(a);
     Complex k = c_.rubber - p_.Ap_m2 * s.P1 / Y1_;
-    if (t_.force_delay_s != 0) k *= std::polar(1.0, -c_.omega * t_.force_delay_s);
+    if (!t_.channel_response.empty()) k *= t_.channel_at(c_.omega);
     out.stiffness_n_per_m = k;
     out.fluid_amplitude_m = s.Y2;
     out.decoupler_amplitude_m = s.Xd;

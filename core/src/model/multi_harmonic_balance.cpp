@@ -422,8 +422,7 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
   }
 
   const Complex rubber = rubber_stiffness(p, terms, dynamics.mass(), omega, amplitude_m);
-  const Complex lag =
-      terms.force_delay_s != 0 ? std::polar(1.0, -omega * terms.force_delay_s) : Complex(1.0);
+  const Complex lag = terms.channel_at(omega);
   MultiHarmonicBalanceSolution out;
   out.one_harmonic_stiffness_n_per_m = start.stiffness_n_per_m;
   // The grid resolves the membrane's contact like the time domain's RK4 grid does.
@@ -508,7 +507,7 @@ MultiHarmonicBalanceSolution MultiHarmonicBalanceModel::solve(double frequency_h
     const auto h = static_cast<double>(2 * i + 1);
     Complex f = -p.Ap_m2 * HarmonicGrid::phasor(pressure, i);
     if (i == 0) f += rubber * amplitude_m;
-    if (terms.force_delay_s != 0) f *= std::polar(1.0, -h * omega * terms.force_delay_s);
+    if (!terms.channel_response.empty()) f *= terms.channel_at(h * omega);
     f *= std::polar(1.0, -h * 0.5 * units::kPi);
     out.force_harmonics[static_cast<std::size_t>(2 * i)] = f;
     if (i > 0) distortion += std::norm(f);

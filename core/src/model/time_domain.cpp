@@ -298,22 +298,47 @@ void check_options(const TimeDomainOptions& o) {
   }
 }
 
-// F(t - tau) on the recorded samples, from the steady period's output at every grid step by
-// periodic four-point Lagrange interpolation (error ~ (w h)^4, below 1e-8 at 256 steps).
-std::vector<double> delayed(const std::vector<double>& period_output,
-                            const std::vector<double>& time_s, double period_s, double tau_s) {
-  const auto n = static_cast<long long>(period_output.size());
+// The recorded samples as the measuring chain reads them (TermContributions::channel_response):
+// the steady period's output at every grid step, each of its harmonics passed through the
+// channels' response (exact for a periodic signal the grid resolves; a delay by interpolation
+// was the one law before, error ~ (w h)^4), taken at the recorded samples' steps. The Nyquist
+// bin of an even grid is left as it is (no channel law acts there at 256 steps a period).
+std::vector<double> through_channels(const std::vector<double>& period_output,
+                                     const std::vector<double>& time_s, double period_s,
+                                     const TermContributions& terms) {
+  const std::size_t n = period_output.size();
+  std::vector<std::complex<double>> twiddle(n);
+  for (std::size_t m = 0; m < n; ++m) {
+    twiddle[m] = std::polar(1.0, -2 * units::kPi * static_cast<double>(m) / static_cast<double>(n));
+  }
+  const double omega = 2 * units::kPi / period_s;
+  const std::size_t top = (n - 1) / 2;  // harmonics below Nyquist
+  double mean = 0;
+  for (double f : period_output)
+    mean += f;
+  mean /= static_cast<double>(n);
+  std::vector<double> period(n, mean * terms.channel_at(0.0).real());
+  if (n % 2 == 0) {
+    double nyquist = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      nyquist += (k % 2 ? -1.0 : 1.0) * period_output[k];
+    nyquist /= static_cast<double>(n);
+    for (std::size_t k = 0; k < n; ++k)
+      period[k] += (k % 2 ? -1.0 : 1.0) * nyquist;
+  }
+  for (std::size_t h = 1; h <= top; ++h) {
+    std::complex<double> c = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      c += period_output[k] * twiddle[(h * k) % n];
+    c *= 2.0 / static_cast<double>(n) * terms.channel_at(static_cast<double>(h) * omega);
+    for (std::size_t k = 0; k < n; ++k)
+      period[k] += (c * std::conj(twiddle[(h * k) % n])).real();
+  }
   const double step_s = period_s / static_cast<double>(n);
-  const auto at = [&](long long k) {
-    return period_output[static_cast<std::size_t>(((k % n) + n) % n)];
-  };
   std::vector<double> out(time_s.size());
   for (std::size_t i = 0; i < time_s.size(); ++i) {
-    const double position = (time_s[i] - tau_s) / step_s;
-    const auto k = static_cast<long long>(std::floor(position));
-    const double s = position - static_cast<double>(k);
-    out[i] = at(k - 1) * (-s * (s - 1) * (s - 2) / 6) + at(k) * ((s + 1) * (s - 1) * (s - 2) / 2) +
-             at(k + 1) * (-(s + 1) * s * (s - 2) / 2) + at(k + 2) * ((s + 1) * s * (s - 1) / 6);
+    const auto k = static_cast<long long>(std::llround(time_s[i] / step_s));
+    out[i] = period[static_cast<std::size_t>(k % static_cast<long long>(n))];
   }
   return out;
 }
@@ -413,13 +438,14 @@ TimeDomainResult simulate_dwell(const MountParams& params, double frequency_hz, 
 
   TimeDomainResult result;
   result.force_harmonics = response.output_harmonics;
-  if (const double tau = terms.force_delay_s; tau != 0) {
-    // The force channel reads F(t - tau): harmonic h turns by -h w tau.
+  if (!terms.channel_response.empty()) {
+    // The measuring chain reads harmonic h of the force through its response at h w.
     for (std::size_t h = 0; h < result.force_harmonics.size(); ++h) {
-      result.force_harmonics[h] *= std::polar(1.0, -static_cast<double>(h + 1) * omega * tau);
+      result.force_harmonics[h] *= terms.channel_at(static_cast<double>(h + 1) * omega);
     }
     if (options.keep_signals) {
-      response.output = delayed(response.period_output, response.time_s, 1.0 / frequency_hz, tau);
+      response.output =
+          through_channels(response.period_output, response.time_s, 1.0 / frequency_hz, terms);
     }
   }
   result.stiffness_n_per_m = result.force_harmonics.front() / response.drive_fundamental;

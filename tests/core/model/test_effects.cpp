@@ -83,6 +83,43 @@ TEST(Effects, ForceSensorLagDelaysTheRecordedForce) {
   EXPECT_NEAR(std::abs(ratio), 1.0, 1e-7);
 }
 
+TEST(Effects, ChannelFilterOnEitherChannelScalesKStarByItsPole) {
+  for (const double tau : {120e-6, -120e-6}) {
+    MountParams p = base();
+    p.effects.channel_filter = ChannelFilter{tau};
+    TimeDomainOptions options;
+    options.keep_signals = true;
+    for (double f : {20.0, 150.0}) {
+      const double w = hz_to_rad_per_s(f);
+      const std::complex<double> pole(1, w * std::abs(tau));
+      const auto filtered = simulate_dwell(p, f, mm_to_m(0.1), options);
+      const auto clean = simulate_dwell(base(), f, mm_to_m(0.1), options);
+      // tau > 0: the force reads F / (1 + j w tau); tau < 0: the displacement is filtered, which
+      // the model carries as the force over the displacement, K* (1 + j w |tau|).
+      const auto expected =
+          tau > 0 ? clean.stiffness_n_per_m / pole : clean.stiffness_n_per_m * pole;
+      EXPECT_TRUE(near_rel(filtered.stiffness_n_per_m, expected, 1e-9)) << tau << " s, " << f;
+      EXPECT_TRUE(near_rel(
+          EquivalentLinearModel(p).stiffness(f, mm_to_m(0.1)),
+          EquivalentLinearModel(base()).stiffness(f, mm_to_m(0.1)) * (tau > 0 ? 1.0 / pole : pole),
+          1e-12));
+      // The recorded force went through the same response: its fundamental (a single-bin DFT
+      // of the 32-point periods) over the clean one's.
+      const auto fundamental = [](const std::vector<double>& x) {
+        std::complex<double> sum = 0;
+        for (std::size_t k = 0; k < x.size(); ++k)
+          sum += x[k] * std::polar(1.0, -2.0 * units::kPi * static_cast<double>(k) / 32.0);
+        return sum;
+      };
+      const auto ratio = fundamental(filtered.signals.force_n) / fundamental(clean.signals.force_n);
+      EXPECT_TRUE(near_rel(ratio, tau > 0 ? 1.0 / pole : pole, 1e-7)) << tau << " s, " << f;
+    }
+  }
+  Effects e;
+  e.channel_filter = ChannelFilter{0.5};
+  EXPECT_THROW(validate(e), InvalidInput);
+}
+
 TEST(Effects, LowerChamberComplianceRaisesFnBySqrtOnePlusKlOverKu) {
   MountParams p = base();
   const double ratio = 0.06;
@@ -180,13 +217,17 @@ TEST(Effects, EquivalentLinearRefusesNonlinearEffectsClearly) {
 
 TEST(Effects, ValidationNamesEffectAndField) {
   Effects e;
-  e.force_sensor_lag = ForceSensorLag{-1e-4};
+  e.force_sensor_lag = ForceSensorLag{-2e-2};
   try {
     validate(e);
     FAIL();
   } catch (const InvalidInput& error) {
-    EXPECT_STREQ(error.what(), "effect force_sensor_lag: tau_s must be non-negative, got -1e-04");
+    EXPECT_STREQ(error.what(),
+                 "effect force_sensor_lag: tau_s must be within ±0.01 s (a channel's delay "
+                 "against the other), got -0.02");
   }
+  e.force_sensor_lag = ForceSensorLag{-1e-4};  // the displacement channel lags
+  EXPECT_NO_THROW(validate(e));
   e = {};
   e.rubber_viscoelasticity = RubberViscoelasticity{};
   EXPECT_THROW(validate(e), InvalidInput);

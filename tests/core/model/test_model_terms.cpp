@@ -6,6 +6,7 @@
 
 #include "hem/model/model_term.hpp"
 
+#include <cmath>
 #include <complex>
 #include <set>
 #include <string>
@@ -96,7 +97,8 @@ TEST(ModelTerms, LargerExamplesAreLargerByTheirCandidatesMeasure) {
     for (int level = 0; level < 3; ++level) {
       MountParams p = sample1();
       term->add_example(p, level);
-      const double size = candidate->magnitude(p);
+      // A channel's filter or delay is signed by the channel it is on: its size is |tau|.
+      const double size = std::abs(candidate->magnitude(p));
       // Entrained air is sized by V0: more air is a smaller V0; a decoupler by its resonance,
       // which its gap (the level) does not move.
       if (level > 0) {
@@ -145,7 +147,14 @@ TEST(ModelTerms, ContributeWhereTheyEnterTheEquations) {
   EXPECT_EQ(all.mass_kg, p.effects.drive_point_mass->mr_kg);
   EXPECT_EQ(all.lower_compliance_n_per_m5, p.effects.lower_chamber_compliance->Kl_n_per_m5);
   EXPECT_EQ(all.wall_damping_pa_s_per_m3, p.effects.chamber_wall_damping->cu_pa_s_per_m3);
-  EXPECT_EQ(all.force_delay_s, p.effects.force_sensor_lag->tau_s);
+  // The lag and the filter, each its own response, multiplied.
+  ASSERT_EQ(all.channel_response.size(), 2u);
+  const double omega = 2 * 3.141592653589793 * 100;
+  const std::complex<double> filter(1, omega * std::abs(p.effects.channel_filter->tau_s));
+  EXPECT_EQ(all.channel_response[0](omega),
+            std::polar(1.0, -omega * p.effects.force_sensor_lag->tau_s));
+  EXPECT_EQ(all.channel_response[1](omega), filter);  // the example is on the displacement
+  EXPECT_EQ(all.channel_at(omega), all.channel_response[0](omega) * filter);
   ASSERT_EQ(all.maxwell.size(), 1u);
   EXPECT_EQ(all.maxwell[0].k_n_per_m, p.effects.rubber_viscoelasticity->elements[0].k_n_per_m);
   EXPECT_EQ(all.turbulent_scale, p.effects.turbulent_track_flow->scale);
@@ -175,7 +184,8 @@ TEST(ModelTerms, RubberPartKeepsTheTermsOfTheRubberAndTheMeasurement) {
     if (term->acts_on_rubber_part()) kept.insert(term->id());
   }
   EXPECT_EQ(kept, (std::set<std::string_view>{"rubber_viscoelasticity", "drive_point_mass",
-                                              "force_sensor_lag", "rubber_amplitude_softening"}));
+                                              "force_sensor_lag", "channel_filter",
+                                              "rubber_amplitude_softening"}));
 }
 
 // The solvers see a mass and a bellow through the contributions alone: the same K* as the paper's

@@ -31,6 +31,9 @@ struct FreeParameter {
   // Bounds on the value (log scale: both must be positive), where the physics has a range: a
   // parameter the data do not determine then stays where the model is valid.
   std::optional<double> lower, upper;
+  // A linear parameter with a negative lower bound takes either sign (a channel's delay or
+  // filter: the sign says which channel); otherwise a linear one stays >= 0.
+  bool takes_either_sign() const { return !log_scale && lower && *lower < 0; }
 };
 
 // The base parameters by key: kr_n_per_m, br_ns_per_m, Ap_m2, Ku_n_per_m5, Df, li_m, Kl_n_per_m5

@@ -76,8 +76,15 @@ struct EntrainedAir {
   double V0_m3 = 0;
 };
 
-// Measurement artefact: the force channel lags, F_meas(t) = F(t - tau).
+// Measurement artefact: the force channel lags, F_meas(t) = F(t - tau); tau < 0: the
+// displacement channel lags by |tau|.
 struct ForceSensorLag {
+  double tau_s = 0;
+};
+
+// Measurement artefact: a first-order low-pass on one channel, not compensated: tau > 0 on the
+// force, F_meas = F / (1 + j w tau); tau < 0 on the displacement, y_meas = y / (1 + j w |tau|).
+struct ChannelFilter {
   double tau_s = 0;
 };
 
@@ -107,6 +114,7 @@ struct Effects {
   std::optional<Decoupler> decoupler;
   std::optional<EntrainedAir> entrained_air;
   std::optional<ForceSensorLag> force_sensor_lag;
+  std::optional<ChannelFilter> channel_filter;
   std::optional<RubberAmplitudeSoftening> rubber_amplitude_softening;
   std::optional<TestDrift> test_drift;
 

@@ -13,6 +13,7 @@
 // core/src/effects/registry.cpp. A term that needs a new place in the equations adds that place
 // here and to the solvers.
 
+#include <complex>
 #include <functional>
 #include <optional>
 #include <span>
@@ -44,7 +45,11 @@ struct TermContributions {
   // Linear terms that depend on frequency.
   std::vector<MaxwellElement> maxwell;  // the rubber's relaxation: F_r += sum k_i z_i
   double wall_damping_pa_s_per_m3 = 0;  // the upper chamber: p1 += cu V'
-  double force_delay_s = 0;             // the force channel: F_meas(t) = F(t - tau)
+  // The measuring chain: the force channel's response over the displacement channel's at the
+  // angular frequency w (a delay, a filter on either channel). The mount's K* is read as
+  // K* H(w), and harmonic h of the force as F_h H(h w); a channel is linear, so this is exact
+  // in every solver.
+  std::vector<std::function<std::complex<double>(double omega)>> channel_response;
   // The rubber's kr and br at the dwell's displacement amplitude Y1 (rubber that softens with
   // amplitude): each law gives factors on them; none leaves them as they are.
   struct RubberScale {
@@ -56,6 +61,13 @@ struct TermContributions {
   std::optional<double> air_volume_m3;    // the upper chamber: p1 = Ku V / (1 + |V| / V0)
   std::optional<Decoupler> decoupler;     // a second fluid path through a caged membrane
 
+  // The product of the channel responses at w (1 without any).
+  std::complex<double> channel_at(double omega) const {
+    std::complex<double> h = 1.0;
+    for (const auto& response : channel_response)
+      h *= response(omega);
+    return h;
+  }
   // The product of the rubber's amplitude laws at Y1.
   RubberScale rubber_at(double amplitude_m) const {
     RubberScale scale;
@@ -68,7 +80,7 @@ struct TermContributions {
   }
   // No term beyond a change of mr and Kl: the paper's closed forms and invariants hold.
   bool only_paper_parameters() const {
-    return maxwell.empty() && wall_damping_pa_s_per_m3 == 0 && force_delay_s == 0 &&
+    return maxwell.empty() && wall_damping_pa_s_per_m3 == 0 && channel_response.empty() &&
            rubber_amplitude.empty() && !nonlinear();
   }
   bool nonlinear() const {
