@@ -102,7 +102,13 @@ int diagnose_command(std::span<const std::string> raw, std::ostream& out, std::o
   if (args.has("json")) {
     out << j.dump(2) << '\n';
   } else {
-    out << "cause: " << report.cause << " (gain " << report.gain << ")\n" << report.summary << '\n';
+    // Every cause named (a pair is two), "none" when none is.
+    std::string causes;
+    for (const auto& cause : report.causes)
+      causes += (causes.empty() ? "" : " + ") + cause;
+    out << "cause: " << (causes.empty() ? report.cause : causes) << " (gain " << report.gain
+        << ")\n"
+        << report.summary << '\n';
   }
   err << "hem diagnose: " << prepared.input.points.size() << " points, " << report.ranking.size()
       << " candidates, " << report.fold_names.size() << " folds, " << report.seconds << " s\n";

@@ -68,6 +68,16 @@ json diagnosis_json(const DiagnosisReport& r) {
     if (f.growth_exponent) j["growth_exponent"] = *f.growth_exponent;
     findings.push_back(j);
   }
+  json excluded = json::array();
+  for (const auto& d : r.excluded_dwells) {
+    excluded.push_back({{"amplitude_mm", units::m_to_mm(d.amplitude_m)},
+                        {"frequency_hz", d.frequency_hz},
+                        {"modulus_rel", d.modulus_rel},
+                        {"loss_angle_deg", d.loss_angle_deg},
+                        {"sigmas", d.sigmas},
+                        {"neighbours_sigmas", d.neighbours_sigmas},
+                        {"text", d.text}});
+  }
   json series = json::array();
   for (const auto& s : r.series) {
     const auto mm = [](const std::vector<double>& v) {
@@ -117,6 +127,7 @@ json diagnosis_json(const DiagnosisReport& r) {
           {"within_noise", r.within_noise},
           {"reduced_chi2_band", {r.reduced_chi2_band_lo, r.reduced_chi2_band_hi}},
           {"findings", findings},
+          {"excluded_dwells", excluded},
           {"notes", r.notes},
           {"describing_function",
            {{"max_rel", r.describing_function.max_rel},

@@ -1,5 +1,7 @@
 #include "hem/diagnosis/diagnosis.hpp"
 
+#include <string>
+
 #include "diagnosis_stages.hpp"
 #include "hem/diagnosis/effect_candidates.hpp"
 
@@ -40,6 +42,39 @@ DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& op
   // 1. The baseline, with the describing function's error taken out (twice, to converge).
   progress(0.02, "fitting the paper's model");
   fit_baseline(problem, input, start, report.baseline);
+  // 1a. Lone bad dwells, named and kept out of every model's evidence; looked for again once
+  // without them (a second may hide under the first's pull on the fit).
+  std::vector<FrfPoint> excluded_points;
+  for (int round = 0; round < 2; ++round) {
+    const auto lone = lone_dwells(
+        input.points, predict(report.baseline.params, input.points, report.baseline.correction),
+        options.fit.fallback_relative_uncertainty);
+    if (lone.empty()) break;
+    for (const auto& d : lone)
+      excluded_points.push_back(input.points[d.index]);
+    progress(0.03, "refitting the paper's model without " + std::to_string(lone.size()) +
+                       " lone bad dwell" + (lone.size() > 1 ? "s" : ""));
+    report.excluded_dwells.insert(report.excluded_dwells.end(), lone.begin(), lone.end());
+    input.points = without_dwells(input.points, lone);
+    problem.points = input.points;
+    problem.folds = make_folds(input.points, frequency_bands(input.points, 6));
+    report.fold_names.clear();
+    for (const auto& fold : problem.folds)
+      report.fold_names.push_back(fold.name);
+    report.baseline = {};
+    fit_baseline(problem, input, start, report.baseline);
+  }
+  if (!excluded_points.empty()) {
+    // Their numbers against the model fitted without them, not the one they pulled.
+    const auto& params = report.baseline.params;
+    const auto correction = options.describing_function_correction
+                                ? describing_function_correction(params, excluded_points)
+                                : std::vector<std::complex<double>>{};
+    measure_against_final(report.excluded_dwells, excluded_points, input.points,
+                          predict(params, input.points, report.baseline.correction),
+                          predict(params, excluded_points, correction),
+                          options.fit.fallback_relative_uncertainty);
+  }
   note_unused_folds(problem, report.notes);
   report.describing_function = describing_function_cost(report.baseline, input.points);
 
@@ -75,6 +110,17 @@ DiagnosisReport diagnose(const DiagnosisInput& given, const DiagnosisOptions& op
   report.detection_limits = detection_limits(input, report.extended, named_free, options);
   report.plan_advice = plan_advice(input, report);
   write_report(report, input, options);
+  // What is wrong with the data comes before anything about the mount.
+  if (!report.excluded_dwells.empty()) {
+    std::string dwells;
+    for (const auto& d : report.excluded_dwells)
+      dwells += (dwells.empty() ? "" : "; ") + d.text;
+    const auto n = report.excluded_dwells.size();
+    report.notes.insert(report.notes.begin(),
+                        "Lone bad dwell" + std::string(n > 1 ? "s" : "") + ": " + dwells + ".");
+    report.summary = std::to_string(n) + " lone bad dwell" + (n > 1 ? "s" : "") +
+                     " left out before the diagnosis (" + dwells + "). " + report.summary;
+  }
   report.seconds = seconds_since(started);
   progress(1.0, "done");
   return report;

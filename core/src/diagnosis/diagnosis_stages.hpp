@@ -113,6 +113,29 @@ Start start_from_paper_method(const DiagnosisInput& input);
 // then scored; decides which folds are used.
 void fit_baseline(Problem& problem, const DiagnosisInput& input, const Start& start,
                   ModelScore& base);
+// ---- Lone bad dwells (lone_dwells.cpp) ----
+
+struct LoneDwell : ExcludedDwell {
+  std::size_t index = 0;  // in the points searched
+};
+// The lone outliers among `points` against the baseline's prediction there, worst first, each
+// with its text.
+std::vector<LoneDwell> lone_dwells(std::span<const FrfPoint> points,
+                                   std::span<const std::complex<double>> predicted,
+                                   double fallback);
+// The excluded dwells' numbers and texts measured again against the final baseline (fitted
+// without them; its prediction at the kept points and at theirs), their neighbours among the
+// kept points.
+void measure_against_final(std::vector<ExcludedDwell>& excluded,
+                           std::span<const FrfPoint> excluded_points,
+                           std::span<const FrfPoint> kept,
+                           std::span<const std::complex<double>> kept_predicted,
+                           std::span<const std::complex<double>> excluded_predicted,
+                           double fallback);
+// `points` without the lone dwells (their order kept).
+std::vector<FrfPoint> without_dwells(std::span<const FrfPoint> points,
+                                     std::span<const LoneDwell> lone);
+
 // A note for every fold the baseline left unused.
 void note_unused_folds(const Problem& problem, std::vector<std::string>& notes);
 // What the one-harmonic approximation costs at the fitted baseline.

@@ -301,7 +301,11 @@ std::string summary_of(const DiagnosisReport& r) {
            "scatter away from the rubber part's, with it " +
            fixed(std::sqrt(rubber_part_tension(r.extended)), 1) + " sigma";
     }
-    if (r.extended.magnitude) s += " (fitted " + magnitude_text(r.extended) + ")";
+    if (first.describe && r.causes.size() == 1) {
+      s += " (fitted: " + first.describe(r.extended.params) + ")";
+    } else if (r.extended.magnitude) {
+      s += " (fitted " + magnitude_text(r.extended) + ")";
+    }
     s += ".";
   }
   s += " The one-harmonic approximation itself differs from the time-domain model by up to " +

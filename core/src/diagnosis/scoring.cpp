@@ -12,6 +12,19 @@
 namespace hem::diagnosis_stages {
 namespace {
 
+// The model a candidate was compared with, named so that a reader knows which: "the paper's
+// model", "the paper's model with test_drift" (the nuisances kept in the baseline), "the paper's
+// model with drive_point_mass".
+std::string compared_model_name(const ModelScore& rival) {
+  std::string name = "the paper's model";
+  std::vector<std::string> parts;
+  for (const auto id : rival.params.effects.active_ids())
+    parts.emplace_back(id);
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    name += (i ? " and " : " with ") + parts[i];
+  return name;
+}
+
 template <class T>
 std::vector<T> subset(std::span<const T> all, const std::vector<std::size_t>& indices) {
   std::vector<T> out;
@@ -195,11 +208,17 @@ void score(Problem& problem, ModelScore& model, const MountParams& start,
   if (!model.scored) {
     take_heldout(model, *rival);
     model.fold_chi2 = rival->fold_chi2;
-    model.note += std::string(model.note.empty() ? "" : "; ") +
-                  "not scored on held-out data: on all data it fits no better than the " +
-                  std::string(rival->effect == "baseline" ? "paper's model" : rival->effect) +
-                  " (BIC " + (model.bic >= rival->bic ? "+" : "") +
-                  std::to_string(static_cast<long long>(std::lround(model.bic - rival->bic))) + ")";
+    // A model that contains its rival fits at least as well at its best: worse by more than
+    // its own parameters' BIC cost means its fit ended in a poorer minimum, not that the effect
+    // is refuted.
+    const bool poorer_minimum = model.fit.chi2 > rival->fit.chi2 + options.bic_margin;
+    model.note +=
+        std::string(model.note.empty() ? "" : "; ") +
+        "not scored on held-out data: on all data it fits no better than " +
+        compared_model_name(*rival) + " (BIC " + (model.bic >= rival->bic ? "+" : "") +
+        std::to_string(static_cast<long long>(std::lround(model.bic - rival->bic))) +
+        (poorer_minimum ? "; its fit ended in a poorer minimum than the model it extends" : "") +
+        ")";
     return;
   }
   score_on_folds(problem, model, free);

@@ -47,6 +47,8 @@ struct Named {
   // The extended model is a parameter set the models accept as it is.
   EXPECT_NO_THROW(HarmonicBalanceModel(r.extended.params).stiffness(100, 1e-4));
   EXPECT_NE(r.summary.find(c.id), std::string::npos);
+  // An effect is smooth in frequency: no dwell of it is taken for a lone bad one.
+  EXPECT_TRUE(r.excluded_dwells.empty()) << r.excluded_dwells.front().text;
 }
 
 TEST(Diagnosis, NullDataGivesNone) {
@@ -70,7 +72,40 @@ TEST(Diagnosis, NullDataGivesNone) {
   for (const auto& s : r.series)
     EXPECT_EQ(s.baseline, s.extended);
   EXPECT_NE(r.summary.find("no cause is named"), std::string::npos);
+  EXPECT_TRUE(r.excluded_dwells.empty());
 }
+
+#if !HEM_TESTS_SANITIZED
+// A dwell whose grip slipped (issue 28): |K| 9.9 % low and its phase 1° off at 1 mm, 20 Hz, in
+// data without an effect. It is named with its place and size and left out, and nothing is
+// named for the mount: before, the diagnosis reported a band ("1 mm in 2-34 Hz by up to 9.9 %").
+TEST(Diagnosis, ALoneSlippedDwellIsNamedAndLeftOut) {
+  DiagnosisInput input = study::rig_input(sample1(), 501, false);
+  const auto slipped = std::find_if(input.points.begin(), input.points.end(), [](const auto& p) {
+    return std::abs(p.amplitude_m - 1e-3) < 1e-9 && std::abs(p.frequency_hz - 20) < 1e-9;
+  });
+  ASSERT_NE(slipped, input.points.end());
+  slipped->stiffness_n_per_m *= std::polar(0.901, units::deg_to_rad(1.0));
+  const DiagnosisReport r = diagnose(input);
+  std::printf("slipped dwell: cause %s, %zu excluded, held-out RMS %.3f\n%s\n", r.cause.c_str(),
+              r.excluded_dwells.size(), r.baseline.heldout_rms, r.summary.c_str());
+  EXPECT_EQ(r.cause, "none") << r.summary;
+  ASSERT_EQ(r.excluded_dwells.size(), 1u);
+  const ExcludedDwell& d = r.excluded_dwells.front();
+  EXPECT_DOUBLE_EQ(d.amplitude_m, 1e-3);
+  EXPECT_DOUBLE_EQ(d.frequency_hz, 20);
+  EXPECT_NEAR(d.modulus_rel, -0.099, 0.005);
+  EXPECT_NEAR(d.loss_angle_deg, 1.0, 0.2);
+  EXPECT_GT(d.sigmas, 50);
+  EXPECT_LT(d.neighbours_sigmas, 2.5);
+  // Without it the paper's model explains the rest to within the noise, as on the clean data.
+  EXPECT_NEAR(r.baseline.heldout_rms, 1.0, 0.25);
+  EXPECT_TRUE(r.findings.empty()) << r.findings.front().text;
+  EXPECT_EQ(r.summary.rfind("1 lone bad dwell left out", 0), 0u) << r.summary;
+  EXPECT_EQ(d.text.rfind("1 mm, 20 Hz: |K| 9.", 0), 0u) << d.text;
+  EXPECT_NE(d.text.find("% below the model"), std::string::npos) << d.text;
+}
+#endif
 
 #if !HEM_TESTS_SANITIZED
 TEST(Diagnosis, NamesADrivePointMass) {
@@ -78,6 +113,12 @@ TEST(Diagnosis, NamesADrivePointMass) {
 }
 TEST(Diagnosis, NamesAForceSensorLag) {
   expect_named({"force_sensor_lag", 1, 12});
+}
+// An uncompensated low-pass on the displacement channel (100 us): a mass plus chamber-wall
+// damping imitate it (issue 28: named so before the channel filter was a candidate); it is the
+// rig's, named as such with its channel and size.
+TEST(Diagnosis, NamesADisplacementChannelFilterNotAMass) {
+  expect_named({"channel_filter", 1, 16});
 }
 TEST(Diagnosis, NamesEntrainedAir) {
   expect_named({"entrained_air", 1, 13});
@@ -133,7 +174,14 @@ TEST(Diagnosis, ItsDetectionLimitsHoldInInjections) {
     std::printf("x%.1f the limit: mass -> %s, lag -> %s\n", factor, m.cause.c_str(),
                 l.cause.c_str());
     EXPECT_EQ(m.cause, factor > 1 ? "drive_point_mass" : "none") << m.summary;
-    EXPECT_EQ(l.cause, factor > 1 ? "force_sensor_lag" : "none") << l.summary;
+    // At 8 us a delay and a low-pass between the channels differ by (w tau)^2 / 2 = 1e-5 in |K|
+    // at 200 Hz: either is the right answer (the channel's artefact), and the report says so.
+    if (factor > 1) {
+      EXPECT_TRUE(l.cause == "force_sensor_lag" || l.cause == "channel_filter") << l.summary;
+      EXPECT_TRUE(test::contains(l.summary, "τ = ")) << l.summary;
+    } else {
+      EXPECT_EQ(l.cause, "none") << l.summary;
+    }
   }
 }
 

@@ -134,6 +134,18 @@ struct Finding {
   std::string text;
 };
 
+// A dwell far from the paper's model while the dwells beside it at its amplitude are not (a
+// slipped grip, a record taken before it settled, a glitch): named, and kept out of every
+// model's evidence (the rule is in docs/diagnosis.md).
+struct ExcludedDwell {
+  double amplitude_m = 0, frequency_hz = 0;
+  double modulus_rel = 0;        // |K| measured over the fitted baseline's, less 1
+  double loss_angle_deg = 0;     // measured less the baseline's
+  double sigmas = 0;             // its residual: the RMS of its k and k' residuals, in sigma
+  double neighbours_sigmas = 0;  // the median of its neighbours' residuals
+  std::string text;              // "1 mm, 20 Hz: |K| 9.9 % below the model ...: excluded ..."
+};
+
 // The smallest size of an effect these data would have named: the effect injected into the
 // fitted baseline's prediction at the data's own points and uncertainties, its misfit taken less
 // what the baseline's parameters absorb (to first order), against the decision rule's
@@ -165,6 +177,8 @@ struct DiagnosisReport {
   ModelScore extended;  // the named model (the baseline when the cause is none)
   double gain = 1;      // baseline held-out RMS / extended held-out RMS
   std::vector<Finding> findings;
+  // The lone bad dwells found on the baseline and left out of the diagnosis, worst first.
+  std::vector<ExcludedDwell> excluded_dwells;
   std::vector<std::string> notes;  // blind spots, the Q crossing's drift, and the like
   DescribingFunctionCost describing_function;
   std::vector<DiagnosisSeries> series;
