@@ -1,4 +1,4 @@
-// The orifice samples identified the paper's way (Section 4.3): Ku and Ap taken from identified
+// The orifice samples identified the paper's way (Section 2.4): Ku and Ap taken from identified
 // inertia-track samples (REST `track_sample_ids`, CLI `--track`), the two faces giving
 // the same numbers; without them the paper's PIM says why its Ap and Df cannot be trusted
 // (fn inside the 50-200 Hz band it reads k_inf from) instead of printing numbers several times

@@ -131,7 +131,7 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
   PimResult& pim = out.pim;
   pim.fn_hz = {out.fq_hz, out.fq_uncertainty_hz};
 
-  // kr and br: given, from the rubber-only mount (Section 4.1), or a start from the sample.
+  // kr and br: given, from the rubber-only mount (Section 2.2.1), or a start from the sample.
   Estimate kr, br;
   if (known.kr_n_per_m) {
     kr = {*known.kr_n_per_m, 0};
@@ -198,7 +198,7 @@ SampleIdentification identify_sample(const IdentificationSample& sample, Identif
     }
     pim.li_equivalent_m = {p.li_m, 0};
   } else {
-    // Step 4 (Section 4.3): the orifice as a track of equivalent length, Ku and Ap known.
+    // Step 4 (Section 2.4): the orifice as a track of equivalent length, Ku and Ap known.
     pim.Ku_n_per_m5 = known.Ku_n_per_m5 ? Estimate{*known.Ku_n_per_m5, 0} : *shared.Ku;
     pim.Ap_m2 = known.Ap_m2 ? Estimate{*known.Ap_m2, 0} : *shared.Ap;
     p.Ku_n_per_m5 = pim.Ku_n_per_m5.value;

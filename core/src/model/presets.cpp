@@ -10,9 +10,9 @@
 namespace hem {
 namespace {
 
-// Identified in the paper: kr and br from the rubber-only samples 7-8 (Section 4.1), Ap from
-// k_inf (Section 4.2), Ku per track and their average (Section 4.2), the orifices' equivalent
-// lengths (Section 4.3) and Df (Table 4). Geometry from Tables 1 and 2.
+// Identified in the paper: kr and br from the rubber-only samples 7-8 (Section 2.2.1), Ap from
+// k_inf (Section 2.3), Ku per track and their average (Section 2.3), the orifices' equivalent
+// lengths (Section 2.4) and Df (Table 4). Geometry from Tables 1 and 2.
 constexpr double kKr = 217.84e3;
 constexpr double kBr = 0.0804e3;
 constexpr double kAp = 2889.47e-6;

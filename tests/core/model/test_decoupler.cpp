@@ -62,12 +62,16 @@ TEST(Decoupler, TypeTwoPresetMeetsThePapersNumbers) {
   numbers.push_back(
       {"Case 1 peak loss angle, deg", test::case1_peak_loss_angle(model).value, phi, 1.0});
   expect_met("type 2", numbers);
-  // Rd = K / Ks, the paper's static stiffness Ks = 789.11 / 3.50 = 225.5 N/mm: the peak's Rd
+  // Rd = K / Kr, the main rubber's dynamic stiffness modulus (Section 2.2.1: Kr = 225.17 N/mm,
+  // here 789.11 / 3.50 = 225.5; not its static stiffness krs = 149.72 N/mm): the peak's Rd
   // follows from the peak (and the mean's 1.15 from the mean), nothing more to fit.
-  const double ks = measured["type2_second_peak_modulus"]["value_n_per_mm"].get<double>() /
-                    measured["type2_second_peak_modulus"]["Rd"].get<double>();
-  EXPECT_NEAR(c.second_peak.value / ks, 3.50, 0.04 * 3.50);
-  EXPECT_NEAR(c.mean_below_160_n_per_mm / ks, measured["type2_Rd_below_160hz"].get<double>(), 0.05);
+  const double kr_modulus = measured["rubber_modulus_Kr_n_per_mm"].get<double>();
+  EXPECT_NEAR(measured["type2_second_peak_modulus"]["value_n_per_mm"].get<double>() /
+                  measured["type2_second_peak_modulus"]["Rd"].get<double>(),
+              kr_modulus, 0.005 * kr_modulus);  // the paper's Rd is K over Kr
+  EXPECT_NEAR(c.second_peak.value / kr_modulus, 3.50, 0.04 * 3.50);
+  EXPECT_NEAR(c.mean_below_160_n_per_mm / kr_modulus,
+              measured["type2_Rd_below_160hz"].get<double>(), 0.05);
 }
 
 TEST(Decoupler, TypeThreePresetMeetsThePapersNumbers) {
@@ -86,6 +90,14 @@ TEST(Decoupler, TypeThreePresetMeetsThePapersNumbers) {
   std::cout << "[ type 3 ] sd of K " << c.sd_n_per_mm << " N/mm (paper "
             << measured["type3_modulus_sd"] << ")\n";
   EXPECT_NEAR(c.sd_n_per_mm, measured["type3_modulus_sd"].get<double>(), 10.0);
+#if !HEM_TESTS_SANITIZED  // type 2 runs the same code under the sanitizers
+  // The paper prints no Case 1 peak loss angle for type 3: the model's is a prediction, the
+  // number docs/decoupler.md's table gives (it said 45.3 degrees of the rigid preset before).
+  const auto phi = test::case1_peak_loss_angle(test::time_domain_model(p));
+  std::cout << "[ type 3 ] Case 1 peak loss angle " << phi.value << " deg at " << phi.f_hz
+            << " Hz\n";
+  EXPECT_NEAR(phi.value, 41.4, 0.3);
+#endif
 }
 
 TEST(Decoupler, TheCageSeatsTheMembraneAtLargeAmplitudeOnly) {

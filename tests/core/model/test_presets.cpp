@@ -83,11 +83,11 @@ TEST(Presets, TracksAndOrificesAreThePapers) {
 
 TEST(Presets, NaturalFrequenciesAreThePapersFixedPointQ) {
   const auto& fq = paper()["identified"]["fn_from_Q_hz"];
-  // Per-track Ku reproduces each track's Q (Section 4.2, +-0.05 Hz).
+  // Per-track Ku reproduces each track's Q (Section 2.3, +-0.05 Hz).
   EXPECT_NEAR(natural_frequency_hz(preset("inertia-track-216").params), fq["li_216.59"], 0.05);
   EXPECT_NEAR(natural_frequency_hz(preset("inertia-track-121").params), fq["li_121.29"], 0.05);
   EXPECT_NEAR(natural_frequency_hz(preset("inertia-track-76").params), fq["li_75.81"], 0.05);
-  // The orifices' equivalent lengths were identified with the average Ku (Section 4.3).
+  // The orifices' equivalent lengths were identified with the average Ku (Section 2.4).
   EXPECT_NEAR(natural_frequency_hz(preset("orifice-144").params), fq["orifice_144mm2"], 0.05);
   EXPECT_NEAR(natural_frequency_hz(preset("orifice-785").params), fq["orifice_785mm2"], 0.05);
   EXPECT_DOUBLE_EQ(q_point(preset("sample1").params).frequency_hz,

@@ -68,7 +68,7 @@ struct IdentifyOptions {
 // How a sample was identified.
 enum class IdentificationRoute {
   inertia_track,  // li known: Ku from fq (Eq. 3), Ap from k_inf (Eq. 5)
-  orifice,        // Ku and Ap known: li equivalent from fq (Section 4.3)
+  orifice,        // Ku and Ap known: li equivalent from fq (Section 2.4)
 };
 
 // A value with its standard uncertainty.
@@ -84,7 +84,7 @@ struct PimResult {
   Estimate k_inf_n_per_m;  // measured mean of k over the high band (track route)
   double k_inf_amplitude_m = 0;
   Estimate Ap_m2;            // Eq. (5) for a track; known for an orifice
-  Estimate li_equivalent_m;  // Section 4.3 for an orifice; the physical li for a track
+  Estimate li_equivalent_m;  // Section 2.4 for an orifice; the physical li for a track
   LocalLossFit Df;           // Eq. (47)
   MountParams params;        // the complete parameter set of this step
   // Why Ap (and so Df) of this step cannot be trusted, empty when they can: fn at or inside the
@@ -126,7 +126,7 @@ struct SampleIdentification {
 struct IdentificationReport {
   std::optional<RubberProperties> rubber;
   std::vector<SampleIdentification> samples;
-  std::optional<Estimate> Ku_average_n_per_m5;  // over the inertia-track samples (Section 4.2)
+  std::optional<Estimate> Ku_average_n_per_m5;  // over the inertia-track samples (Section 2.3)
   std::optional<Estimate> Ap_average_m2;        // likewise, corrected Ap
 };
 
@@ -143,7 +143,7 @@ IdentificationReport identify(std::span<const IdentificationSample> samples,
                               std::span<const FrfPoint> rubber_points,
                               const IdentifyOptions& options = {});
 
-// The paper's way for an orifice (Section 4.3): Ku and Ap from identified inertia-track samples
+// The paper's way for an orifice (Section 2.4): Ku and Ap from identified inertia-track samples
 // of the same rubber and chamber (the average of their PIM Ku and corrected Ap: the paper's
 // 38.6 GN/m^5 is the average of its three tracks), then the orifice's equivalent length, Df and
 // the rest; the orifice's own li (its physical length) is not held. `sample` keeps a Ku or Ap it

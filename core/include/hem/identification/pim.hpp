@@ -25,7 +25,7 @@ double chamber_stiffness_from_natural_frequency(double fn_hz, double rho_kg_per_
 double piston_area_from_high_band(double k_inf_n_per_m, double kr_n_per_m, double Ku_n_per_m5);
 
 // The equivalent length of an orifice, li = Ai Ku / (rho (2 pi fq)^2): Eq. (3) solved for li
-// (Section 4.3; longer than the physical length because of the jet).
+// (Section 2.4; longer than the physical length because of the jet).
 double equivalent_track_length(double fq_hz, double Ai_m2, double Ku_n_per_m5,
                                double rho_kg_per_m3);
 
@@ -57,7 +57,7 @@ struct HighBandMean {
 HighBandMean high_band_inphase_mean(std::span<const FrfPoint> points, double lo_hz = 50,
                                     double hi_hz = 200);
 
-// kr and br of the main-rubber-only mount (samples 7-8, Section 4.1): the means of k and of
+// kr and br of the main-rubber-only mount (samples 7-8, Section 2.2.1): the means of k and of
 // b = k' / omega over every point.
 struct RubberProperties {
   MeasuredMean kr_n_per_m;
