@@ -8,6 +8,7 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "decimal_text.hpp"
 #include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
 
@@ -42,68 +43,6 @@ std::string location(std::size_t line, std::size_t column_index, std::string_vie
   text += excerpt(column_name, 40);  // a header of hostile names must not fill the message
   text += "): ";
   return text;
-}
-
-enum class ParseResult { ok, not_a_number, not_finite, out_of_range };
-
-ParseResult parse_plain(std::string_view text, double& value) {
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec == std::errc::result_out_of_range) return ParseResult::out_of_range;
-  if (ec != std::errc{} || ptr != end) return ParseResult::not_a_number;
-  if (!std::isfinite(value)) return ParseResult::not_finite;
-  return ParseResult::ok;
-}
-
-// Parses `text` × 10^decimal_exponent by rewriting the exponent of the decimal text, so that
-// the result is the correctly rounded value of the scaled decimal number.
-ParseResult parse_scaled(std::string_view text, int decimal_exponent, double& value) {
-  // C's strtod accepts a leading '+'; std::from_chars does not.
-  if (!text.empty() && text.front() == '+') {
-    text.remove_prefix(1);
-    if (text.empty() || text.front() == '+' || text.front() == '-') {
-      return ParseResult::not_a_number;
-    }
-  }
-  if (decimal_exponent == 0) return parse_plain(text, value);
-
-  const auto e = text.find_first_of("eE");
-  const std::string_view mantissa = text.substr(0, e);
-  long long exponent = 0;
-  if (e != std::string_view::npos) {
-    std::string_view exponent_text = text.substr(e + 1);
-    if (!exponent_text.empty() && exponent_text.front() == '+') exponent_text.remove_prefix(1);
-    const char* const end = exponent_text.data() + exponent_text.size();
-    const auto [ptr, ec] = std::from_chars(exponent_text.data(), end, exponent);
-    if (exponent_text.empty() || ptr != end ||
-        (ec != std::errc{} && ec != std::errc::result_out_of_range)) {
-      return ParseResult::not_a_number;
-    }
-    // An exponent beyond long long: the number is far beyond any double, as 1e400 is.
-    if (ec == std::errc::result_out_of_range) return ParseResult::out_of_range;
-    // Beyond this every double overflows or underflows anyway; keeps the sum below in range.
-    exponent = std::clamp(exponent, -100000LL, 100000LL);
-  }
-  constexpr std::size_t kExponentRoom = 24;
-  char stack_buffer[128];
-  std::string heap_buffer;
-  char* buffer = stack_buffer;
-  if (mantissa.size() + kExponentRoom > sizeof stack_buffer) {
-    heap_buffer.resize(mantissa.size() + kExponentRoom);
-    buffer = heap_buffer.data();
-  }
-  std::memcpy(buffer, mantissa.data(), mantissa.size());
-  char* cursor = buffer + mantissa.size();
-  *cursor++ = 'e';
-  cursor = std::to_chars(cursor, cursor + kExponentRoom - 1, exponent + decimal_exponent).ptr;
-  const ParseResult result =
-      parse_plain({buffer, static_cast<std::size_t>(cursor - buffer)}, value);
-  if (result == ParseResult::not_a_number) {
-    // "inf" or "nan" do not take an exponent: say what they are rather than "not a number".
-    double unscaled = 0;
-    if (parse_plain(text, unscaled) == ParseResult::not_finite) return ParseResult::not_finite;
-  }
-  return result;
 }
 
 }  // namespace
@@ -211,14 +150,14 @@ double CsvReader::number(std::size_t column, int decimal_exponent) const {
   // the parser copies the text it is given.
   if (text.empty()) fail(column, "empty field, expected a number");
   double value = 0;
-  switch (parse_scaled(text, decimal_exponent, value)) {
-    case ParseResult::ok:
+  switch (decimal_text::parse_decimal(text, decimal_exponent, value)) {
+    case decimal_text::DecimalParse::ok:
       return value;
-    case ParseResult::not_a_number:
+    case decimal_text::DecimalParse::not_a_number:
       fail(column, quoted(text) + " is not a number");
-    case ParseResult::not_finite:
+    case decimal_text::DecimalParse::not_finite:
       fail(column, quoted(text) + " is not a finite number");
-    case ParseResult::out_of_range:
+    case decimal_text::DecimalParse::out_of_range:
       fail(column, quoted(text) + " is out of the range of a double");
   }
   fail(column, "unparsable number");
