@@ -43,12 +43,12 @@ TEST(Migrations, FromEmptyThenReopenIsIdempotent) {
     EXPECT_EQ(hem::db::migrate(connection), latest);
     EXPECT_EQ(hem::db::schema_version(connection), latest);
     EXPECT_EQ(table_names(connection),
-              (std::set<std::string>{"samples", "runs", "run_metadata", "dwells", "dwell_extras",
-                                     "identifications", "models", "diagnoses", "jobs",
-                                     // the name search's FTS5 table and its shadow tables
-                                     "samples_name_search", "samples_name_search_config",
-                                     "samples_name_search_data", "samples_name_search_docsize",
-                                     "samples_name_search_idx"}));
+              (std::set<std::string>{
+                  "samples", "runs", "run_metadata", "dwells", "dwell_extras", "identifications",
+                  "models", "diagnoses", "jobs", "rig_profiles",
+                  // the name search's FTS5 table and its shadow tables
+                  "samples_name_search", "samples_name_search_config", "samples_name_search_data",
+                  "samples_name_search_docsize", "samples_name_search_idx"}));
   }
   for (int reopen = 0; reopen < 2; ++reopen) {
     hem::db::Store store(path);  // migrates at open: nothing left to do

@@ -237,4 +237,13 @@ struct JobUpdate {
   std::string error_code, error_message;
 };
 
+// ---- rig profiles (db/migrations/005_rig_profiles.sql): a lab's own, by name
+
+struct RigProfileRecord {
+  std::string name;          // unique
+  std::string profile_json;  // the server's JSON form, verbatim
+  Timestamp created_at;
+  Timestamp updated_at;  // of the last put
+};
+
 }  // namespace hem::db

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "hem/measurement/measurement.hpp"
@@ -73,6 +74,19 @@ class Store {
   std::int64_t fail_unfinished_jobs(std::string_view error_code, std::string_view error_message);
   // Deletes the finished jobs but the newest `kept` of them.
   void prune_finished_jobs(std::int64_t kept);
+
+  // ---- rig profiles (store_rig_profiles.cpp), by name
+  std::vector<RigProfileRecord> rig_profiles();  // by name
+  std::optional<RigProfileRecord> find_rig_profile(std::string_view name);
+  // Stores a new profile; nullopt (and nothing stored) if one of that name exists.
+  std::optional<RigProfileRecord> create_rig_profile(std::string_view name,
+                                                     std::string_view profile_json);
+  // Stores the profile under `name`, replacing one of that name (its created time kept);
+  // `created` says which it was.
+  RigProfileRecord put_rig_profile(std::string_view name, std::string_view profile_json,
+                                   bool* created = nullptr);
+  // NotFound if there is none of that name.
+  void delete_rig_profile(std::string_view name);
 
   // For what the repository does not cover (and for tests that count rows).
   Connection& connection() noexcept { return connection_; }
