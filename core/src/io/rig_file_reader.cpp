@@ -58,10 +58,11 @@ std::string rig_profile_label(const RigProfile& profile) {
 }  // namespace
 
 RigFileReader::RigFileReader(std::istream& in, const RigProfile& profile,
-                             const RigReadOptions& options)
+                             const RigReadOptions& options, bool* header_found)
     : in_(in), profile_(profile), options_(options) {
   read_.header.format_line = "rig profile " + profile.name;
   read_header();
+  if (header_found != nullptr) *header_found = true;
   resolve_columns();
   if (profile_.units_row) check_units_row();
   resolve_metadata_values();
@@ -367,12 +368,12 @@ void RigFileReader::check_units_row() {
                        " in " + expected);
     }
     if (!unit || *unit != value.unit) {
-      fail(column,
-           "the units row gives " + quoted(text) + "; " + rig_profile_label(profile_) + " reads " +
-               key + " in " + expected +
-               (unit && quantity_of(*unit) == quantity_of(value.unit)
-                    ? " (a profile for " + std::string(to_string(*unit)) + " reads this file)"
-                    : ""));
+      fail(column, "the units row gives " + quoted(text) + "; " + rig_profile_label(profile_) +
+                       " reads " + key + " in " + expected +
+                       (unit && quantity_of(*unit) == quantity_of(value.unit)
+                            ? " (the file is in " + std::string(to_string(*unit)) +
+                                  ": choose or make a profile that reads " + key + " in it)"
+                            : ""));
     }
   }
 }

@@ -27,8 +27,10 @@ struct ResolvedValue {
 
 class RigFileReader {
  public:
-  // Throws InvalidInput (line, column) for a header that is not the profile's.
-  RigFileReader(std::istream& in, const RigProfile& profile, const RigReadOptions& options);
+  // Throws InvalidInput (line, column) for a header that is not the profile's; `header_found`,
+  // if given, says whether it got as far as the header row (the error is then after it).
+  RigFileReader(std::istream& in, const RigProfile& profile, const RigReadOptions& options,
+                bool* header_found = nullptr);
 
   [[nodiscard]] const RigProfile& profile() const { return profile_; }
   [[nodiscard]] RigFileRead& read() { return read_; }

@@ -19,38 +19,59 @@ bool rig_detection_names_a_column(const RigProfile& profile) {
   return false;
 }
 
-// Whether the profile reads the header and the first data row of `start` without an error.
-bool rig_detection_reads_the_start(std::string_view start, const RigProfile& profile) {
-  if (!rig_detection_names_a_column(profile)) return false;
+RigProfileTrial rig_detection_try(std::string_view start, const RigProfile& profile) {
+  RigProfileTrial trial;
+  if (!rig_detection_names_a_column(profile)) return trial;
   try {
     validate_rig_profile(profile);
+  } catch (const InvalidInput& e) {
+    trial.error = e.what();
+    return trial;
+  }
+  try {
     std::istringstream in{std::string(start)};
     RigReadOptions options;
-    rig_reading::RigFileReader reader(in, profile, options);
-    if (!reader.next_row()) return false;
+    rig_reading::RigFileReader reader(in, profile, options, &trial.header_found);
+    if (!reader.next_row()) {
+      trial.error = "line " + std::to_string(reader.line() + 1) + ": no data row after the header";
+      return trial;
+    }
     for (const auto& q : mapped_quantities(profile)) {
       if (*q.source && (*q.source)->column) (void)reader.value(reader.value_of(q.key));
     }
-    return true;
-  } catch (const InvalidInput&) {
-    return false;
+    trial.reads = true;
+  } catch (const InvalidInput& e) {
+    trial.error = e.what();
   }
+  return trial;
+}
+
+std::string_view rig_detection_start(std::string_view text) {
+  if (text.size() <= kRigDetectionBytes) return text;
+  std::string_view start = text.substr(0, kRigDetectionBytes);
+  // Whole lines only: a row cut in two would not read.
+  if (const auto last = start.rfind('\n'); last != std::string_view::npos)
+    start = start.substr(0, last + 1);
+  return start;
 }
 
 }  // namespace
 
+std::vector<RigProfileTrial> try_rig_profiles(std::string_view text,
+                                              std::span<const RigProfile> profiles) {
+  const std::string_view start = rig_detection_start(text);
+  std::vector<RigProfileTrial> trials;
+  for (const auto& profile : profiles)
+    trials.push_back(rig_detection_try(start, profile));
+  return trials;
+}
+
 std::vector<std::size_t> matching_rig_profiles(std::string_view text,
                                                std::span<const RigProfile> profiles) {
-  std::string_view start = text;
-  if (start.size() > kRigDetectionBytes) {
-    start = start.substr(0, kRigDetectionBytes);
-    // Whole lines only: a row cut in two would not read.
-    if (const auto last = start.rfind('\n'); last != std::string_view::npos)
-      start = start.substr(0, last + 1);
-  }
+  const auto trials = try_rig_profiles(text, profiles);
   std::vector<std::size_t> matches;
-  for (std::size_t i = 0; i < profiles.size(); ++i) {
-    if (rig_detection_reads_the_start(start, profiles[i])) matches.push_back(i);
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    if (trials[i].reads) matches.push_back(i);
   }
   return matches;
 }

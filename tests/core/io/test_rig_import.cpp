@@ -82,7 +82,7 @@ TEST(RigImport, MtsTestSuiteDwellInSi) {
   EXPECT_EQ(dwell.amplitude_m, 1e-4);
   EXPECT_EQ(dwell.frequency_hz, 20.0);
   EXPECT_EQ(dwell.first_line, 11u);
-  ASSERT_EQ(dwell.time_s.size(), 128u);
+  ASSERT_EQ(dwell.time_s.size(), 1024u);
   // Line 12: "0.0015625","0.019509","0.043493" in sec, mm, kN: the decimal point moved, exactly.
   EXPECT_EQ(dwell.time_s[1], 0.0015625);
   EXPECT_EQ(dwell.displacement_m[1], 1.9509e-5);
@@ -92,7 +92,7 @@ TEST(RigImport, MtsTestSuiteDwellInSi) {
   EXPECT_EQ(read.file.first_rows[1].line, 12u);
   EXPECT_EQ(read.file.first_rows[1].values,
             (std::vector<double>{1e-4, 20.0, 0.0015625, 1.9509e-5, 43.493}));
-  EXPECT_EQ(read.file.row_count, 128u);
+  EXPECT_EQ(read.file.row_count, 1024u);
   EXPECT_EQ(read.file.header.line, 9u);
   // Every metadata row is kept; the profile's two are renamed to hem's keys.
   EXPECT_EQ(hem::find_metadata(read.file.header.metadata, "sample"), "HEM-A12");
@@ -114,8 +114,8 @@ TEST(RigImport, WaveMatrixTestSplitIntoDwellsByStep) {
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(read.dwells[i].amplitude_m, amplitudes_m[i]) << i;
     EXPECT_EQ(read.dwells[i].frequency_hz, frequencies_hz[i]) << i;
-    EXPECT_EQ(read.dwells[i].first_line, 8 + 128 * i) << i;
-    EXPECT_EQ(read.dwells[i].time_s.size(), 128u);
+    EXPECT_EQ(read.dwells[i].first_line, 8 + 1024 * i) << i;
+    EXPECT_EQ(read.dwells[i].time_s.size(), 1024u);
     const auto point = hem::estimate_dwell(read.dwells[i]).point;
     EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, expected[i], 2e-4)) << i;
   }
@@ -284,11 +284,13 @@ TEST(RigImport, AWrongUnitIsNamed) {
   const RigProfile& mts = builtin("mts-testsuite-timeseries");
   const std::string mts_text = rig_export("mts-testsuite-dwell-1.csv");
   // The units row says N where the profile reads kN.
-  EXPECT_EQ(invalid_input_message([&] {
-              read_dwells(replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"mm\",\"N\""), mts);
-            }),
-            "line 10, column 3 (Axial Force): the units row gives 'N'; profile "
-            "'mts-testsuite-timeseries' reads force in kN (a profile for N reads this file)");
+  EXPECT_EQ(
+      invalid_input_message([&] {
+        read_dwells(replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"mm\",\"N\""), mts);
+      }),
+      "line 10, column 3 (Axial Force): the units row gives 'N'; profile "
+      "'mts-testsuite-timeseries' reads force in kN (the file is in N: choose or make a profile "
+      "that reads force in it)");
   EXPECT_EQ(invalid_input_message([&] {
               read_dwells(replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"in\",\"kN\""),
                           mts);
@@ -323,7 +325,7 @@ TEST(RigImport, AMissingColumnOrMetadataRowIsNamed) {
             "row has: Total Time (s), Total Cycles, Step, Position (mm), Load (kN), Amplitude "
             "(mm), Frequency (Hz) (no header row with the columns of profile "
             "'instron-wavematrix-timeseries' ('Total Time (s)', 'Position (mm)', 'Load (N)', "
-            "'Amplitude (mm)', 'Frequency (Hz)', 'Step') in lines 1-391)");
+            "'Amplitude (mm)', 'Frequency (Hz)', 'Step') in lines 1-1000)");
   RigProfile at_line = instron;
   at_line.name = "at-line-7";
   at_line.header_line = 7;

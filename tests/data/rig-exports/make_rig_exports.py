@@ -11,7 +11,7 @@ import cmath
 import math
 
 
-def sine_dwell(amplitude_mm, frequency_hz, modulus_n_per_mm, loss_angle_deg, periods=4, per_period=32,
+def sine_dwell(amplitude_mm, frequency_hz, modulus_n_per_mm, loss_angle_deg, periods=32, per_period=32,
                t0=0.0):
     """(t s, x mm, F N) of a dwell: x = A sin(wt), F = |K| A sin(wt + phi)."""
     w = 2 * math.pi * frequency_hz
