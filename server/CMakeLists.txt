@@ -10,6 +10,7 @@ add_library(hem_server
   src/cli_fixed_points.cpp
   src/cli_frf.cpp
   src/cli_identify.cpp
+  src/cli_import.cpp
   src/cli_diagnose.cpp
   src/cli_effects.cpp
   src/effect_catalogue_json.cpp
@@ -19,6 +20,8 @@ add_library(hem_server
   src/cli_serve.cpp
   src/cli_simulate.cpp
   src/api_identify.cpp
+  src/api_import.cpp
+  src/api_profiles.cpp
   src/api_diagnose.cpp
   src/api_docs.cpp
   src/api_effects.cpp
@@ -42,9 +45,11 @@ add_library(hem_server
   src/svg_plot.cpp
   src/text_fields.cpp
   src/params_json.cpp
+  src/rig_profile_json.cpp
   src/services/diagnosis_service.cpp
   src/services/fixed_points_service.cpp
   src/services/identification_service.cpp
+  src/services/import_service.cpp
   src/services/measured_run.cpp
   src/services/list_service.cpp
   src/services/simulation_service.cpp

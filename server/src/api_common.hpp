@@ -33,9 +33,6 @@ using services::run_summary_json;
 using services::sample_json;
 // A sample from a POST body: name, kind, notes and hem-params fields (flat or under geometry).
 db::NewSample new_sample_from(const nlohmann::json& body);
-// A CSV upload (either format) as a run; throws InvalidInput naming line and column.
-db::NewRun parse_upload(const std::string& body, const std::string& file_name,
-                        const std::string& protocol);
 // Model curves for a sample's plots: its latest model (hem-params JSON text) if it has one, else
 // its geometry where that is complete; empty when neither is a usable model.
 std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
@@ -45,6 +42,8 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context);
 void register_rig_routes(ApiRoutes& routes, ApiContext& context);
 void register_identify_routes(ApiRoutes& routes, ApiContext& context);
 void register_diagnose_routes(ApiRoutes& routes, ApiContext& context);
+void register_import_routes(ApiRoutes& routes, ApiContext& context);
+void register_profile_routes(ApiRoutes& routes, ApiContext& context);
 // Whether the database has no sample yet (then the demo data are made).
 bool needs_demo_data(ApiContext& context);
 // Stores the demo samples made by the virtual rig, one by one in Table 2's order, each as soon

@@ -22,7 +22,9 @@
 #include "hem_server/property_plot.hpp"
 #include "hem_server/svg_plot.hpp"
 #include "hem_server/text_fields.hpp"
+#include "import_request.hpp"
 #include "services/fixed_points_service.hpp"
+#include "services/import_service.hpp"
 #include "services/list_service.hpp"
 #include "services/measured_run.hpp"
 
@@ -111,40 +113,6 @@ db::NewSample new_sample_from(const nlohmann::json& body) {
   return sample;
 }
 
-db::NewRun parse_upload(const std::string& body, const std::string& file_name,
-                        const std::string& protocol) {
-  // What is stored is served as JSON later: nothing but UTF-8 may go in (a latin-1 byte in a
-  // comment was stored, and every GET of the sample failed after).
-  if (const auto bad = first_invalid_utf8(body)) {
-    const auto line =
-        1 + std::count(body.begin(), body.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
-    require_utf8(body.substr(*bad, 1), "line " + std::to_string(line));
-  }
-  check_text_field(file_name, "query", "file_name", kFileNameLimit);
-  check_text_field(protocol, "query", "protocol", kNameLimit);
-  services::MeasuredRunOptions options;
-  options.keep_signals = true;
-  services::MeasuredRun measured = services::read_measured_run(
-      [&body] { return std::make_unique<std::istringstream>(body); }, options);
-  db::NewRun run;
-  run.protocol = protocol;
-  run.source = db::RunSource::upload;
-  run.file_name = file_name;
-  run.file_sha256_hex = db::sha256_hex(body);
-  run.file_size_bytes = static_cast<std::int64_t>(body.size());
-  run.format = measured.format_name();
-  for (auto& dwell : measured.dwells)
-    run.dwells.push_back({std::move(dwell.point), std::move(dwell.signals)});
-  const CsvHeader& header = measured.header;
-  for (const auto& [key, value] : header.metadata)
-    run.metadata.emplace(key, value);
-  if (run.protocol.empty()) {
-    if (const auto p = find_metadata(header.metadata, "protocol")) run.protocol = *p;
-  }
-  if (run.dwells.empty()) throw InvalidInput("the file has no data rows");
-  return run;
-}
-
 void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
   const std::vector<PathParameter> sample_id{integer_parameter("id")};
   routes.add(Method::get, "/api/samples", {},
@@ -224,27 +192,36 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
 
   routes.add(
       Method::post, "/api/samples/{id}/runs", sample_id,
-      {.summary = "upload a run: body hem-timeseries v1 or hem-frf v1 as text/csv; a bad "
-                  "file stores nothing",
+      {.summary = "upload a run: hem-timeseries v1 or hem-frf v1, or a rig's file read with a "
+                  "rig profile (named, or detected), as text/csv; several files of one run as "
+                  "application/json {files: [{name, text}]}; a bad file stores nothing",
        .success = "the run",
        .success_status = 201,
-       .query = {{"file_name", "the file's name, kept with the run"},
-                 {"protocol", "the test plan's name (else the file's protocol metadata)"}},
-       .request_body = "hem-timeseries v1 or hem-frf v1 (text/csv)"},
+       .query = {{"file_name", "the file's name, kept with the run (a text/csv body)"},
+                 {"protocol", "the test plan's name (else the file's protocol metadata)"},
+                 {"profile",
+                  "a rig profile's name, or hem for hem's own formats; absent: "
+                  "detected"}},
+       .request_body = "the file (text/csv), or several as application/json {files: [{name, "
+                       "text}]}"},
       [&context](const httplib::Request& req, httplib::Response& res) {
-        const std::string type = req.get_header_value("Content-Type");
-        if (type.rfind("text/csv", 0) != 0) {
-          throw HttpError(
-              415, "unsupported_media_type",
-              "upload a run as text/csv (hem-timeseries v1 or hem-frf v1), got '" + type + "'");
-        }
         const long long id = path_id(req);
+        const std::string protocol = req.get_param_value("protocol");
+        check_text_field(protocol, "query", "protocol", kNameLimit);
+        const ImportRequest request = import_request_of(req);
         {
           auto store = context.stores.lease();
           (void)store->sample(id);  // 404 before the work of parsing
         }
-        const db::NewRun run = parse_upload(req.body, req.get_param_value("file_name"),
-                                            req.get_param_value("protocol"));
+        const services::ChosenProfile profile =
+            choose_import_profile(context, req, request.files.front().text);
+        db::NewRun run;
+        if (answered_import_error(res, profile, [&] {
+              run = services::new_run_from(services::import_files(request.files, profile),
+                                           request.files, protocol);
+            })) {
+          return;
+        }
         auto store = context.stores.lease();
         send_json(res, run_summary_json(store->add_run(id, run)), 201);
       });

@@ -365,6 +365,8 @@ struct HttpServer::Impl {
     http::register_rig_routes(routes, *api);
     http::register_identify_routes(routes, *api);
     http::register_diagnose_routes(routes, *api);
+    http::register_profile_routes(routes, *api);
+    http::register_import_routes(routes, *api);
     http::register_openapi_route(routes);
     http.Get(R"(/(?!api/).*)", [this](const httplib::Request& req, httplib::Response& res) {
       serve_static(req, res);

@@ -142,8 +142,9 @@ TEST(HttpStore, BadRequestsStoreNothing) {
   EXPECT_EQ(r->status, 400) << r->body;
   EXPECT_NE(r->body.find("column 1 (amplitude_mm)"), std::string::npos) << r->body;
   EXPECT_EQ(json_of(c.Get(runs))["runs"].size(), 0u);
-  // Wrong content type.
-  EXPECT_EQ(c.Post(runs, rig_csv(), "application/json")->status, 415);
+  // Wrong content type; a JSON body is the form of several files, and this is none.
+  EXPECT_EQ(c.Post(runs, rig_csv(), "text/plain")->status, 415);
+  EXPECT_EQ(c.Post(runs, rig_csv(), "application/json")->status, 400);
   EXPECT_EQ(json_of(c.Get(runs))["runs"].size(), 0u);
   // Unknown ids.
   EXPECT_EQ(c.Get("/api/samples/999")->status, 404);

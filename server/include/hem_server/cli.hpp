@@ -24,6 +24,8 @@ int identify_command(std::span<const std::string> args, std::ostream& out, std::
 int effects_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int diagnose_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int fixed_points_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int import_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int profiles_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int samples_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int serve_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
