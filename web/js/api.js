@@ -5,11 +5,13 @@
 import { askToken, storedToken } from './token.js';
 
 export class ApiError extends Error {
-  constructor(status, code, message) {
+  // detail: the server's whole error object (an import's also names its profile).
+  constructor(status, code, message, detail = {}) {
     super(message);
     this.name = 'ApiError';
     this.status = status;
     this.code = code;
+    this.detail = detail;
   }
 }
 
@@ -45,7 +47,7 @@ async function once(path, init) {
   const body = type.includes('json') ? await response.json() : await response.text();
   if (!response.ok) {
     const detail = body && body.error ? body.error : { code: `http_${response.status}`, message: response.statusText };
-    throw new ApiError(response.status, detail.code, detail.message);
+    throw new ApiError(response.status, detail.code, detail.message, detail);
   }
   return { status: response.status, headers: response.headers, body };
 }

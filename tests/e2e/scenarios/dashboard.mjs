@@ -206,8 +206,8 @@ export const scenarios = [
     },
   },
   {
-    name: 'upload: a bad file dropped on a sample shows its error in place, a good one is stored',
-    expectHttpErrors: [{ status: 400, url: /\/api\/samples\/2\/runs\?file_name=bad-number\.csv$/ }],
+    name: 'upload: a bad file dropped on a sample shows its error in place; a good one, a rig export read with its detected profile and two dwell files are previewed, then stored',
+    expectHttpErrors: [{ status: 400, url: /\/api\/import\/preview\?file_name=bad-number\.csv$/ }],
     async run(page, { url, shot, fixture }) {
       await page.goto(`${url}#/samples/2`);
       await page.locator('.plot-card svg.plot').waitFor();
@@ -224,15 +224,56 @@ export const scenarios = [
       await error.waitFor();
       assert.match(await error.textContent(), /bad-number\.csv: not stored\. line 4, column 2 \(frequency_hz\): '2O' is not a number/);
       assert.equal(await error.locator('mark').textContent(), '2O');
+      assert.equal(await error.locator('[data-testid=import-profile]').inputValue(), 'hem');
       await error.scrollIntoViewIfNeeded();
       await shot(page, 'dashboard-05-upload-error', page.locator('section[aria-label="upload runs"]'));
       await shot(page, 'dashboard-05-upload-error-page');
-      // Nothing was stored; a good file through the file chooser is.
+      // Nothing was stored; a good file through the file chooser is previewed as hem's own
+      // format, and stored on confirm.
       assert.equal(await page.locator('section:has(> .card-head h3:text("Runs (1)"))').count(), 1);
       await page.locator('[data-testid=upload-input]').setInputFiles({
         name: 'good-frf.csv', mimeType: 'text/csv', buffer: Buffer.from(await fixture('good-frf.csv')),
       });
+      let preview = page.locator('.upload-results li.preview', { hasText: 'good-frf.csv' });
+      await preview.waitFor();
+      assert.equal(await preview.locator('[data-testid=import-profile]').inputValue(), 'hem');
+      assert.equal(await preview.locator('table.preview-rows tbody tr').count(), 10);
+      await preview.getByRole('button', { name: 'Store as run' }).click();
       await page.locator('h3', { hasText: 'Runs (2)' }).waitFor();
+      // An LMS Test.Lab-style export (semicolons, decimal commas): its profile detected, its
+      // first rows shown in mm and N/mm before anything is stored.
+      const exports = new URL('../../data/rig-exports/', import.meta.url);
+      const lms = await readFile(new URL('lms-testlab-frf.csv', exports));
+      await page.locator('[data-testid=upload-input]').setInputFiles({ name: 'lms-testlab-frf.csv', mimeType: 'text/csv', buffer: lms });
+      preview = page.locator('.upload-results li.preview', { hasText: 'lms-testlab-frf.csv' });
+      await preview.waitFor();
+      assert.equal(await preview.locator('[data-testid=import-profile]').inputValue(), 'lms-testlab-frf');
+      assert.match(await preview.textContent(), /\(detected\)20 rows, 20 points \(rig profile lms-testlab-frf\)/);
+      assert.deepEqual(await preview.locator('table.preview-rows thead th').allTextContents(),
+        ['line', 'amplitude (mm)', 'frequency (Hz)', 'k (N/mm)', "k' (N/mm)"]);
+      // Line 9 of the file, "5;0,1;352,306;38,08": |K| 352.306 N/mm at 38.08 degrees.
+      assert.deepEqual(await preview.locator('table.preview-rows tbody tr').first().locator('td').allTextContents(),
+        ['9', '0.10000', '5.0000', '277.32', '217.29']);
+      await preview.scrollIntoViewIfNeeded();
+      await shot(page, 'dashboard-05-import-preview', page.locator('section[aria-label="upload runs"]'));
+      assert.equal(await page.locator('h3', { hasText: 'Runs (2)' }).count(), 1);  // not stored yet
+      await preview.getByRole('button', { name: 'Store as run' }).click();
+      await page.locator('h3', { hasText: 'Runs (3)' }).waitFor();
+      assert.match(await page.locator('.upload-results li.ok').first().textContent(),
+        /lms-testlab-frf\.csv: stored as run \d+, 20 dwells \(rig profile lms-testlab-frf\)\./);
+      // Two MTS TestSuite-style files of a dwell each: one run of two dwells.
+      const dwellFiles = await Promise.all(['mts-testsuite-dwell-1.csv', 'mts-testsuite-dwell-2.csv'].map(async (name) =>
+        ({ name, mimeType: 'text/csv', buffer: await readFile(new URL(name, exports)) })));
+      await page.locator('[data-testid=upload-input]').setInputFiles(dwellFiles);
+      preview = page.locator('.upload-results li.preview', { hasText: '2 files: mts-testsuite-dwell-1.csv, mts-testsuite-dwell-2.csv' });
+      await preview.waitFor();
+      assert.equal(await preview.locator('[data-testid=import-profile]').inputValue(), 'mts-testsuite-timeseries');
+      assert.match(await preview.textContent(), /2 files, 2048 rows, 2 dwells \(rig profile mts-testsuite-timeseries\)/);
+      await preview.getByRole('button', { name: 'Store as run' }).click();
+      await page.locator('h3', { hasText: 'Runs (4)' }).waitFor();
+      const runs = await page.locator('table.runs tbody tr').last().locator('td').allTextContents();
+      assert.equal(runs[2], 'rig profile mts-testsuite-timeseries');
+      assert.equal(runs[5], '2');
     },
   },
   {
