@@ -25,8 +25,8 @@ seconds=${1:-600}
 shift || true
 targets=("$@")
 ((${#targets[@]})) ||
-  targets=(fuzz_timeseries_csv fuzz_frf_csv fuzz_either_csv fuzz_params_json fuzz_http_request
-           fuzz_csv_upload fuzz_request_head)
+  targets=(fuzz_timeseries_csv fuzz_frf_csv fuzz_rig_import fuzz_either_csv fuzz_params_json
+           fuzz_http_request fuzz_csv_upload fuzz_request_head)
 
 jobs=${HEM_FUZZ_JOBS:-1}
 
@@ -36,7 +36,8 @@ cmake --build --preset fuzz
 
 # The dictionary of each target: tokens libFuzzer would take long to guess.
 declare -A dictionary=(
-  [fuzz_timeseries_csv]=csv [fuzz_frf_csv]=csv [fuzz_either_csv]=csv [fuzz_csv_upload]=csv
+  [fuzz_timeseries_csv]=csv [fuzz_frf_csv]=csv [fuzz_rig_import]=csv [fuzz_either_csv]=csv
+  [fuzz_csv_upload]=csv
   [fuzz_params_json]=json [fuzz_http_request]=http [fuzz_request_head]=http
 )
 # The REST targets' server folders (SQLite file, web root): a crashed target leaves its own.

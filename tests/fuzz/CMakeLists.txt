@@ -30,6 +30,7 @@ endfunction()
 
 hem_add_fuzzer(fuzz_timeseries_csv hem::core)
 hem_add_fuzzer(fuzz_frf_csv hem::core)
+hem_add_fuzzer(fuzz_rig_import hem::core)
 hem_add_fuzzer(fuzz_either_csv hem::server)
 hem_add_fuzzer(fuzz_params_json hem::server)
 hem_add_fuzzer(fuzz_http_request hem_fuzz_server)

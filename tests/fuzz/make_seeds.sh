@@ -126,5 +126,13 @@ printf 'GET /index.html HTTP/1.1\r\nRange: bytes=0-99, 500-599,-20' >"$head/rang
 printf 'GET /api/runs/1?signals=1 HTTP/1.1\r\nRange: bytes=0-%s' "$(printf ',0-%.0s' {1..999})" >"$head/range_1000"
 printf 'bytes=5-,-5,0-0' >"$head/range_value_only"
 printf 'GET / HTTP/1.1\nHost: x\n' >"$head/bare_lf"
+# Rig exports (fuzz_rig_import.cpp): the styles of tests/data/rig-exports, cut small, and a bad
+# one (1e400, a quote not closed).
+rig=$out/fuzz_rig_import exports=tests/data/rig-exports
+mkdir -p "$rig"
+cp "$exports/lms-testlab-frf.csv" "$rig/lms_testlab_frf.csv"
+head -60 "$exports/mts-testsuite-dwell-1.csv" >"$rig/mts_dwell_cut.csv"
+head -80 "$exports/instron-wavematrix-test.csv" >"$rig/wavematrix_cut.csv"
+printf 'Frequency [Hz];Amplitude [mm];Dynamic stiffness [N/mm];Loss angle [deg]\n5;0,1;1e400;2\n"10;0,1;3;4\n' >"$rig/lms_bad.csv"
 rm -f /tmp/hem-seed-*
 du -sh "$out"
