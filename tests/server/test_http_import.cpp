@@ -44,7 +44,7 @@ std::string files_body(const std::vector<std::pair<std::string, std::string>>& f
   return json{{"files", list}}.dump();
 }
 
-std::size_t run_count(httplib::Client& c, long long sample) {
+std::size_t import_run_count(httplib::Client& c, long long sample) {
   return json_of(c.Get("/api/samples/" + std::to_string(sample) + "/runs"))["runs"].size();
 }
 
@@ -203,7 +203,7 @@ TEST(HttpImport, PreviewShowsWhatAProfileReadsAndStoresNothing) {
   ASSERT_EQ(hem_file->status, 200) << hem_file->body;
   EXPECT_EQ(json_of(hem_file)["profile"]["name"], "hem");
   EXPECT_EQ(json_of(hem_file)["rows"][0]["values"], (json{1e-4, 20.0, 1e6, 2.5e5}));
-  EXPECT_EQ(run_count(c, sample), 0u);
+  EXPECT_EQ(import_run_count(c, sample), 0u);
 }
 
 TEST(HttpImport, AnUploadReadWithAProfileIsStored) {
@@ -242,7 +242,7 @@ TEST(HttpImport, AnUploadReadWithAProfileIsStored) {
   const json stored = json_of(c.Get("/api/runs/" + std::to_string(run) + "?signals=1"));
   EXPECT_EQ(stored["dwells"][0]["force_n"][1], 43.493);
   EXPECT_EQ(stored["dwells"][0]["time_s"][1], 0.0015625);
-  EXPECT_EQ(run_count(c, sample), 2u);
+  EXPECT_EQ(import_run_count(c, sample), 2u);
 }
 
 TEST(HttpImport, AFailedImportStoresNothingAndSaysWhere) {
@@ -299,7 +299,7 @@ TEST(HttpImport, AFailedImportStoresNothingAndSaysWhere) {
   EXPECT_TRUE(test::contains(unreadable->body, "no rig profile reads it"));
   EXPECT_EQ(c.Post(runs, import_fixture("lms-testlab-frf.csv"), "text/plain")->status, 415);
   EXPECT_EQ(c.Post(runs, R"({"files": []})", "application/json")->status, 400);
-  EXPECT_EQ(run_count(c, sample), 0u);
+  EXPECT_EQ(import_run_count(c, sample), 0u);
 
   // A lab's own profile, stored, reads its site's file and is detected for it.
   ASSERT_EQ(c.Post("/api/profiles", lab_profile_json("site-b").dump(), "application/json")->status,
@@ -308,7 +308,7 @@ TEST(HttpImport, AFailedImportStoresNothingAndSaysWhere) {
   const auto stored = c.Post(runs + "?file_name=b.csv", site_b, "text/csv");
   ASSERT_EQ(stored->status, 201) << stored->body;
   EXPECT_EQ(json_of(stored)["format"], "rig profile site-b");
-  EXPECT_EQ(run_count(c, sample), 1u);
+  EXPECT_EQ(import_run_count(c, sample), 1u);
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ std::string rig_export(const std::string& name) {
   return hem::test::read_file(hem::test::data_dir() / "rig-exports" / name);
 }
 
-const RigProfile& builtin(const std::string& name) {
+const RigProfile& builtin_profile(const std::string& name) {
   for (const auto& p : hem::builtin_rig_profiles()) {
     if (p.name == name) return p;
   }
@@ -62,20 +62,20 @@ hem::RigFrf read_points(const std::string& text, const RigProfile& profile,
   return hem::read_rig_frf(in, profile, options);
 }
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
+std::string rig_replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   if (at == std::string::npos) throw std::runtime_error("no '" + from + "' in the text");
   return text.replace(at, from.size(), to);
 }
 
 // K* = |K| e^{j phi} in N/m of |K| in N/mm and phi in degrees, as the fixtures were made.
-std::complex<double> stiffness(double modulus_n_per_mm, double loss_angle_deg) {
+std::complex<double> rig_stiffness(double modulus_n_per_mm, double loss_angle_deg) {
   return std::polar(modulus_n_per_mm * 1e3, hem::units::deg_to_rad(loss_angle_deg));
 }
 
 TEST(RigImport, MtsTestSuiteDwellInSi) {
-  const auto read =
-      read_dwells(rig_export("mts-testsuite-dwell-1.csv"), builtin("mts-testsuite-timeseries"), 3);
+  const auto read = read_dwells(rig_export("mts-testsuite-dwell-1.csv"),
+                                builtin_profile("mts-testsuite-timeseries"), 3);
   ASSERT_EQ(read.dwells.size(), 1u);
   const DwellSignals& dwell = read.dwells[0];
   // From the metadata rows "Amplitude (mm)","0.1" and "Frequency (Hz)","20".
@@ -100,17 +100,17 @@ TEST(RigImport, MtsTestSuiteDwellInSi) {
   EXPECT_EQ(hem::find_metadata(read.file.header.metadata, "Operator"), "K. Weber");
   // The signals were written from K* = 1200 N/mm at 10 degrees, six decimals of mm and kN.
   const auto point = hem::estimate_dwell(dwell).point;
-  EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, stiffness(1200, 10), 2e-4));
+  EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, rig_stiffness(1200, 10), 2e-4));
 }
 
 TEST(RigImport, WaveMatrixTestSplitIntoDwellsByStep) {
   const auto read = read_dwells(rig_export("instron-wavematrix-test.csv"),
-                                builtin("instron-wavematrix-timeseries"));
+                                builtin_profile("instron-wavematrix-timeseries"));
   ASSERT_EQ(read.dwells.size(), 3u);
   const double amplitudes_m[] = {1e-4, 1e-4, 5e-4};
   const double frequencies_hz[] = {20, 30, 20};
-  const std::complex<double> expected[] = {stiffness(1200, 10), stiffness(1500, 18),
-                                           stiffness(1100, 8)};
+  const std::complex<double> expected[] = {rig_stiffness(1200, 10), rig_stiffness(1500, 18),
+                                           rig_stiffness(1100, 8)};
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(read.dwells[i].amplitude_m, amplitudes_m[i]) << i;
     EXPECT_EQ(read.dwells[i].frequency_hz, frequencies_hz[i]) << i;
@@ -126,7 +126,8 @@ TEST(RigImport, WaveMatrixTestSplitIntoDwellsByStep) {
 }
 
 TEST(RigImport, LmsTestLabFrfWithSemicolonsAndDecimalCommas) {
-  const auto read = read_points(rig_export("lms-testlab-frf.csv"), builtin("lms-testlab-frf"), 2);
+  const auto read =
+      read_points(rig_export("lms-testlab-frf.csv"), builtin_profile("lms-testlab-frf"), 2);
   ASSERT_EQ(read.points.size(), 20u);
   // Line 12: "20;0,1;778,035;31,70": |K| 778.035 N/mm at 31.70 degrees.
   const auto& p = read.points[3];
@@ -237,7 +238,7 @@ TEST(RigImport, WhitespaceColumnsAndQuotedDelimiters) {
       hem::test::near_rel(points.points[1].stiffness_n_per_m, std::polar(6e5, 0.25), 1e-15));
   EXPECT_EQ(hem::find_metadata(points.file.header.metadata, "Operator"), "A. \"Al\" Schulz");
 
-  RigProfile quoted = builtin("lms-testlab-frf");
+  RigProfile quoted = builtin_profile("lms-testlab-frf");
   quoted.name = "quoted";
   const auto read = read_points(
       "\"Specimen\";\"HEM;A12\"\nFrequency [Hz];Amplitude [mm];\"Dynamic stiffness [N/mm]\";"
@@ -249,64 +250,67 @@ TEST(RigImport, WhitespaceColumnsAndQuotedDelimiters) {
 }
 
 TEST(RigImport, ABadCellIsNamedByLineAndColumn) {
-  const RigProfile& lms = builtin("lms-testlab-frf");
+  const RigProfile& lms = builtin_profile("lms-testlab-frf");
   const std::string lms_text = rig_export("lms-testlab-frf.csv");
   EXPECT_EQ(
-      invalid_input_message([&] { read_points(replaced(lms_text, "15;0,1", "l5;0,1"), lms); }),
+      invalid_input_message([&] { read_points(rig_replaced(lms_text, "15;0,1", "l5;0,1"), lms); }),
       "line 11, column 1 (Frequency [Hz]): 'l5' is not a number");
-  EXPECT_EQ(invalid_input_message(
-                [&] { read_points(replaced(lms_text, "20;0,1;778,035", "20;0,1;778.035"), lms); }),
+  EXPECT_EQ(invalid_input_message([&] {
+              read_points(rig_replaced(lms_text, "20;0,1;778,035", "20;0,1;778.035"), lms);
+            }),
             "line 12, column 3 (Dynamic stiffness [N/mm]): '778.035' has a point; the numbers of "
             "profile 'lms-testlab-frf' have a decimal comma (and no thousands separators)");
-  EXPECT_EQ(invalid_input_message([&] { read_points(replaced(lms_text, "25;0,1", "25;0"), lms); }),
-            "line 13, column 2 (Amplitude [mm]): '0' is not greater than zero");
-  EXPECT_EQ(invalid_input_message([&] { read_points(replaced(lms_text, ";27,59", ""), lms); }),
+  EXPECT_EQ(
+      invalid_input_message([&] { read_points(rig_replaced(lms_text, "25;0,1", "25;0"), lms); }),
+      "line 13, column 2 (Amplitude [mm]): '0' is not greater than zero");
+  EXPECT_EQ(invalid_input_message([&] { read_points(rig_replaced(lms_text, ";27,59", ""), lms); }),
             "line 13, column 4 (Loss angle [deg]): missing value: the row has 3 fields, the "
             "header 4");
-  const RigProfile& mts = builtin("mts-testsuite-timeseries");
+  const RigProfile& mts = builtin_profile("mts-testsuite-timeseries");
   const std::string mts_text = rig_export("mts-testsuite-dwell-1.csv");
   EXPECT_EQ(invalid_input_message(
-                [&] { read_dwells(replaced(mts_text, "\"0.043493\"", "\"0.0434x3\""), mts); }),
+                [&] { read_dwells(rig_replaced(mts_text, "\"0.043493\"", "\"0.0434x3\""), mts); }),
             "line 12, column 3 (Axial Force): '0.0434x3' is not a number");
-  EXPECT_EQ(invalid_input_message(
-                [&] { read_dwells(replaced(mts_text, "\"0.0031250\"", "\"0.0015625\""), mts); }),
+  EXPECT_EQ(invalid_input_message([&] {
+              read_dwells(rig_replaced(mts_text, "\"0.0031250\"", "\"0.0015625\""), mts);
+            }),
             "line 13, column 1 (Time): time 0.0015625 (0.0015625 s) is not after the previous "
             "row's 0.0015625 s (time must increase strictly within a dwell)");
   EXPECT_EQ(invalid_input_message(
-                [&] { read_dwells(replaced(mts_text, "\"0.043493\"", "\"0.043493"), mts); }),
+                [&] { read_dwells(rig_replaced(mts_text, "\"0.043493\"", "\"0.043493"), mts); }),
             "line 12: a quoted field is not closed on its line (column 3)");
   EXPECT_EQ(invalid_input_message(
-                [&] { read_dwells(replaced(mts_text, "\"0.019509\"", "\"0.019509"), mts); }),
+                [&] { read_dwells(rig_replaced(mts_text, "\"0.019509\"", "\"0.019509"), mts); }),
             "line 12: text after the closing quote of column 2");
 }
 
 TEST(RigImport, AWrongUnitIsNamed) {
-  const RigProfile& mts = builtin("mts-testsuite-timeseries");
+  const RigProfile& mts = builtin_profile("mts-testsuite-timeseries");
   const std::string mts_text = rig_export("mts-testsuite-dwell-1.csv");
   // The units row says N where the profile reads kN.
   EXPECT_EQ(
       invalid_input_message([&] {
-        read_dwells(replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"mm\",\"N\""), mts);
+        read_dwells(rig_replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"mm\",\"N\""), mts);
       }),
       "line 10, column 3 (Axial Force): the units row gives 'N'; profile "
       "'mts-testsuite-timeseries' reads force in kN (the file is in N: choose or make a profile "
       "that reads force in it)");
   EXPECT_EQ(invalid_input_message([&] {
-              read_dwells(replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"in\",\"kN\""),
+              read_dwells(rig_replaced(mts_text, "\"sec\",\"mm\",\"kN\"", "\"sec\",\"in\",\"kN\""),
                           mts);
             }),
             "line 10, column 2 (Axial Displacement): the units row gives 'in'; profile "
             "'mts-testsuite-timeseries' reads displacement in mm");
   // A metadata value with a unit of its own.
   EXPECT_EQ(invalid_input_message([&] {
-              read_dwells(
-                  replaced(mts_text, "\"Amplitude (mm)\",\"0.1\"", "\"Amplitude (mm)\",\"100 um\""),
-                  mts);
+              read_dwells(rig_replaced(mts_text, "\"Amplitude (mm)\",\"0.1\"",
+                                       "\"Amplitude (mm)\",\"100 um\""),
+                          mts);
             }),
             "line 6, column 2 (Amplitude (mm)): '100 um' is in 'um'; profile "
             "'mts-testsuite-timeseries' reads the amplitude in mm");
   // A column by position whose name says another unit of the same quantity.
-  RigProfile by_position = builtin("instron-wavematrix-timeseries");
+  RigProfile by_position = builtin_profile("instron-wavematrix-timeseries");
   by_position.name = "load-by-position";
   by_position.force = hem::RigValueSource{hem::RigColumn{"", 5}, "", RigUnit::kn};
   EXPECT_EQ(invalid_input_message(
@@ -317,9 +321,9 @@ TEST(RigImport, AWrongUnitIsNamed) {
 
 TEST(RigImport, AMissingColumnOrMetadataRowIsNamed) {
   const std::string wavematrix = rig_export("instron-wavematrix-test.csv");
-  const RigProfile& instron = builtin("instron-wavematrix-timeseries");
+  const RigProfile& instron = builtin_profile("instron-wavematrix-timeseries");
   EXPECT_EQ(invalid_input_message([&] {
-              read_dwells(replaced(wavematrix, "\"Load (N)\"", "\"Load (kN)\""), instron);
+              read_dwells(rig_replaced(wavematrix, "\"Load (N)\"", "\"Load (kN)\""), instron);
             }),
             "line 7 (the closest to a header row): missing column 'Load (N)' (mapping.force); the "
             "row has: Total Time (s), Total Cycles, Step, Position (mm), Load (kN), Amplitude "
@@ -330,14 +334,14 @@ TEST(RigImport, AMissingColumnOrMetadataRowIsNamed) {
   at_line.name = "at-line-7";
   at_line.header_line = 7;
   EXPECT_TRUE(contains(invalid_input_message([&] {
-                         read_dwells(replaced(wavematrix, "\"Step\"", "\"Block\""), at_line);
+                         read_dwells(rig_replaced(wavematrix, "\"Step\"", "\"Block\""), at_line);
                        }),
                        "line 7 (header row): missing column 'Step' (dwell_column of profile "
                        "'at-line-7'; the header has: Total Time (s), Total Cycles, Block,"));
-  const RigProfile& mts = builtin("mts-testsuite-timeseries");
+  const RigProfile& mts = builtin_profile("mts-testsuite-timeseries");
   EXPECT_EQ(invalid_input_message([&] {
-              read_dwells(replaced(rig_export("mts-testsuite-dwell-1.csv"),
-                                   "\"Frequency (Hz)\",\"20\"\r\n", ""),
+              read_dwells(rig_replaced(rig_export("mts-testsuite-dwell-1.csv"),
+                                       "\"Frequency (Hz)\",\"20\"\r\n", ""),
                           mts);
             }),
             "line 8 (header row): no metadata row 'Frequency (Hz)' before the header (profile "
@@ -346,12 +350,12 @@ TEST(RigImport, AMissingColumnOrMetadataRowIsNamed) {
 }
 
 TEST(RigImport, ADwellChecksAsHemTimeseriesDoes) {
-  const RigProfile& instron = builtin("instron-wavematrix-timeseries");
+  const RigProfile& instron = builtin_profile("instron-wavematrix-timeseries");
   const std::string wavematrix = rig_export("instron-wavematrix-test.csv");
   // The amplitude column changes within step 1.
   EXPECT_EQ(invalid_input_message([&] {
-              read_dwells(replaced(wavematrix, "0.0031250,0,1,0.038268,64.4760,0.1,20",
-                                   "0.0031250,0,1,0.038268,64.4760,0.2,20"),
+              read_dwells(rig_replaced(wavematrix, "0.0031250,0,1,0.038268,64.4760,0.1,20",
+                                       "0.0031250,0,1,0.038268,64.4760,0.2,20"),
                           instron);
             }),
             "line 10, column 6 (Amplitude (mm)): the amplitude changes within the dwell '1' of "
@@ -360,7 +364,8 @@ TEST(RigImport, ADwellChecksAsHemTimeseriesDoes) {
   // A dwell of one period.
   std::string text = rig_export("mts-testsuite-dwell-1.csv");
   text = text.substr(0, text.find("\"0.0500000\""));
-  EXPECT_EQ(invalid_input_message([&] { read_dwells(text, builtin("mts-testsuite-timeseries")); }),
+  EXPECT_EQ(invalid_input_message(
+                [&] { read_dwells(text, builtin_profile("mts-testsuite-timeseries")); }),
             "line 42, column 1 (Time): the dwell of lines 11-42 (0.1 mm, 20 Hz) spans 1 periods; "
             "at least 2 are needed");
 }
@@ -369,41 +374,41 @@ TEST(RigImport, ProfilesThatCannotReadAreRefusedNamingTheKey) {
   const auto message = [](RigProfile p) {
     return invalid_input_message([&] { hem::validate_rig_profile(p); });
   };
-  RigProfile lms = builtin("lms-testlab-frf");
+  RigProfile lms = builtin_profile("lms-testlab-frf");
   lms.delimiter = hem::FieldDelimiter::comma;
   EXPECT_TRUE(contains(message(lms),
                        "profile 'lms-testlab-frf': decimal_separator: a decimal "
                        "comma needs another delimiter than the comma"));
-  lms = builtin("lms-testlab-frf");
+  lms = builtin_profile("lms-testlab-frf");
   lms.loss->unit = RigUnit::mm;
   EXPECT_EQ(message(lms),
             "profile 'lms-testlab-frf': mapping.loss.unit: 'mm' is a unit of length; loss takes "
             "deg, rad, tan_delta");
-  lms = builtin("lms-testlab-frf");
+  lms = builtin_profile("lms-testlab-frf");
   lms.loss.reset();
   EXPECT_EQ(message(lms),
             "profile 'lms-testlab-frf': mapping: missing loss (the modulus needs "
             "its loss angle or loss factor)");
-  lms = builtin("lms-testlab-frf");
+  lms = builtin_profile("lms-testlab-frf");
   lms.k = lms.modulus;
   EXPECT_EQ(message(lms),
             "profile 'lms-testlab-frf': mapping: give modulus and loss, or k and "
             "k2, not both");
-  RigProfile mts = builtin("mts-testsuite-timeseries");
+  RigProfile mts = builtin_profile("mts-testsuite-timeseries");
   mts.force.reset();
   EXPECT_EQ(message(mts),
             "profile 'mts-testsuite-timeseries': mapping: missing force (a "
             "timeseries profile maps time, displacement, force, amplitude and "
             "frequency)");
-  mts = builtin("mts-testsuite-timeseries");
+  mts = builtin_profile("mts-testsuite-timeseries");
   mts.force = hem::RigValueSource{std::nullopt, "Force", RigUnit::kn};
   EXPECT_TRUE(contains(message(mts), "mapping.force: force is read from a column"));
-  mts = builtin("mts-testsuite-timeseries");
+  mts = builtin_profile("mts-testsuite-timeseries");
   mts.displacement->column->name = "Time";
   EXPECT_EQ(message(mts),
             "profile 'mts-testsuite-timeseries': mapping.displacement: column "
             "'Time' is read already by mapping.time");
-  mts = builtin("mts-testsuite-timeseries");
+  mts = builtin_profile("mts-testsuite-timeseries");
   mts.name = "hem";
   EXPECT_TRUE(contains(message(mts), "name: 'hem' names hem's own formats"));
   mts.name = "with space";
@@ -434,13 +439,13 @@ TEST(RigImport, DetectsTheOneProfileAFileMatches) {
   // Two profiles for the same names: the decimal separator tells them apart; where nothing
   // does, neither is chosen.
   std::vector<RigProfile> profiles(builtins.begin(), builtins.end());
-  RigProfile points = builtin("lms-testlab-frf");
+  RigProfile points = builtin_profile("lms-testlab-frf");
   points.name = "lms-testlab-frf-points";
   points.decimal_separator = '.';
   profiles.push_back(points);
   const std::string lms_text = rig_export("lms-testlab-frf.csv");
   EXPECT_EQ(hem::matching_rig_profiles(lms_text, profiles), std::vector<std::size_t>{2});
-  RigProfile twin = builtin("lms-testlab-frf");
+  RigProfile twin = builtin_profile("lms-testlab-frf");
   twin.name = "lms-testlab-frf-twin";
   profiles.push_back(twin);
   EXPECT_EQ(hem::matching_rig_profiles(lms_text, profiles), (std::vector<std::size_t>{2, 4}));
