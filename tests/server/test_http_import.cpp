@@ -194,7 +194,7 @@ TEST(HttpImport, PreviewShowsWhatAProfileReadsAndStoresNothing) {
   EXPECT_EQ(point["frequency_hz"], 25.0);
   EXPECT_EQ(point["samples"], 1024);
   const std::complex<double> k(point["k_n_per_m"].get<double>(), point["k2_n_per_m"].get<double>());
-  EXPECT_TRUE(test::near_rel(k, std::polar(1.35e6, units::deg_to_rad(14)), 1e-4));
+  EXPECT_TRUE(test::near_rel(k, std::polar(1.35e6, units::deg_to_rad(14)), 1e-5));
   // A hem file previews as hem's own format.
   const auto hem_file = c.Post("/api/import/preview",
                                "# hem-frf v1\namplitude_mm,frequency_hz,k_n_per_mm,k2_n_per_mm\n"
@@ -235,7 +235,7 @@ TEST(HttpImport, AnUploadReadWithAProfileIsStored) {
   for (std::size_t i = 0; i < 5; ++i) {
     const std::complex<double> k(points[i]["k_n_per_mm"].get<double>() * 1e3,
                                  points[i]["k2_n_per_mm"].get<double>() * 1e3);
-    EXPECT_TRUE(test::near_rel(k, expected[i], 2e-4)) << i;
+    EXPECT_TRUE(test::near_rel(k, expected[i], 1e-5)) << i;
   }
   // The signals are kept, in SI as read: line 12 of d1.csv, "0.0015625","0.019509","0.043493".
   const long long run = json_of(dwells)["id"].get<long long>();

@@ -98,9 +98,10 @@ TEST(RigImport, MtsTestSuiteDwellInSi) {
   EXPECT_EQ(hem::find_metadata(read.file.header.metadata, "sample"), "HEM-A12");
   EXPECT_EQ(hem::find_metadata(read.file.header.metadata, "protocol"), "HEM dynamic stiffness");
   EXPECT_EQ(hem::find_metadata(read.file.header.metadata, "Operator"), "K. Weber");
-  // The signals were written from K* = 1200 N/mm at 10 degrees, six decimals of mm and kN.
+  // The signals were written from K* = 1200 N/mm at 10 degrees, six decimals of mm and kN:
+  // their rounding leaves 1.0e-6 of K*.
   const auto point = hem::estimate_dwell(dwell).point;
-  EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, rig_stiffness(1200, 10), 2e-4));
+  EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, rig_stiffness(1200, 10), 1e-5));
 }
 
 TEST(RigImport, WaveMatrixTestSplitIntoDwellsByStep) {
@@ -117,7 +118,7 @@ TEST(RigImport, WaveMatrixTestSplitIntoDwellsByStep) {
     EXPECT_EQ(read.dwells[i].first_line, 8 + 1024 * i) << i;
     EXPECT_EQ(read.dwells[i].time_s.size(), 1024u);
     const auto point = hem::estimate_dwell(read.dwells[i]).point;
-    EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, expected[i], 2e-4)) << i;
+    EXPECT_TRUE(hem::test::near_rel(point.stiffness_n_per_m, expected[i], 1e-5)) << i;
   }
   // Line 9: 0.0015625,0,1,0.019509,43.4926,... in s, mm, N.
   EXPECT_EQ(read.dwells[0].displacement_m[1], 1.9509e-5);
