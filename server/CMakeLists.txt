@@ -14,6 +14,7 @@ add_library(hem_server
   src/cli_effects.cpp
   src/effect_catalogue_json.cpp
   src/diagnosis_json.cpp
+  src/diagnosis_plot.cpp
   src/cli_rig.cpp
   src/cli_samples.cpp
   src/cli_serve.cpp
@@ -38,6 +39,7 @@ add_library(hem_server
   src/identify_json.cpp
   src/json_body.cpp
   src/json_text.cpp
+  src/markup_text.cpp
   src/property_plot.cpp
   src/svg_plot.cpp
   src/text_fields.cpp

@@ -4,6 +4,7 @@
 // (POST /api/samples/{id}/models), e.g. the extended model of a diagnosis.
 
 #include <algorithm>
+#include <vector>
 
 #include "api_common.hpp"
 #include "hem/diagnosis/diagnosis.hpp"
@@ -12,6 +13,7 @@
 #include "hem/io/frf_csv.hpp"
 #include "hem/support/error.hpp"
 #include "hem_server/diagnosis_json.hpp"
+#include "hem_server/diagnosis_plot.hpp"
 #include "hem_server/json_body.hpp"
 #include "hem_server/json_text.hpp"
 #include "hem_server/params_json.hpp"
@@ -93,43 +95,6 @@ json diagnosis_summary(const db::Diagnosis& d) {
           {"created", iso_time(d.created_at)},
           {"cause", d.cause},
           {"gain", result.value("gain", 1.0)}};
-}
-
-// Residuals over the uncertainty of one property, before (baseline) and after (extended).
-std::string residual_plot(const json& result, const std::string& property) {
-  PlotSpec spec;
-  const std::string name = property == "k" ? "k (in-phase)" : "k' (out-of-phase)";
-  const std::string cause = result.value("cause", "none");
-  spec.title = "Residuals of " + name + ": the paper's model (dashed) and " +
-               (cause == "none" ? std::string("no extension (none named)") : "with " + cause);
-  spec.x_label = "frequency (Hz)";
-  spec.y_label = "(model - measured) / uncertainty";
-  const auto& palette = plot_palette();
-  std::size_t colour = 0;
-  for (const auto& s : result.at("series")) {
-    if (s.at("property") != property) continue;
-    const auto& f = s.at("frequency_hz");
-    const auto& measured = s.at("measured");
-    const auto& sigma = s.at("uncertainty");
-    PlotSeries before, after;
-    const std::string amplitude = format_number(s.at("amplitude_mm").get<double>()) + " mm";
-    before.label = amplitude + " before";
-    after.label = amplitude + " after";
-    before.color = after.color = palette[colour++ % palette.size()];
-    before.dashed = true;
-    before.markers = true;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const double u = sigma[i].get<double>();
-      before.points.emplace_back(
-          f[i].get<double>(), (s.at("baseline")[i].get<double>() - measured[i].get<double>()) / u);
-      after.points.emplace_back(
-          f[i].get<double>(), (s.at("extended")[i].get<double>() - measured[i].get<double>()) / u);
-    }
-    spec.series.push_back(std::move(before));
-    spec.series.push_back(std::move(after));
-  }
-  if (spec.series.empty()) throw NotFound("the diagnosis has no series of " + property);
-  return render_svg(spec);
 }
 
 void adopt_model(ApiContext& context, const httplib::Request& req, httplib::Response& res) {
@@ -241,16 +206,22 @@ void register_diagnose_routes(ApiRoutes& routes, ApiContext& context) {
   routes.add(Method::get, "/api/diagnoses/{id}/plots/{property}.svg",
              {integer_parameter("id"), one_of("property", {"k", "k2"})},
              {.summary = "residuals over the uncertainty, before (the paper's model) and after "
-                         "(extended), per amplitude",
+                         "(extended), per amplitude; the findings located in the property as "
+                         "shaded bands (F1, F2, ... as listed), dwells with quality flags as "
+                         "crosses",
               .success = "image/svg+xml"},
              [&context](const httplib::Request& req, httplib::Response& res) {
                std::string result;
+               std::vector<FrfPoint> points;  // their flags mark the plotted points
                {
                  auto store = context.stores.lease();
-                 result = store->diagnosis(path_id(req)).result_json;
+                 const db::Diagnosis diagnosis = store->diagnosis(path_id(req));
+                 result = diagnosis.result_json;
+                 points = store->frf_points_of_sample(diagnosis.sample_id);
                }
-               res.set_content(residual_plot(json::parse(result), req.matches[2].str()),
-                               "image/svg+xml");
+               const PlotSpec spec =
+                   diagnosis_residual_plot_spec(json::parse(result), req.matches[2].str(), points);
+               res.set_content(render_svg(spec), "image/svg+xml");
              });
   routes.add(Method::post, "/api/samples/{id}/models", sample_id,
              {.summary = "adopt a model: params (hem-params with effects), label, source; the "

@@ -1,6 +1,7 @@
 #include "hem_server/svg_plot.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -9,42 +10,14 @@
 
 #include "hem/io/text.hpp"
 #include "hem/support/error.hpp"
+#include "hem_server/markup_text.hpp"
 
 namespace hem::server {
 namespace {
 
-// Text as XML 1.0 character data: markup escaped, ill-formed UTF-8 and the control characters
-// XML does not allow even as references (all below U+0020 but tab, line feed and return) as
-// U+FFFD, so that a sample named "a\x01b" still gives a document every parser reads.
+// Stored text in the plot (titles, labels, tooltips): markup_text.hpp.
 std::string escape(std::string_view raw) {
-  const std::string text = to_valid_utf8(raw);
-  std::string out;
-  for (const char c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-      out.append("\xEF\xBF\xBD");
-      continue;
-    }
-    switch (c) {
-      case '&':
-        out.append("&amp;");
-        break;
-      case '<':
-        out.append("&lt;");
-        break;
-      case '>':
-        out.append("&gt;");
-        break;
-      case '"':
-        out.append("&quot;");
-        break;
-      case '\'':
-        out.append("&apos;");
-        break;
-      default:
-        out.push_back(c);
-    }
-  }
-  return out;
+  return escape_markup(raw);
 }
 
 // The SVG text in one string. A plot of a Table 3 sample with its model has about 3,300
@@ -110,6 +83,86 @@ struct Axis {
   }
 };
 
+// The spans' shade: light enough that the curves over it stay legible, printed in grey too.
+constexpr std::string_view kSpanGrey = "#888888";
+constexpr std::string_view kSpanOpacity = "0.16";
+
+// A cross of 6 px arms, black: apart from every series' dots and the fixed points' rings.
+void cross(SvgText& svg, double x, double y) {
+  svg << "<path class=\"mark\" d=\"M" << px(x - 6) << ',' << px(y - 6) << 'L' << px(x + 6) << ','
+      << px(y + 6) << 'M' << px(x - 6) << ',' << px(y + 6) << 'L' << px(x + 6) << ',' << px(y - 6)
+      << "\" stroke=\"#000000\" stroke-width=\"2\" fill=\"none\"/>";
+}
+
+// Where each span's label goes: the first of four rows at the top of the frame in which it
+// overlaps no label placed before it (its width estimated at 6.5 px a character of 11 px
+// text), else row i % 4. Neighbouring bands of several amplitudes keep their labels apart.
+class SpanLabelRows {
+ public:
+  int place(double left, double right, std::size_t index) {
+    for (int row = 0; row < kRows; ++row) {
+      auto& taken = rows_[static_cast<std::size_t>(row)];
+      const bool free = std::none_of(taken.begin(), taken.end(), [&](const auto& extent) {
+        return left < extent.second + 4 && extent.first < right + 4;
+      });
+      if (free) {
+        taken.emplace_back(left, right);
+        return row;
+      }
+    }
+    return static_cast<int>(index % kRows);
+  }
+
+ private:
+  static constexpr int kRows = 4;
+  std::array<std::vector<std::pair<double, double>>, kRows> rows_;
+};
+
+// Each span shaded over its band (a line where the band is one x), clipped to the frame, its
+// label at the top of the frame.
+void draw_spans(SvgText& svg, const PlotSpec& spec, const Axis& ax, const Axis& ay,
+                const std::string& clip) {
+  SpanLabelRows rows;
+  for (std::size_t i = 0; i < spec.spans.size(); ++i) {
+    const PlotSpan& s = spec.spans[i];
+    if (!std::isfinite(s.x_lo) || !std::isfinite(s.x_hi)) continue;
+    if (spec.log_x && (s.x_lo <= 0 || s.x_hi <= 0)) continue;
+    const double x0 = ax.map(std::min(s.x_lo, s.x_hi)), x1 = ax.map(std::max(s.x_lo, s.x_hi));
+    const std::string colour = escape(s.color.empty() ? std::string(kSpanGrey) : s.color);
+    svg << "<g class=\"span\" " << clip << "><title>" << escape(s.note.empty() ? s.label : s.note)
+        << "</title>";
+    if (x1 > x0) {
+      svg << "<rect x=\"" << px(x0) << "\" y=\"" << px(ay.pixel_hi) << "\" width=\"" << px(x1 - x0)
+          << "\" height=\"" << px(ay.pixel_lo - ay.pixel_hi) << "\" fill=\"" << colour
+          << "\" fill-opacity=\"" << kSpanOpacity << "\"/>";
+    } else {
+      svg << "<line x1=\"" << px(x0) << "\" y1=\"" << px(ay.pixel_hi) << "\" x2=\"" << px(x0)
+          << "\" y2=\"" << px(ay.pixel_lo) << "\" stroke=\"" << colour
+          << "\" stroke-width=\"2\" stroke-dasharray=\"2 3\"/>";
+    }
+    // The label inside the frame: from the band's left edge, or ending at its right one when
+    // the band is in the right half (it would run into the legend).
+    const bool right_half = x0 > (ax.pixel_lo + ax.pixel_hi) / 2;
+    const double anchor = right_half ? x1 - 3 : x0 + 3;
+    const double width = 6.5 * static_cast<double>(utf8_length(s.label));
+    const int row =
+        right_half ? rows.place(anchor - width, anchor, i) : rows.place(anchor, anchor + width, i);
+    svg << "<text x=\"" << px(anchor) << "\" y=\"" << px(ay.pixel_hi + 14 + 14 * row)
+        << "\" font-size=\"11\"" << (right_half ? " text-anchor=\"end\"" : "")
+        << " fill=\"#222222\">" << escape(s.label) << "</text></g>\n";
+  }
+}
+
+// The marks over everything but the legend, each with its note as tooltip.
+void draw_marks(SvgText& svg, const PlotSpec& spec, const Axis& ax, const Axis& ay) {
+  for (const auto& m : spec.marks) {
+    if (!std::isfinite(m.x) || !std::isfinite(m.y) || (spec.log_x && m.x <= 0)) continue;
+    svg << "<g class=\"flagged\"><title>" << escape(m.note) << "</title>";
+    cross(svg, ax.map(m.x), ay.map(m.y));
+    svg << "</g>\n";
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& plot_palette() {
@@ -161,6 +214,8 @@ std::string render_svg(const PlotSpec& spec) {
   }
   for (const auto& a : spec.annotations)
     include(a.x, a.y);
+  for (const auto& m : spec.marks)
+    include(m.x, m.y);
   if (!std::isfinite(x_lo)) throw InvalidInput("nothing to plot: no finite point");
   if (x_hi == x_lo) x_hi = x_lo + 1, x_lo -= 1;
   if (y_hi == y_lo) y_hi = y_lo + 1, y_lo -= 1;
@@ -220,17 +275,19 @@ std::string render_svg(const PlotSpec& spec) {
       << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 "
       << px((ay.pixel_lo + ay.pixel_hi) / 2) << ")\">" << escape(spec.y_label) << "</text>\n";
   // Series, clipped to the frame.
-  svg << "<defs><clipPath id=\"frame\"><rect x=\"" << px(ax.pixel_lo) << "\" y=\""
-      << px(ay.pixel_hi) << "\" width=\"" << px(ax.pixel_hi - ax.pixel_lo) << "\" height=\""
-      << px(ay.pixel_lo - ay.pixel_hi) << "\"/></clipPath></defs>\n";
+  const std::string frame_id = spec.id_prefix + "frame";
+  const std::string clip = "clip-path=\"url(#" + escape(frame_id) + ")\"";
+  svg << "<defs><clipPath id=\"" << escape(frame_id) << "\"><rect x=\"" << px(ax.pixel_lo)
+      << "\" y=\"" << px(ay.pixel_hi) << "\" width=\"" << px(ax.pixel_hi - ax.pixel_lo)
+      << "\" height=\"" << px(ay.pixel_lo - ay.pixel_hi) << "\"/></clipPath></defs>\n";
+  draw_spans(svg, spec, ax, ay, clip);
   std::size_t next_colour = 0;
   std::vector<std::string> colours;
   for (const auto& s : spec.series) {
     const std::string colour =
         s.color.empty() ? plot_palette()[next_colour++ % plot_palette().size()] : s.color;
     colours.push_back(colour);
-    svg << "<g class=\"series\" clip-path=\"url(#frame)\"><title>" << escape(s.label)
-        << "</title>\n";
+    svg << "<g class=\"series\" " << clip << "><title>" << escape(s.label) << "</title>\n";
     if (s.line) {
       svg << "<path d=\"";
       bool pen_down = false;
@@ -264,6 +321,7 @@ std::string render_svg(const PlotSpec& spec) {
         << "\" y=\"" << px(y - 9) << "\" font-weight=\"bold\">" << escape(a.label)
         << "</text></g>\n";
   }
+  draw_marks(svg, spec, ax, ay);
   // Legend.
   double legend_y = top + 8;
   const double legend_x = spec.width - right + 16;
@@ -281,6 +339,19 @@ std::string render_svg(const PlotSpec& spec) {
     svg << "<text x=\"" << px(legend_x + 30) << "\" y=\"" << px(legend_y + 4) << "\">"
         << escape(s.label) << "</text></g>\n";
     legend_y += 20;
+  }
+  if (!spec.spans.empty()) {
+    svg << "<g class=\"legend\"><rect x=\"" << px(legend_x) << "\" y=\"" << px(legend_y - 6)
+        << "\" width=\"24\" height=\"12\" fill=\"" << kSpanGrey << "\" fill-opacity=\""
+        << kSpanOpacity << "\"/><text x=\"" << px(legend_x + 30) << "\" y=\"" << px(legend_y + 4)
+        << "\">" << escape(spec.spans_label) << "</text></g>\n";
+    legend_y += 20;
+  }
+  if (!spec.marks.empty()) {
+    svg << "<g class=\"legend\">";
+    cross(svg, legend_x + 12, legend_y);
+    svg << "<text x=\"" << px(legend_x + 30) << "\" y=\"" << px(legend_y + 4) << "\">"
+        << escape(spec.marks_label) << "</text></g>\n";
   }
   svg << "</svg>\n";
   return svg.take();

@@ -9,6 +9,7 @@
 
 #include "hem_test.hpp"
 #include "http_test_server.hpp"
+#include "xpath_values.hpp"
 
 namespace hem::server {
 namespace {
@@ -87,6 +88,13 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
       EXPECT_TRUE(test::is_well_formed_xml(svg->body));
       EXPECT_NE(svg->body.find("0.05 mm before"), std::string::npos);
       EXPECT_NE(svg->body.find("1 mm after"), std::string::npos);
+      // Each finding located in the property is a band on its plot, labelled as listed.
+      std::size_t located = 0;
+      for (const auto& f : report["findings"])
+        located += f["property"] == property && f.contains("lo_hz") && f.contains("hi_hz");
+      EXPECT_EQ(test::xml_xpath(svg->body, "count(//*[local-name()='g'][@class='span'])"),
+                std::to_string(located))
+          << property;
     }
 
     // Adopting the extended model: the sample's plots overlay it from then on.

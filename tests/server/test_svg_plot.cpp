@@ -1,4 +1,5 @@
-// SVG plots: valid XML, deterministic, nice ticks, one path per curve, labelled fixed points.
+// SVG plots: valid XML, deterministic, nice ticks, one path per curve, labelled fixed points,
+// shaded spans and crossed marks where the data put them.
 
 #include "hem_server/svg_plot.hpp"
 
@@ -10,6 +11,7 @@
 #include "hem/support/units.hpp"
 #include "hem_server/property_plot.hpp"
 #include "hem_test.hpp"
+#include "xpath_values.hpp"
 
 namespace hem::server {
 namespace {
@@ -53,6 +55,65 @@ TEST(SvgPlot, ValidDeterministicAndComplete) {
   spec.series.clear();
   spec.annotations.clear();
   EXPECT_THROW((void)render_svg(spec), InvalidInput);
+}
+
+// A span sits exactly over its band of x: its rectangle runs from the x of a marker at its low
+// end to that of a marker at its high end, on a linear and a logarithmic axis; a span of one x is
+// a line there; a mark is a cross centred on its point; several plots in one page keep their ids
+// apart (id_prefix).
+TEST(SvgPlot, SpansAndMarksSitAtTheirX) {
+  for (const bool log_x : {false, true}) {
+    PlotSpec spec;
+    spec.title = "residuals";
+    spec.log_x = log_x;
+    spec.id_prefix = "fig6-";
+    spec.series.push_back(
+        {"0.1 mm", "", {{5, 1}, {50, -2}, {80, 0.5}, {120, 3}, {200, 1}}, true, true, false});
+    spec.spans.push_back({"F1 0.1 mm", 50, 120, "#D55E00", "F1: k over-predicted <here>"});
+    spec.spans.push_back({"F2", 80, 80, "", "an outlier at 80 Hz"});
+    spec.marks.push_back({80, 0.5, "0.1 mm, 80 Hz: drift"});
+    const std::string svg = render_svg(spec);
+    ASSERT_TRUE(test::is_well_formed_xml(svg)) << svg.substr(0, 400);
+    const std::string dots = "//*[local-name()='g'][@class='series']/*[local-name()='circle']";
+    const std::string span = "//*[local-name()='g'][@class='span']";
+    const std::string flagged = "//*[local-name()='g'][@class='flagged']";
+    auto v = test::xpath_values(svg, {{"x50", "(" + dots + ")[2]/@cx"},
+                                      {"x80", "(" + dots + ")[3]/@cx"},
+                                      {"x120", "(" + dots + ")[4]/@cx"},
+                                      {"rect x", span + "[1]/*[local-name()='rect']/@x"},
+                                      {"rect width", span + "[1]/*[local-name()='rect']/@width"},
+                                      {"rect fill", span + "[1]/*[local-name()='rect']/@fill"},
+                                      {"label", span + "[1]/*[local-name()='text']"},
+                                      {"note", span + "[1]/*[local-name()='title']"},
+                                      {"line x1", span + "[2]/*[local-name()='line']/@x1"},
+                                      {"line x2", span + "[2]/*[local-name()='line']/@x2"},
+                                      {"cross", flagged + "/*[local-name()='path']/@d"},
+                                      {"cross note", flagged + "/*[local-name()='title']"}});
+    const auto number = [&](const std::string& name) {
+      return v[name].empty() ? std::nan("") : std::stod(v[name]);
+    };
+    EXPECT_NEAR(number("rect x"), number("x50"), 0.011) << log_x;
+    EXPECT_NEAR(number("rect x") + number("rect width"), number("x120"), 0.021) << log_x;
+    EXPECT_EQ(v["rect fill"], "#D55E00");
+    EXPECT_EQ(v["label"], "F1 0.1 mm");
+    EXPECT_EQ(v["note"], "F1: k over-predicted <here>");
+    // The one-frequency span: a vertical line at 80 Hz.
+    EXPECT_NEAR(number("line x1"), number("x80"), 0.011);
+    EXPECT_NEAR(number("line x2"), number("x80"), 0.011);
+    // The cross: two strokes through the point's centre, its note the tooltip.
+    const std::string& cross = v["cross"];
+    ASSERT_FALSE(cross.empty());
+    EXPECT_NEAR(std::stod(cross.substr(1, cross.find(',') - 1)) + 6, number("x80"), 0.011) << cross;
+    EXPECT_EQ(v["cross note"], "0.1 mm, 80 Hz: drift");
+    // Spans under the curves, marks over them; both in the legend; the prefixed clip path.
+    EXPECT_LT(svg.find("class=\"span\""), svg.find("class=\"series\""));
+    EXPECT_GT(svg.find("class=\"flagged\""), svg.find("class=\"series\""));
+    EXPECT_NE(svg.find(">finding (band)</text>"), std::string::npos);
+    EXPECT_NE(svg.find(">flagged dwell</text>"), std::string::npos);
+    EXPECT_NE(svg.find("<clipPath id=\"fig6-frame\">"), std::string::npos);
+    EXPECT_EQ(count(svg, "url(#fig6-frame)"), 3u);  // the series and the two spans
+    EXPECT_EQ(count(svg, "url(#frame)"), 0u);
+  }
 }
 
 TEST(SvgPlot, PropertyPlotsOfRigData) {

@@ -1,12 +1,14 @@
 // A diagnosis report (REPORT of the diagnosis job): the named cause, the gain, what the model
-// gets wrong, the ranking of the candidate effects, the measured curves against the paper's
-// model (before) and the extended model (after), and their residuals.
+// gets wrong (F1, F2, ...), the ranking of the candidate effects, the measured curves against the
+// paper's model (before) and the extended model (after), and their residuals; the findings'
+// bands shaded and the flagged dwells crossed on the plots (diagnosis-marks.js).
 
-import { getText } from './api.js';
+import { getJson, getText } from './api.js';
 import { chartFigure } from './chart-figure.js';
 import { fill, h, table, uid } from './dom.js';
 import { csvButton, svgButton } from './export.js';
 import { short, sig, slug, withUncertainty } from './format.js';
+import { findingLabel, findingSpans, flaggedMarks, flagsByPoint } from './diagnosis-marks.js';
 import { effectLink } from './effects.js';
 import { inlineSvg } from './inline-svg.js';
 import { palette } from './svg-chart.js';
@@ -72,9 +74,13 @@ function rankingTable(report) {
     'named in these data above'], rows, { className: 'numeric ranking' });
 }
 
-// Before/after and residual charts of one property, from the report's series.
-function charts(report, prop, sampleName) {
+// Before/after and residual charts of one property, from the report's series; flags: the
+// sample's flagged dwells (flagsByPoint).
+function charts(report, prop, sampleName, flags) {
   const series = (report.series || []).filter((s) => s.property === prop);
+  const spans = findingSpans(report.findings, prop, series.map((s) => s.amplitude_mm));
+  const measuredMarks = series.flatMap((s) => flaggedMarks(s, flags, (j) => s.measured[j]));
+  const residualMarks = series.flatMap((s) => flaggedMarks(s, flags, (j) => s.measured[j] - s.baseline[j]));
   const [yLabel, symbol] = propertyNames[prop];
   const curves = [], residuals = [];
   series.forEach((s, i) => {
@@ -96,9 +102,9 @@ function charts(report, prop, sampleName) {
   const logX = frequencies.length > 0 && Math.max(...frequencies) / Math.min(...frequencies) > 20;
   const name = (what) => () => `${slug(sampleName)}-diagnosis-${prop}-${what}`;
   return [
-    chartFigure({ title: `${symbol}: measured, paper's model, extended model`, xLabel: 'frequency (Hz)', yLabel, logX, series: [...curves, ...key] },
+    chartFigure({ title: `${symbol}: measured, paper's model, extended model`, xLabel: 'frequency (Hz)', yLabel, logX, series: [...curves, ...key], spans, marks: measuredMarks },
       { unit: 'N/mm', yName: symbol, name: name('before-after') }),
-    chartFigure({ title: `${symbol}: residual (measured − model)`, xLabel: 'frequency (Hz)', yLabel: `residual of ${symbol} (N/mm)`, logX, zeroLine: true, series: [...residuals, key[0]] },
+    chartFigure({ title: `${symbol}: residual (measured − model)`, xLabel: 'frequency (Hz)', yLabel: `residual of ${symbol} (N/mm)`, logX, zeroLine: true, series: [...residuals, key[0]], spans, marks: residualMarks },
       { unit: 'N/mm', yName: `${symbol} residual`, name: name('residual') }),
   ];
 }
@@ -118,11 +124,20 @@ export function diagnosisReport(report, { sample, diagnosisId, adopt }) {
   const props = ['k', 'k2'].filter((p) => (report.series || []).some((s) => s.property === p));
   const panelId = uid('diagnosis-panel');
   const panel = h('div', { role: 'tabpanel', id: panelId, class: 'chart-grid' });
+  let flags = new Map(), shown = null;
   const show = (prop) => {
+    shown = prop;
     panel.setAttribute('aria-labelledby', `${panelId}-tab-${prop}`);
-    fill(panel, ...charts(report, prop, sample.name),
+    fill(panel, ...charts(report, prop, sample.name, flags),
       diagnosisId !== undefined && diagnosisId !== null ? serverPlot(diagnosisId, prop, sample.name) : null);
   };
+  // The flagged dwells come with the sample's points: the charts are drawn again with them.
+  if (props.length && sample.id !== undefined) {
+    getJson(`/api/samples/${sample.id}/frf`).then(({ points }) => {
+      flags = flagsByPoint(points);
+      if (flags.size && shown) show(shown);
+    }).catch(() => {});  // the charts stay without the crosses
+  }
   const tabs = props.length ? tabList(props.map((p) => ({ id: p, label: propertyNames[p][1] })),
     { label: 'property of the diagnosis plots', selected: props[0], controls: panelId, onSelect: show }) : null;
   const ranking = rankingTable(report);
@@ -130,7 +145,8 @@ export function diagnosisReport(report, { sample, diagnosisId, adopt }) {
     headline(report), gainLine(report),
     report.summary ? h('p', { class: 'summary' }, report.summary) : null,
     (report.findings || []).length ? [h('h4', {}, 'What the model gets wrong'),
-      h('ul', { class: 'findings' }, report.findings.map((f) => h('li', {}, text(f))))] : null,
+      h('ul', { class: 'findings' }, report.findings.map((f, i) => h('li', {},
+        h('span', { class: 'finding-label' }, findingLabel(i)), ' ', text(f))))] : null,
     (report.notes || []).length ? [h('h4', {}, 'Notes'),
       h('ul', { class: 'findings' }, report.notes.map((n) => h('li', {}, text(n))))] : null,
     adopt,

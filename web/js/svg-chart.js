@@ -1,7 +1,8 @@
 // Plots the page draws itself (the compare view, a diagnosis's before/after curves), in the
 // style of the server's SVG plots: frame, grid, ticks, legend on the right, markers for
-// measurements, dashed lines for models. Returns the SVG text (for export), the element and the
-// data-to-pixel map (for read-outs).
+// measurements, dashed lines for models, shaded bands of x (spans: a diagnosis's findings; a
+// line where a span is one x) and crosses (marks: flagged dwells). Returns the SVG text (for
+// export), the element and the data-to-pixel map (for read-outs).
 
 import { inlineSvg } from './inline-svg.js';
 
@@ -45,14 +46,22 @@ function tickLabel(v, step) {
 
 const diamond = (x, y, colour, cls) => `<path${cls ? ` class="${cls}"` : ''} d="M${px(x)},${px(y - 7)}L${px(x + 7)},${px(y)}L${px(x)},${px(y + 7)}L${px(x - 7)},${px(y)}Z" fill="#ffffff" fill-opacity="0.6" stroke="${colour}" stroke-width="2"/>`;
 
-export function renderChart({ title, xLabel, yLabel, logX = false, series, width = 800, height = 500, zeroLine = false }) {
+// The spans' shade, as the server draws it (server/src/svg_plot.cpp).
+const spanGrey = '#888888';
+const spanOpacity = '0.16';
+const cross = (x, y) => `<path class="mark" d="M${px(x - 6)},${px(y - 6)}L${px(x + 6)},${px(y + 6)}M${px(x - 6)},${px(y + 6)}L${px(x + 6)},${px(y - 6)}" stroke="#000000" stroke-width="2" fill="none"/>`;
+
+// spans: [{label, lo, hi, color, note}]; marks: [{x, y, note}]; spansLabel, marksLabel: their
+// legend entries.
+export function renderChart({
+  title, xLabel, yLabel, logX = false, series, width = 800, height = 500, zeroLine = false,
+  spans = [], marks = [], spansLabel = 'finding (band)', marksLabel = 'flagged dwell',
+}) {
   const ok = ([x, y]) => Number.isFinite(x) && Number.isFinite(y) && !(logX && x <= 0);
   let xLo = Infinity, xHi = -Infinity, yLo = Infinity, yHi = -Infinity;
-  for (const s of series) {
-    for (const p of s.points.filter(ok)) {
-      xLo = Math.min(xLo, p[0]); xHi = Math.max(xHi, p[0]);
-      yLo = Math.min(yLo, p[1]); yHi = Math.max(yHi, p[1]);
-    }
+  for (const p of [...series.flatMap((s) => s.points), ...marks.map((m) => [m.x, m.y])].filter(ok)) {
+    xLo = Math.min(xLo, p[0]); xHi = Math.max(xHi, p[0]);
+    yLo = Math.min(yLo, p[1]); yHi = Math.max(yHi, p[1]);
   }
   if (!Number.isFinite(xLo)) { xLo = logX ? 1 : 0; xHi = logX ? 10 : 1; yLo = 0; yHi = 1; }
   if (zeroLine) { yLo = Math.min(yLo, 0); yHi = Math.max(yHi, 0); }
@@ -92,6 +101,28 @@ export function renderChart({ title, xLabel, yLabel, logX = false, series, width
   const midY = px((top + height - bottom) / 2);
   out.push(`<text x="18" y="${midY}" text-anchor="middle" transform="rotate(-90 18 ${midY})">${escape(yLabel)}</text>`);
   out.push(`<defs><clipPath id="frame"><rect x="${left}" y="${top}" width="${px(width - right - left)}" height="${height - bottom - top}"/></clipPath></defs>`);
+  // Under the curves: each span over its band, its label at the frame's top in the first of
+  // four rows where it overlaps no label before it (6.5 px a character), as the server does.
+  const rows = [[], [], [], []];
+  const placeLabel = (l, r, i) => {
+    const row = rows.findIndex((taken) => taken.every(([a, b]) => !(l < b + 4 && a < r + 4)));
+    if (row < 0) return i % rows.length;
+    rows[row].push([l, r]);
+    return row;
+  };
+  spans.forEach((span, i) => {
+    const lo = Math.min(span.lo, span.hi), hi = Math.max(span.lo, span.hi);
+    if (!Number.isFinite(lo) || !Number.isFinite(hi) || (logX && lo <= 0)) return;
+    const x0 = mapX(lo), x1 = mapX(hi), colour = escape(span.color || spanGrey);
+    const rightHalf = x0 > (left + width - right) / 2;
+    const anchor = rightHalf ? x1 - 3 : x0 + 3, extent = 6.5 * [...span.label].length;
+    const row = rightHalf ? placeLabel(anchor - extent, anchor, i) : placeLabel(anchor, anchor + extent, i);
+    out.push(`<g class="span" clip-path="url(#frame)"><title>${escape(span.note || span.label)}</title>`
+      + (x1 > x0
+        ? `<rect x="${px(x0)}" y="${top}" width="${px(x1 - x0)}" height="${height - bottom - top}" fill="${colour}" fill-opacity="${spanOpacity}"/>`
+        : `<line x1="${px(x0)}" y1="${top}" x2="${px(x0)}" y2="${height - bottom}" stroke="${colour}" stroke-width="2" stroke-dasharray="2 3"/>`)
+      + `<text x="${px(anchor)}" y="${top + 14 + 14 * row}" font-size="11"${rightHalf ? ' text-anchor="end"' : ''} fill="#222222">${escape(span.label)}</text></g>`);
+  });
   series.forEach((s, i) => {
     const colour = s.color || palette[i % palette.length];
     const points = s.points.filter(ok);
@@ -109,8 +140,13 @@ export function renderChart({ title, xLabel, yLabel, logX = false, series, width
     }
     out.push('</g>');
   });
+  // Over the curves: the marks, each with its note.
+  for (const m of marks.filter((mark) => ok([mark.x, mark.y]))) {
+    out.push(`<g class="flagged"><title>${escape(m.note)}</title>${cross(mapX(m.x), mapY(m.y))}</g>`);
+  }
   // The legend: every series but those marked legend: false (a series without points is a key).
-  series.map((s, i) => ({ s, i })).filter(({ s }) => s.legend !== false).forEach(({ s, i }, row) => {
+  const keyed = series.map((s, i) => ({ s, i })).filter(({ s }) => s.legend !== false);
+  keyed.forEach(({ s, i }, row) => {
     const colour = s.color || palette[i % palette.length];
     const y = top + 8 + 20 * row, x = width - right + 16;
     out.push(`<g class="legend"><line x1="${x}" y1="${y}" x2="${x + 24}" y2="${y}" stroke="${colour}" stroke-width="2"${dash(s)}${s.line === false ? ' stroke-opacity="0"' : ''}/>`
@@ -118,6 +154,16 @@ export function renderChart({ title, xLabel, yLabel, logX = false, series, width
       + `${s.paper && s.line === false ? diamond(x + 12, y, colour, '') : ''}`
       + `<text x="${x + 30}" y="${y + 4}">${escape(s.label)}</text></g>`);
   });
+  let row = keyed.length;
+  const x = width - right + 16;
+  if (spans.length) {
+    const y = top + 8 + 20 * row++;
+    out.push(`<g class="legend"><rect x="${x}" y="${y - 6}" width="24" height="12" fill="${spanGrey}" fill-opacity="${spanOpacity}"/><text x="${x + 30}" y="${y + 4}">${escape(spansLabel)}</text></g>`);
+  }
+  if (marks.length) {
+    const y = top + 8 + 20 * row;
+    out.push(`<g class="legend">${cross(x + 12, y)}<text x="${x + 30}" y="${y + 4}">${escape(marksLabel)}</text></g>`);
+  }
   out.push('</svg>\n');
   const text = out.join('\n');
   return { text, svg: inlineSvg(text), toPixel: (x, y) => [mapX(x), mapY(y)] };

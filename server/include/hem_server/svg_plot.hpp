@@ -1,6 +1,7 @@
 #pragma once
 // A small, deterministic SVG plot: curves and markers against a linear or logarithmic x axis,
-// nice tick values, a legend, axis labels with units, labelled annotations (the fixed points).
+// nice tick values, a legend, axis labels with units, labelled annotations (the fixed points),
+// shaded bands of x (where a diagnosis locates a finding) and marked points (flagged dwells).
 // The same inputs give the same bytes, so plots can be cached, diffed and tested.
 
 #include <string>
@@ -24,6 +25,21 @@ struct PlotAnnotation {
   std::string note;  // tooltip text (e.g. "Q 16.50 Hz, 540.1 N/mm")
 };
 
+// A band of x marked across the frame, under the curves: shaded, its label at the top of the
+// frame. A band of one x (x_lo == x_hi: a finding at one frequency) is a vertical line.
+struct PlotSpan {
+  std::string label;  // short, drawn (e.g. "F1 0.1 mm")
+  double x_lo = 0, x_hi = 0;
+  std::string color;  // CSS colour; empty: grey
+  std::string note;   // tooltip text (e.g. the finding's sentence)
+};
+
+// A point marked apart from the curves, over them (a dwell with quality flags): a cross.
+struct PlotMark {
+  double x = 0, y = 0;
+  std::string note;  // tooltip text (e.g. "0.4 mm, 12 Hz: drift")
+};
+
 struct PlotSpec {
   std::string title;
   std::string x_label;  // with unit, e.g. "frequency (Hz)"
@@ -32,6 +48,13 @@ struct PlotSpec {
   int width = 800, height = 500;
   std::vector<PlotSeries> series;
   std::vector<PlotAnnotation> annotations;
+  std::vector<PlotSpan> spans;
+  std::string spans_label = "finding (band)";  // the spans' legend entry
+  std::vector<PlotMark> marks;
+  std::string marks_label = "flagged dwell";  // the marks' legend entry
+  // Put before the document's ids (its clip path), so that several plots can be inlined in one
+  // HTML page without sharing an id.
+  std::string id_prefix;
 };
 
 // Throws InvalidInput for a spec that cannot be drawn (no finite point, log axis with x <= 0).

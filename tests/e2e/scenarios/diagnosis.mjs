@@ -52,6 +52,15 @@ export const scenarios = [
       const charts = page.locator('.report .chart svg.plot');
       await charts.first().waitFor();
       assert.ok(await charts.count() >= 2, 'before/after and residual plots');
+      // The findings numbered as on the plots, and those located in k shaded on each of its
+      // three plots (the page's two and the server's residuals).
+      assert.equal(await page.locator('.report .findings li .finding-label').first().textContent(), 'F1');
+      const { diagnoses } = await (await fetch(`${url}api/samples/${sample.id}/diagnoses`)).json();
+      const stored = await (await fetch(`${url}api/diagnoses/${diagnoses.at(-1).id}`)).json();
+      const located = stored.findings.filter((f) => f.property === 'k' && Number.isFinite(f.lo_hz) && Number.isFinite(f.hi_hz)).length;
+      assert.ok(located >= 1, 'a finding located in k');
+      await page.locator('.report [role=tabpanel] svg.plot').nth(2).waitFor();
+      assert.equal(await page.locator('.report [role=tabpanel] svg.plot g.span').count(), 3 * located);
       await page.locator('.report').scrollIntoViewIfNeeded();
       await shot(page, 'diagnosis-01-report', card);
       // Adopt the extended model: the plots then overlay it.
