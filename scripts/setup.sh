@@ -25,6 +25,7 @@ if [[ "${1:-}" == "--tests" ]]; then
   packages+=(wrk)                    # HTTP load generator of the REST benchmark
   packages+=(python3-numpy)          # the NumPy peer of the Table 3 sweep (Debian's /usr/bin/python3)
   packages+=(chromium)               # the browser of the end-to-end tests (tests/e2e)
+  packages+=(poppler-utils)          # pdftotext, pdfinfo: the e2e test reads the printed report
   command -v npm >/dev/null ||       # npm (and Node) for tests/e2e, unless one is there already
     packages+=(npm)                  #   (nodesource's nodejs brings its own npm)
 fi

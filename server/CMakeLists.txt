@@ -16,6 +16,7 @@ add_library(hem_server
   src/diagnosis_json.cpp
   src/diagnosis_plot.cpp
   src/cli_rig.cpp
+  src/cli_report.cpp
   src/cli_samples.cpp
   src/cli_serve.cpp
   src/cli_simulate.cpp
@@ -45,10 +46,19 @@ add_library(hem_server
   src/text_fields.cpp
   src/params_json.cpp
   src/services/diagnosis_service.cpp
+  src/services/display_numbers.cpp
   src/services/fixed_points_service.cpp
   src/services/identification_service.cpp
   src/services/measured_run.cpp
   src/services/list_service.cpp
+  src/services/report_curves.cpp
+  src/services/report_diagnosis.cpp
+  src/services/report_html.cpp
+  src/services/report_identification.cpp
+  src/services/report_sample.cpp
+  src/services/report_units.cpp
+  src/services/sample_plot.cpp
+  src/services/sample_report.cpp
   src/services/simulation_service.cpp
   src/services/stored_json.cpp
 )

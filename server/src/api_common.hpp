@@ -36,10 +36,6 @@ db::NewSample new_sample_from(const nlohmann::json& body);
 // A CSV upload (either format) as a run; throws InvalidInput naming line and column.
 db::NewRun parse_upload(const std::string& body, const std::string& file_name,
                         const std::string& protocol);
-// Model curves for a sample's plots: its latest model (hem-params JSON text) if it has one, else
-// its geometry where that is complete; empty when neither is a usable model.
-std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
-                                   std::span<const FrfPoint> measured);
 
 void register_sample_routes(ApiRoutes& routes, ApiContext& context);
 void register_rig_routes(ApiRoutes& routes, ApiContext& context);

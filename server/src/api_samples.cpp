@@ -25,6 +25,8 @@
 #include "services/fixed_points_service.hpp"
 #include "services/list_service.hpp"
 #include "services/measured_run.hpp"
+#include "services/sample_plot.hpp"
+#include "services/sample_report.hpp"
 
 namespace hem::server::http {
 
@@ -80,20 +82,12 @@ SampleFields sample_fields(const nlohmann::json& body, bool allow_null) {
 
 // A plot of the stored sample: its measured curves, their fixed points and the model overlaid.
 std::string plot_body(db::Store& store, long long id, Property property, bool log_x, bool svg) {
-  const db::Sample sample = store.sample(id);
-  const std::vector<FrfPoint> points = store.frf_points_of_sample(id);
+  db::Sample sample = store.sample(id);
+  std::vector<FrfPoint> points = store.frf_points_of_sample(id);
   if (points.empty()) throw NotFound("sample " + std::to_string(id) + " has no dwells yet");
-  const auto latest = store.latest_model_of_sample(id);
-  const std::string latest_model = latest ? latest->params_json : "";
-  const FixedPointReport fixed = find_fixed_points(points);
-  const std::vector<FrfPoint> model = model_curves(sample, latest_model, points);
-  PropertyPlotInput input;
-  input.property = property;
-  input.title = sample.name;
-  input.measured = points;
-  input.model = model;
-  input.fixed_points = &fixed;
-  input.log_x = log_x;
+  const services::SamplePlots plots = services::sample_plots(std::move(sample), std::move(points),
+                                                             store.latest_model_of_sample(id));
+  const PropertyPlotInput input = services::property_plot_input(plots, property, log_x);
   return svg ? render_svg(property_plot_spec(input)) : dump_json(property_plot_json(input));
 }
 
@@ -336,6 +330,26 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
       send_shared(res, body, svg ? "image/svg+xml" : "application/json");
     };
   };
+  // The report: as `hem report` writes it, cached like the plots it holds (it draws seven).
+  routes.add(Method::get, "/api/samples/{id}/report.html", sample_id,
+             {.summary = "the sample's printable report (one HTML page, A4 when printed): the "
+                         "sample, the provenance of its data, its curves with the latest model, "
+                         "the fixed points, the latest identification and diagnosis with its "
+                         "residual plots, findings marked; the same bytes as hem report",
+              .success = "text/html"},
+             [&context](const httplib::Request& req, httplib::Response& res) {
+               const long long id = path_id(req);
+               auto store = context.stores.lease();
+               const auto body = context.responses.get_or_make(
+                   "report " + std::to_string(id), store.generation(),
+                   [&] { return services::sample_report_html(*store, id); });
+               // Its own policy instead of the dashboard's: nothing loaded, no script, its one
+               // inline style by hash (a policy of 'self' would refuse that style).
+               res.headers.erase("Content-Security-Policy");
+               res.set_header("Content-Security-Policy",
+                              services::sample_report_content_security_policy(*body));
+               send_shared(res, body, "text/html; charset=utf-8");
+             });
   const std::vector<QueryParameter> log_query{{"log", "1: logarithmic frequency axis"}};
   routes.add(Method::get, "/api/samples/{id}/plots/{property}.svg", plot_parameters,
              {.summary = "the property against frequency, a curve per amplitude, fixed points, "
@@ -348,28 +362,6 @@ void register_sample_routes(ApiRoutes& routes, ApiContext& context) {
               .success = "{series, fixed_points}",
               .query = log_query},
              plot(false));
-}
-
-// Model curves for the plot: the sample's latest model (hem-params), else its geometry if it is
-// complete (model_overlay: every measured amplitude on a dense grid over the measured band).
-std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
-                                   std::span<const FrfPoint> measured) {
-  std::optional<MountParams> params;
-  try {
-    if (!latest_model_json.empty()) {
-      params =
-          params_from_json(nlohmann::json::parse(latest_model_json), "model").params.complete();
-    }
-    PartialMountParams geometry = sample.geometry;
-    if (!sample.effects_json.empty()) {
-      geometry.effects = effects_from_json(nlohmann::json::parse(sample.effects_json), "effects");
-    }
-    if (!params && geometry.missing_keys().empty()) params = geometry.complete();
-  } catch (const InvalidInput&) {
-    return {};
-  }
-  if (!params) return {};
-  return model_overlay(*params, measured);
 }
 
 }  // namespace hem::server::http

@@ -34,6 +34,7 @@ constexpr std::string_view kHelp =
     "  diagnose   what the model gets wrong, its cause (hem effects), the extended model, gain\n"
     "  effects    what the paper's model leaves out: ids, physics, parameters, units, ranges\n"
     "  samples    the samples of a hem database, a page at a time (as GET /api/samples)\n"
+    "  report     a sample's printable report: one HTML page (as GET .../report.html)\n"
     "  serve      the web dashboard and REST API on SQLite\n"
     "  presets    list the paper's samples; `hem presets NAME` prints one as hem-params JSON\n"
     "\n"
@@ -128,6 +129,7 @@ int dispatch(std::span<const std::string> all_args, std::ostream& out, std::ostr
   if (command == "diagnose") return diagnose_command(rest, out, err);
   if (command == "effects") return effects_command(rest, out, err);
   if (command == "samples") return samples_command(rest, out, err);
+  if (command == "report") return report_command(rest, out, err);
   if (command == "serve") return serve_command(rest, out, err);
   throw InvalidInput("unknown command '" + command + "' (see hem --help)");
 }

@@ -3,7 +3,7 @@
 // `hem serve` on a free port with a fresh database (the demo data), runs the scenarios, saves
 // screenshots, fails on any browser console error, stops the server.
 //
-//   node tests/e2e/run.mjs [--group dashboard|diagnosis|all] [--hem build/release/hem]
+//   node tests/e2e/run.mjs [--group dashboard|diagnosis|report|all] [--hem build/release/hem]
 //                          [--web web] [--out build/e2e] [--chromium /usr/bin/chromium]
 
 import { existsSync, mkdirSync, readdirSync, rmSync } from 'node:fs';
@@ -17,6 +17,7 @@ import { withPage } from './lib/page-guard.mjs';
 import { startServer } from './lib/server.mjs';
 import { scenarios as dashboard } from './scenarios/dashboard.mjs';
 import { scenarios as diagnosis } from './scenarios/diagnosis.mjs';
+import { scenarios as report } from './scenarios/report.mjs';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = resolve(here, '../..');
@@ -29,9 +30,12 @@ const { values: options } = parseArgs({
     chromium: { type: 'string', default: '/usr/bin/chromium' },
   },
 });
-const groups = { dashboard, diagnosis };
+// The report's scenario runs with the dashboard's (one server's demo data for both); --group
+// report runs it alone.
+const groups = { dashboard: [...dashboard, ...report], diagnosis };
 const chosen = options.group === 'all' ? Object.keys(groups) : [options.group];
-if (!chosen.every((g) => groups[g])) throw new Error(`--group must be dashboard, diagnosis or all, not ${options.group}`);
+if (options.group === 'report') groups.report = report;
+if (!chosen.every((g) => groups[g])) throw new Error(`--group must be dashboard, diagnosis, report or all, not ${options.group}`);
 if (!existsSync(join(here, 'node_modules/playwright-core'))) {
   throw new Error('tests/e2e/node_modules is missing: run scripts/setup.sh --tests');
 }

@@ -96,6 +96,16 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
                 std::to_string(located))
           << property;
     }
+    ASSERT_FALSE(report["findings"].empty());
+    // The sample's report shows this diagnosis: its cause and the same plots.
+    const auto sample_report = c.Get(base + "/report.html");
+    ASSERT_EQ(sample_report->status, 200);
+    const std::string diagnosed =
+        test::xml_xpath(sample_report->body, "string(//section[@id='diagnosis'])");
+    EXPECT_NE(diagnosed.find("Cause: drive-point mass (drive_point_mass)"), std::string::npos);
+    EXPECT_NE(diagnosed.find("F1 \u2014 " + report["findings"][0]["text"].get<std::string>()),
+              std::string::npos)
+        << diagnosed;
 
     // Adopting the extended model: the sample's plots overlay it from then on.
     const json adopt = {{"params", report["extended"]["params"]}, {"source", "diagnosis"}};

@@ -1,5 +1,5 @@
 // A sample's page: its five properties as plots, the fixed points, the runs and the upload, the
-// identification and the diagnosis.
+// identification and the diagnosis; its printable report in a new tab.
 
 import { getJson } from './api.js';
 import { diagnosisCard } from './diagnosis.js';
@@ -40,7 +40,12 @@ export async function sampleView(id, { reload }) {
       h('h2', { tabindex: '-1', id: 'sample-title' }, sample.name),
       h('p', { class: 'meta' }, `${kindLabel(sample.kind)} · ${sample.runs_total} run${sample.runs_total === 1 ? '' : 's'}`
         + `${geometryText(sample.geometry) ? ` · ${geometryText(sample.geometry)}` : ''}`),
-      sample.notes ? h('p', { class: 'muted' }, sample.notes) : null));
+      sample.notes ? h('p', { class: 'muted' }, sample.notes) : null),
+    // The server's report (GET /api/samples/{id}/report.html): one page the browser prints to PDF.
+    h('div', { class: 'actions' }, h('a', {
+      class: 'button report-link', href: `/api/samples/${sample.id}/report.html`, target: '_blank', rel: 'noopener',
+      title: 'The sample\'s report: curves, fixed points, identification, diagnosis and the data\'s provenance, to print or save as PDF',
+    }, 'Report')));
   const upload = uploadZone(sample, { onUploaded: reload });
   if (!sample.runs.length) {
     return h('section', { class: 'view' }, head,

@@ -25,6 +25,7 @@ int effects_command(std::span<const std::string> args, std::ostream& out, std::o
 int diagnose_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int fixed_points_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int samples_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int report_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int serve_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 }  // namespace hem::server
