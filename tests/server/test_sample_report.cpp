@@ -27,23 +27,24 @@ using nlohmann::json;
 using test::json_of;
 using test::xpath_values;
 
-// The paper's sample 1 as a bench would measure it on Table 3's plan (174 dwells, 6
+// The paper's sample 1 as a bench would measure it on a protocol (Table 3's: 174 dwells, 6
 // amplitudes), from the equivalent-linear model (no rig: a test of the report, not of the
-// estimation) with 0.5 % noise on k and k' (uniform, of a fixed seed) and 0.5 % sigma; two
-// dwells flagged.
-std::vector<FrfPoint> bench_points() {
+// estimation) with 0.5 % noise on k and k' (uniform, of a fixed seed) and 0.5 % sigma; the dwells
+// at 1 mm, 12 Hz and 0.4 mm, 30 Hz flagged.
+std::vector<FrfPoint> bench_points(std::string_view plan) {
   const EquivalentLinearModel model(preset("sample1").params);
   std::mt19937 random(4711);  // its numbers are the same on every library, unlike distributions'
   const auto noise = [&] {
     return 0.005 * std::sqrt(3.0) * (2.0 * random() / std::mt19937::max() - 1);
   };
   std::vector<FrfPoint> points;
-  for (const DwellPlan& dwell : protocol("paper-table3")) {
+  for (const DwellPlan& dwell : protocol(plan)) {
     FrfPoint p;
     p.amplitude_m = dwell.amplitude_m;
     p.frequency_hz = dwell.frequency_hz;
     const std::complex<double> k = model.stiffness(p.frequency_hz, p.amplitude_m);
-    p.stiffness_n_per_m = k + std::abs(k) * std::complex<double>(noise(), noise());
+    const double in_phase = noise(), quadrature = noise();  // in this order
+    p.stiffness_n_per_m = k + std::abs(k) * std::complex<double>(in_phase, quadrature);
     p.k_uncertainty_n_per_m = 0.005 * std::abs(k);
     p.k2_uncertainty_n_per_m = 0.005 * std::abs(k);
     const double amplitude_mm = units::m_to_mm(p.amplitude_m);
@@ -56,7 +57,8 @@ std::vector<FrfPoint> bench_points() {
   return points;
 }
 
-db::Id store_bench_sample(db::Store& store, const std::string& name) {
+db::Id store_bench_sample(db::Store& store, const std::string& name,
+                          std::string_view plan = "paper-table3") {
   db::NewSample sample;
   sample.name = name;
   sample.notes = "mount 4711, rig B\nsecond line";
@@ -68,13 +70,13 @@ db::Id store_bench_sample(db::Store& store, const std::string& name) {
   sample.geometry.mu_pa_s = p.mu_pa_s;
   const db::Id id = store.create_sample(sample).id;
   db::NewRun run;
-  run.protocol = "paper-table3";
+  run.protocol = std::string(plan);
   run.format = "hem-frf v1";
   run.file_name = "bench-4711.csv";
   run.file_sha256_hex = std::string(64, 'a');
   run.file_size_bytes = 12345;
   run.metadata = {{"operator", "R. Fan"}};
-  for (auto& point : bench_points())
+  for (auto& point : bench_points(plan))
     run.dwells.push_back({point, std::nullopt});
   store.add_run(id, run);
   return id;
@@ -374,7 +376,7 @@ TEST(SampleReportParity, TheCliFileIsTheRestBody) {
   db::Id id = 0;
   {
     db::Store store(database);
-    id = store_bench_sample(store, "parity <mount>");
+    id = store_bench_sample(store, "parity <mount>", "case2");  // 74 dwells: bytes are bytes
   }
   std::string rest;
   {

@@ -35,14 +35,14 @@ async function pickerCandidates() {
 export async function sampleView(id, { reload }) {
   const [sample, samples] = await Promise.all([getJson(`/api/samples/${id}`), pickerCandidates()]);
   const head = h('div', { class: 'view-head' },
-    h('div', {},
+    h('div', { class: 'view-title' },
       h('p', { class: 'crumbs' }, h('a', { href: '#/' }, 'Samples'), ' / ', `#${sample.id}`),
       h('h2', { tabindex: '-1', id: 'sample-title' }, sample.name),
       h('p', { class: 'meta' }, `${kindLabel(sample.kind)} · ${sample.runs_total} run${sample.runs_total === 1 ? '' : 's'}`
         + `${geometryText(sample.geometry) ? ` · ${geometryText(sample.geometry)}` : ''}`),
       sample.notes ? h('p', { class: 'muted' }, sample.notes) : null),
     // The server's report (GET /api/samples/{id}/report.html): one page the browser prints to PDF.
-    h('div', { class: 'actions' }, h('a', {
+    h('div', { class: 'actions report-actions' }, h('a', {
       class: 'button report-link', href: `/api/samples/${sample.id}/report.html`, target: '_blank', rel: 'noopener',
       title: 'The sample\'s report: curves, fixed points, identification, diagnosis and the data\'s provenance, to print or save as PDF',
     }, 'Report')));
