@@ -33,10 +33,6 @@ using services::run_summary_json;
 using services::sample_json;
 // A sample from a POST body: name, kind, notes and hem-params fields (flat or under geometry).
 db::NewSample new_sample_from(const nlohmann::json& body);
-// Model curves for a sample's plots: its latest model (hem-params JSON text) if it has one, else
-// its geometry where that is complete; empty when neither is a usable model.
-std::vector<FrfPoint> model_curves(const db::Sample& sample, const std::string& latest_model_json,
-                                   std::span<const FrfPoint> measured);
 
 void register_sample_routes(ApiRoutes& routes, ApiContext& context);
 void register_rig_routes(ApiRoutes& routes, ApiContext& context);

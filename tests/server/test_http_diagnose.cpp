@@ -9,6 +9,7 @@
 
 #include "hem_test.hpp"
 #include "http_test_server.hpp"
+#include "xpath_values.hpp"
 
 namespace hem::server {
 namespace {
@@ -87,7 +88,24 @@ TEST(HttpDiagnose, JobEndsWithTheStoredReport) {
       EXPECT_TRUE(test::is_well_formed_xml(svg->body));
       EXPECT_NE(svg->body.find("0.05 mm before"), std::string::npos);
       EXPECT_NE(svg->body.find("1 mm after"), std::string::npos);
+      // Each finding located in the property is a band on its plot, labelled as listed.
+      std::size_t located = 0;
+      for (const auto& f : report["findings"])
+        located += f["property"] == property && f.contains("lo_hz") && f.contains("hi_hz");
+      EXPECT_EQ(test::xml_xpath(svg->body, "count(//*[local-name()='g'][@class='span'])"),
+                std::to_string(located))
+          << property;
     }
+    ASSERT_FALSE(report["findings"].empty());
+    // The sample's report shows this diagnosis: its cause and the same plots.
+    const auto sample_report = c.Get(base + "/report.html");
+    ASSERT_EQ(sample_report->status, 200);
+    const std::string diagnosed =
+        test::xml_xpath(sample_report->body, "string(//section[@id='diagnosis'])");
+    EXPECT_NE(diagnosed.find("Cause: drive-point mass (drive_point_mass)"), std::string::npos);
+    EXPECT_NE(diagnosed.find("F1 \u2014 " + report["findings"][0]["text"].get<std::string>()),
+              std::string::npos)
+        << diagnosed;
 
     // Adopting the extended model: the sample's plots overlay it from then on.
     const json adopt = {{"params", report["extended"]["params"]}, {"source", "diagnosis"}};

@@ -27,6 +27,7 @@ int fixed_points_command(std::span<const std::string> args, std::ostream& out, s
 int import_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int profiles_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int samples_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+int report_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 int serve_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 }  // namespace hem::server
