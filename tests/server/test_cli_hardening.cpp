@@ -182,8 +182,8 @@ TEST(CliHardening, DataThePimCannotTakeIsTheDatasProblem) {
   };
   const Case cases[] = {
       {"k2_negative", 3, 0, -1.0,
-       "cannot identify: Df: k' at fn (-1.000000 N/mm) is not above wn br: no hydraulic loss"},
-      {"k2_zero", 3, 0, 0.0, "cannot identify: Df: k' at fn (0.000000 N/mm) is not above wn br"},
+       "cannot identify: Df: k' at fn (-1 N/mm) is not above wn br: no hydraulic loss"},
+      {"k2_zero", 3, 0, 0.0, "cannot identify: Df: k' at fn (0 N/mm) is not above wn br"},
       {"k2_huge", 3, 0, 1e300, "is above what the track's laminar friction alone gives"},
       {"k_negative", 2, -1, 0.0, "cannot identify: k_inf (-593.41"},
   };

@@ -165,8 +165,7 @@ TEST(HttpHardening, DataThePimCannotTakeIsUnprocessable) {
   const auto e = error_of(c.Post(sample + "/identify", "", "application/json"));
   EXPECT_EQ(e.status, 422);
   EXPECT_EQ(e.code, "not_identifiable");
-  EXPECT_EQ(e.message,
-            "Df: k' at fn (-1.000000 N/mm) is not above wn br: no hydraulic loss to measure");
+  EXPECT_EQ(e.message, "Df: k' at fn (-1 N/mm) is not above wn br: no hydraulic loss to measure");
 }
 
 }  // namespace

@@ -71,6 +71,7 @@ void fit_candidate(Problem& problem, const DiagnosisInput& input, const Start& s
   const auto t = Clock::now();
   model.effect = id;
   model.magnitude_name = std::string(candidate.magnitude_name);
+  model.magnitude_quantity = candidate.magnitude_quantity;
   const auto best = best_start(candidate, context, input, options, start, base);
   if (!best) {
     model.note = "no start value could be fitted";

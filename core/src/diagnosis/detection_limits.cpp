@@ -13,6 +13,7 @@
 
 #include "diagnosis_stages.hpp"
 #include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
 
@@ -30,17 +31,19 @@ Eigen::VectorXd whitened(std::span<const std::complex<double>> predicted,
   return v;
 }
 
+// In display units, the realistic range low to high; "above" a size that grows with the
+// effect, "below" one that falls as it grows (entrained air's V0).
 std::string limit_text(const DetectionLimit& d) {
+  const auto& q = d.magnitude_quantity;
   if (!std::isfinite(d.limit)) {
-    return d.effect +
-           ": not visible in these data even at 10 times the high end of its "
-           "realistic range (" +
-           d.magnitude_name + " " + general(d.realistic_high, 3) + ")";
+    return d.effect + ": not visible in these data even at " +
+           (d.decreasing ? "a tenth of the low end" : "10 times the high end") +
+           " of its realistic range (" + std::string(q.label) + " " +
+           format_value(q, d.realistic_high) + ")";
   }
-  std::string s = d.effect + ": " + d.magnitude_name + (d.decreasing ? " below " : " above ") +
-                  general(d.limit, 2) + " would have been named in these data (realistic " +
-                  general(d.realistic_low, 2) + "-" + general(d.realistic_high, 2) + ")";
-  return s;
+  return d.effect + ": " + std::string(q.label) + (d.decreasing ? " below " : " above ") +
+         format_value(q, d.limit, 2) + " would have been named in these data (realistic " +
+         format_range(q, d.realistic_low, d.realistic_high) + ")";
 }
 
 }  // namespace
@@ -92,6 +95,7 @@ std::vector<DetectionLimit> detection_limits(const DiagnosisInput& input, const 
     DetectionLimit d;
     d.effect = std::string(candidate.id);
     d.magnitude_name = std::string(candidate.magnitude_name);
+    d.magnitude_quantity = candidate.magnitude_quantity;
     std::array<double, 3> size{}, gain{};
     double threshold = heldout_threshold;
     try {

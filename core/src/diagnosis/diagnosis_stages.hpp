@@ -21,7 +21,8 @@ namespace hem::diagnosis_stages {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start);
 
-// value with `digits` significant digits (%g) or decimals (%f), for the report's sentences.
+// value with `digits` significant digits (display_number: no exponent for ordinary sizes) or
+// decimals (%f), for the report's sentences.
 std::string general(double value, int digits);
 std::string fixed(double value, int digits);
 

@@ -46,6 +46,7 @@ std::vector<ModelScore> fit_nuisances(Problem& problem, const DiagnosisInput& in
     }
     model.effect = std::string(nuisance.id);
     model.magnitude_name = std::string(nuisance.magnitude_name);
+    model.magnitude_quantity = nuisance.magnitude_quantity;
     model.gain = model.heldout_rms > 0 ? base.heldout_rms / model.heldout_rms : 1.0;
     model.significant = model.identifiable && better_than(model, base, options);
     model.seconds = seconds_since(t);
@@ -108,6 +109,7 @@ void fit_nuisances_on_leader(Problem& problem, const DiagnosisInput& input, cons
     found.seconds += seconds_since(t);
     model.effect = leader.effect;
     model.magnitude_name = leader.magnitude_name;
+    model.magnitude_quantity = leader.magnitude_quantity;
     model.magnitude = cause.magnitude(model.params);
     model.gain = leader.gain;  // the cause's own
     model.significant = leader.significant;

@@ -138,6 +138,7 @@ std::vector<ModelScore> fit_pairs(Problem& problem, const DiagnosisInput& input,
     const auto& first = effect_candidate(trial.first->effect);
     pair.magnitude = first.magnitude(pair.params);  // the first effect's size
     pair.magnitude_name = std::string(first.magnitude_name);
+    pair.magnitude_quantity = first.magnitude_quantity;
     pair.gain = pair.heldout_rms > 0 ? base.heldout_rms / pair.heldout_rms : 1.0;
     pair.significant = pair.identifiable && better_than(pair, leader, options);
     pair.seconds = trial.seconds + seconds_since(t);

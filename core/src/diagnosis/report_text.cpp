@@ -12,17 +12,32 @@
 #include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/fixed_points/fixed_points.hpp"
 #include "hem/identification/pim.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/effect_catalogue.hpp"
 #include "hem/support/chi_square.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
 
+namespace hem {
+
+std::string magnitude_text(const ModelScore& m) {
+  if (!m.magnitude) return "";
+  // Where the size is one of the effect's fitted parameters (a pair's: its first effect's), with
+  // the fit's standard deviation.
+  const std::string key = m.effect.substr(0, m.effect.find('+')) + "." + m.magnitude_name;
+  std::optional<double> sigma;
+  for (std::size_t i = 0; i < m.fit.keys.size(); ++i) {
+    if (m.fit.keys[i] == key && i < m.fit.uncertainties.size()) sigma = m.fit.uncertainties[i];
+  }
+  return format_named(m.magnitude_quantity, *m.magnitude, sigma);
+}
+
+}  // namespace hem
+
 namespace hem::diagnosis_stages {
 
 std::string general(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
+  return display_number(value, digits);  // no C exponent in a text for people
 }
 std::string fixed(double value, int digits) {
   char buffer[64];
@@ -172,11 +187,6 @@ std::vector<DiagnosisSeries> series_of(std::span<const FrfPoint> points,
     }
   }
   return out;
-}
-
-std::string magnitude_text(const ModelScore& m) {
-  if (!m.magnitude) return "";
-  return m.magnitude_name + " = " + general(*m.magnitude, 4);
 }
 
 // What the K* estimate took out of the dwells before the diagnosis saw them: how many carried a

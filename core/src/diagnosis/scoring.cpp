@@ -154,10 +154,14 @@ std::vector<Fold> make_folds(std::span<const FrfPoint> points,
   }
   if (bands.size() > 1) {
     for (const auto& [lo, hi] : bands) {
-      add("band " + general(lo, 4) + "-" + general(std::min(hi, 1e6), 4) + " Hz",
-          [lo = lo, hi = hi](const FrfPoint& p) {
-            return p.frequency_hz >= lo && p.frequency_hz < hi;
-          });
+      // The first band starts at 0, the last has no end: "band below 19 Hz", "band from 152.5 Hz".
+      const std::string name = lo <= 0 ? "band below " + general(hi, 4) + " Hz"
+                               : hi >= 1e300
+                                   ? "band from " + general(lo, 4) + " Hz"
+                                   : "band " + general(lo, 4) + "-" + general(hi, 4) + " Hz";
+      add(name, [lo = lo, hi = hi](const FrfPoint& p) {
+        return p.frequency_hz >= lo && p.frequency_hz < hi;
+      });
     }
   }
   return folds;

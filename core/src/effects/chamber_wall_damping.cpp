@@ -41,6 +41,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return p.effects.chamber_wall_damping->cu_pa_s_per_m3; };
   c.magnitude_name = "cu_pa_s_per_m3";
+  c.magnitude_quantity = display_quantity(kParameters[0]);
   return c;
 }
 

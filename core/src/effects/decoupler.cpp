@@ -83,6 +83,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = decoupler_resonance_hz;
   c.magnitude_name = "membrane resonance, Hz";
+  c.magnitude_quantity = {"membrane resonance", "Hz", "Hz", 1};
   return c;
 }
 

@@ -8,7 +8,7 @@ namespace hem::effects {
 namespace {
 
 constexpr std::array kParameters{
-    EffectParameterInfo{"mr_kg", "mr", "kg", "kg", 1, 0.01, 0.1, 0.05},
+    EffectParameterInfo{"mr_kg", "mr", "kg", "g", 1e-3, 0.01, 0.1, 0.05},
 };
 
 constexpr EffectInfo kInfo{
@@ -21,7 +21,7 @@ constexpr EffectInfo kInfo{
     "measures F + mr y1'', so k falls by mr ω², invisible at 20 Hz and tens of N/mm at "
     "200 Hz.",
     "F_meas = F + mr y1''",
-    "0.01-0.1 kg",
+    "10-100 g",
     "high-band k falls like f²; k' and the loss angle are untouched",
     kParameters,
 };
@@ -40,6 +40,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return p.effects.drive_point_mass->mr_kg; };
   c.magnitude_name = "mr_kg";
+  c.magnitude_quantity = display_quantity(kParameters[0]);
   return c;
 }
 

@@ -43,6 +43,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return p.effects.entrained_air->V0_m3; };
   c.magnitude_name = "V0_m3";
+  c.magnitude_quantity = display_quantity(kParameters[0]);
   return c;
 }
 

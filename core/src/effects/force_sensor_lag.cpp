@@ -40,6 +40,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return p.effects.force_sensor_lag->tau_s; };
   c.magnitude_name = "tau_s";
+  c.magnitude_quantity = display_quantity(kParameters[0]);
   return c;
 }
 

@@ -49,6 +49,7 @@ EffectCandidate make_candidate() {
     return p.effects.lower_chamber_compliance->Kl_n_per_m5;
   };
   c.magnitude_name = "Kl_n_per_m5";
+  c.magnitude_quantity = display_quantity(kParameters[0]);
   return c;
 }
 

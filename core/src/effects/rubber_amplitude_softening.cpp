@@ -66,6 +66,7 @@ EffectCandidate make_candidate() {
     return 100 * r.softening * (kraus(1e-3, r.corner_m) - kraus(0.05e-3, r.corner_m));
   };
   c.magnitude_name = "fall of kr from 0.05 to 1 mm, %";
+  c.magnitude_quantity = {"fall of kr from 0.05 to 1 mm", "%", "%", 1};
   c.describe = [](const MountParams& p) {
     const auto& r = *p.effects.rubber_amplitude_softening;
     const double g = kraus(1e-3, r.corner_m) - kraus(0.05e-3, r.corner_m);

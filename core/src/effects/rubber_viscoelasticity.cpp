@@ -65,6 +65,7 @@ EffectCandidate make_candidate() {
     return sum / p.kr_n_per_m;
   };
   c.magnitude_name = "sum of the Maxwell stiffnesses over kr";
+  c.magnitude_quantity = {"the Maxwell stiffnesses over kr", "1", "%", 0.01};
   return c;
 }
 

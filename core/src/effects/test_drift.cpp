@@ -57,6 +57,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return 100 * p.effects.test_drift->stiffness_fall; };
   c.magnitude_name = "fall of kr over the test, %";
+  c.magnitude_quantity = {"fall of kr over the test", "%", "%", 1};
   c.describe = [](const MountParams& p) {
     const auto& d = *p.effects.test_drift;
     return "kr " + std::string(d.stiffness_fall >= 0 ? "fell " : "rose ") +

@@ -43,6 +43,7 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return p.effects.turbulent_track_flow->scale; };
   c.magnitude_name = "scale on the Blasius factor";
+  c.magnitude_quantity = {"scale on the Blasius factor", "1", "1", 1};
   return c;
 }
 

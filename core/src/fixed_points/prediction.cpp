@@ -1,9 +1,11 @@
 // The model's fixed points: the equivalent-linear model's curves and their crossings, Q and P
 // from their closed forms where those hold.
 #include "fixed_point_stages.hpp"
+#include "hem/io/frf_csv.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/model_term.hpp"
 #include "hem/support/error.hpp"
+#include "hem/support/units.hpp"
 
 namespace hem {
 
@@ -15,12 +17,12 @@ FixedPointReport predicted_fixed_points(const MountParams& params,
   check_options(options);
   if (!(lo_hz > 0) || !(hi_hz > lo_hz) || !std::isfinite(hi_hz)) {
     throw InvalidInput("predicted fixed points: the band must satisfy 0 < lo < hi, got " +
-                       std::to_string(lo_hz) + " to " + std::to_string(hi_hz) + " Hz");
+                       format_number(lo_hz) + " to " + format_number(hi_hz) + " Hz");
   }
   for (const double a : amplitudes_m) {
     if (!(a > 0) || !std::isfinite(a)) {
       throw InvalidInput("predicted fixed points: amplitudes must be positive and finite, got " +
-                         std::to_string(a) + " m");
+                         format_number(units::m_to_mm(a)) + " mm");
     }
   }
   const EquivalentLinearModel model(params);  // throws InvalidInput for nonlinear effects

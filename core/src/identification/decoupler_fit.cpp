@@ -9,6 +9,7 @@
 
 #include "hem/diagnosis/effect_candidates.hpp"
 #include "hem/model/decoupler.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/model/presets.hpp"
 #include "hem/support/error.hpp"
@@ -122,7 +123,7 @@ double reduced_chi2_of(const MountParams& params, std::span<const FrfPoint> poin
   return chi2 / std::max(dof, 1.0);
 }
 
-// ", correlated 0.98 with ld_m" for the fitted parameter most correlated with parameter i,
+// ", correlated 0.98 with ld" for the fitted parameter most correlated with parameter i,
 // where that correlation exceeds 0.9 (what the data cannot tell it from); empty otherwise.
 std::string most_correlated(const ModelFitResult& fit, std::size_t i) {
   std::size_t best = i;
@@ -134,8 +135,10 @@ std::string most_correlated(const ModelFitResult& fit, std::size_t i) {
   if (best == i || !(std::abs(fit.correlation[i][best]) > 0.9)) return "";
   char text[16];
   std::snprintf(text, sizeof text, "%.2f", fit.correlation[i][best]);
+  const auto quantity = find_display_quantity(fit.keys[best]);
   return ", correlated " + std::string(text) + " with " +
-         fit.keys[best].substr(fit.keys[best].find('.') + 1);
+         (quantity ? std::string(quantity->label)
+                   : fit.keys[best].substr(fit.keys[best].find('.') + 1));
 }
 
 // The model of `fit` with the nuisances of `subset` (indices into nuisance_candidates()) added
@@ -201,6 +204,7 @@ std::vector<DecouplerNuisance> fit_nuisances(std::span<const FrfPoint> points,
     all[i] = i;
     out[i].id = std::string(candidates[i].id);
     out[i].magnitude_name = std::string(candidates[i].magnitude_name);
+    out[i].magnitude_unit = std::string(candidates[i].magnitude_quantity.unit_si);
     out[i].chi2_without = fit.reduced_chi2;
   }
   std::vector<FreeParameter> all_free;
@@ -269,8 +273,9 @@ std::vector<DecouplerNuisance> fit_nuisances(std::span<const FrfPoint> points,
     out[i].reduced_chi2 = shown.reduced_chi2;
     out[i].magnitude = candidates[i].magnitude(shown.params);
     if (is_kept) {
-      out[i].note = (candidates[i].describe ? candidates[i].describe(chosen->params)
-                                            : out[i].magnitude_name) +
+      out[i].note = (candidates[i].describe
+                         ? candidates[i].describe(chosen->params)
+                         : format_named(candidates[i].magnitude_quantity, out[i].magnitude)) +
                     " (" + chi2_text(chosen->reduced_chi2, out[i].chi2_without) + ")";
     } else {
       out[i].note = "not kept: the others explain as much (" +

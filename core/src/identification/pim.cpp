@@ -5,6 +5,8 @@
 #include <numeric>
 #include <string>
 
+#include "hem/io/frf_csv.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
@@ -14,6 +16,11 @@ namespace {
 
 using units::kPi;
 
+// A stiffness for a message: "540.1 N/mm".
+std::string pim_stiffness_text(double n_per_m) {
+  return display_number(units::n_per_m_to_n_per_mm(n_per_m), 4) + " N/mm";
+}
+
 bool same_amplitude(double a, double b) {
   return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), std::abs(b));
 }
@@ -21,7 +28,7 @@ bool same_amplitude(double a, double b) {
 void require_positive(double value, const char* what) {
   if (!(value > 0) || !std::isfinite(value)) {
     throw InvalidInput(std::string(what) + " must be positive and finite, got " +
-                       std::to_string(value));
+                       format_number(value));
   }
 }
 
@@ -55,7 +62,7 @@ InterpolatedValue interpolate(std::span<const FrfPoint> curve, double frequency_
   const std::size_t n = curve.size();
   if (n < 2 || frequency_hz < curve.front().frequency_hz - 1e-9 ||
       frequency_hz > curve.back().frequency_hz + 1e-9) {
-    throw InvalidInput("f = " + std::to_string(frequency_hz) +
+    throw InvalidInput("f = " + display_number(frequency_hz, 4) +
                        " Hz lies outside the measured frequencies of the curve");
   }
   // The window of (up to) four points around f: two below, two above where the curve allows.
@@ -100,10 +107,8 @@ double chamber_stiffness_from_natural_frequency(double fn_hz, double rho_kg_per_
 double piston_area_from_high_band(double k_inf_n_per_m, double kr_n_per_m, double Ku_n_per_m5) {
   require_positive(Ku_n_per_m5, "Ku_n_per_m5");
   if (!(k_inf_n_per_m > kr_n_per_m)) {
-    throw NumericalFailure("k_inf (" + std::to_string(units::n_per_m_to_n_per_mm(k_inf_n_per_m)) +
-                           " N/mm) is not above kr (" +
-                           std::to_string(units::n_per_m_to_n_per_mm(kr_n_per_m)) +
-                           " N/mm): no piston area to identify");
+    throw NumericalFailure("k_inf (" + pim_stiffness_text(k_inf_n_per_m) + ") is not above kr (" +
+                           pim_stiffness_text(kr_n_per_m) + "): no piston area to identify");
   }
   return std::sqrt((k_inf_n_per_m - kr_n_per_m) / Ku_n_per_m5);  // Eq. (5)
 }
@@ -161,8 +166,8 @@ HighBandMean high_band_inphase_mean(std::span<const FrfPoint> points, double lo_
     band.k_inf = mean_of(k, u);
     return band;
   }
-  throw InvalidInput("no measured point between " + std::to_string(lo_hz) + " and " +
-                     std::to_string(hi_hz) + " Hz for k_inf (the paper's 50-200 Hz band)");
+  throw InvalidInput("no measured point between " + display_number(lo_hz, 4) + " and " +
+                     display_number(hi_hz, 4) + " Hz for k_inf (the paper's 50-200 Hz band)");
 }
 
 RubberProperties rubber_properties(std::span<const FrfPoint> points, const RubberOptions& options) {
@@ -179,9 +184,9 @@ RubberProperties rubber_properties(std::span<const FrfPoint> points, const Rubbe
   const double relative_sd = r.kr_n_per_m.sd / r.kr_n_per_m.value;
   if (relative_sd > options.max_relative_sd_of_k) {
     throw InvalidInput(
-        "rubber data: the in-phase stiffness varies by " + std::to_string(100 * relative_sd) +
+        "rubber data: the in-phase stiffness varies by " + display_number(100 * relative_sd, 2) +
         " % (sd / mean) over frequency, more than the " +
-        std::to_string(100 * options.max_relative_sd_of_k) +
+        display_number(100 * options.max_relative_sd_of_k, 2) +
         " % of a rubber-only mount: the data show a fluid resonance (an HEM, not the main "
         "rubber alone)");
   }
@@ -211,9 +216,8 @@ LocalLossFit local_loss_coefficient(const MountParams& params, double fn_hz,
   for (const auto& loss : losses) {
     const double hydraulic = loss.k2_n_per_m - omega_n * p.br_ns_per_m;  // Ap^2 Ku eta_f (42)
     if (!(hydraulic > 0)) {
-      throw NumericalFailure("Df: k' at fn (" +
-                             std::to_string(units::n_per_m_to_n_per_mm(loss.k2_n_per_m)) +
-                             " N/mm) is not above wn br: no hydraulic loss to measure");
+      throw NumericalFailure("Df: k' at fn (" + pim_stiffness_text(loss.k2_n_per_m) +
+                             ") is not above wn br: no hydraulic loss to measure");
     }
     const double G = 2.0 * A * kappa * omega_n / hydraulic;  // (46)
     const double x = 4.0 * D0 * (p.Ap_m2 / (p.rho_kg_per_m3 * p.li_m)) * p.Ku_n_per_m5 *
@@ -237,11 +241,10 @@ LocalLossFit local_loss_coefficient(const MountParams& params, double fn_hz,
     double largest = 0;
     for (const auto& loss : losses)
       largest = std::max(largest, loss.k2_n_per_m);
-    throw NumericalFailure("Df: k' at fn (up to " +
-                           std::to_string(units::n_per_m_to_n_per_mm(largest)) +
-                           " N/mm) is above what the track's laminar friction alone gives, so "
+    throw NumericalFailure("Df: k' at fn (up to " + pim_stiffness_text(largest) +
+                           ") is above what the track's laminar friction alone gives, so "
                            "Eq. (47) has no local loss to fit (it gives Df = " +
-                           std::to_string(fit.Df) + ")");
+                           display_number(fit.Df, 3) + ")");
   }
   return fit;
 }

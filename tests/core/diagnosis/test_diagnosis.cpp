@@ -14,6 +14,7 @@
 #include "hem/support/error.hpp"
 #include "hem_test.hpp"
 #include "hidden_effects.hpp"
+#include "report_text_checks.hpp"
 
 namespace hem {
 namespace {
@@ -70,6 +71,8 @@ TEST(Diagnosis, NullDataGivesNone) {
   for (const auto& s : r.series)
     EXPECT_EQ(s.baseline, s.extended);
   EXPECT_NE(r.summary.find("no cause is named"), std::string::npos);
+  // Its texts in display units, every detection limit's range low to high.
+  test::expect_readable_report(r);
 }
 
 #if !HEM_TESTS_SANITIZED
@@ -276,6 +279,9 @@ TEST(Diagnosis, FindsWhatTheModelGetsWrongAndWhere) {
   options.pairs = false;
   const DiagnosisReport r = diagnose(study::rig_input(truth, 21, false), options);
   EXPECT_EQ(r.cause, "drive_point_mass");
+  // What a person reads of it: display units, ranges low to high, the fitted mass ± σ in g.
+  test::expect_readable_report(r);
+  test::expect_fitted_size_in_summary(r, "drive_point_mass.mr_kg", "mr", "g");
   ASSERT_FALSE(r.findings.empty());
   const Finding& worst = r.findings.front();
   EXPECT_EQ(worst.property, "k");

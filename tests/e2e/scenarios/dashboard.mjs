@@ -245,7 +245,7 @@ export const scenarios = [
       await page.fill('#rig-noise', '0.5');
       await page.fill('#rig-seed', '11');
       await page.check('[data-effect=drive_point_mass]');
-      await page.fill('[data-param="drive_point_mass.mr_kg"]', '0.04');
+      await page.fill('[data-param="drive_point_mass.mr_kg"]', '40');  // g, the catalogue's unit
       await shot(page, 'dashboard-06-rig-form');
       // A bad value is refused in place, before anything is sent.
       await page.fill('#rig-noise', '');

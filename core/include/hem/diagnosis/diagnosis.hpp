@@ -23,6 +23,7 @@
 
 #include "hem/identification/model_fit.hpp"
 #include "hem/measurement/measurement.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/params.hpp"
 
 namespace hem {
@@ -100,7 +101,8 @@ struct ModelScore {
   bool identifiable = true;         // its effect parameters were determined by the data
   std::optional<double> magnitude;  // the effect's size (single effects)
   std::string magnitude_name;
-  std::string note;  // why not identifiable, or other remarks
+  DisplayQuantity magnitude_quantity;  // how it reads (EffectCandidate::magnitude_quantity)
+  std::string note;                    // why not identifiable, or other remarks
   // A nuisance kept in the cause's model rather than in the baseline (fit on top of a leader).
   bool kept_with_cause = false;
   double seconds = 0;                            // time spent on this model
@@ -150,7 +152,12 @@ struct DetectionLimit {
   bool decreasing = false;
   // No limit as one number (a decoupler's size is not one), but every realistic size is named.
   bool named_at_every_realistic_size = false;
-  std::string text;  // "drive_point_mass above mr_kg = 0.0062 would have been named ..."
+  // How the size reads: its label, the unit of limit and realistic_low/high (unit_si), the
+  // unit shown (EffectCandidate::magnitude_quantity).
+  DisplayQuantity magnitude_quantity;
+  // "drive_point_mass: mr above 0.29 g would have been named in these data (realistic
+  // 10-100 g)": in display units, the range low to high.
+  std::string text;
 };
 
 struct DiagnosisReport {
@@ -182,6 +189,10 @@ struct DiagnosisReport {
   std::vector<std::string> plan_advice;
   double seconds = 0;
 };
+
+// The fitted size of a model's effect as a person reads it, "mr = 39.99 ± 0.05 g" (± where
+// the size is one of the fitted parameters); empty without a magnitude.
+std::string magnitude_text(const ModelScore& model);
 
 // Throws InvalidInput on too few points or a missing geometry key, NotFound when the data have
 // no fixed point Q to start from (one amplitude only).

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hem/identification/model_fit.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/params.hpp"
 
 namespace hem {
@@ -41,6 +42,9 @@ struct EffectCandidate {
   // The effect's size as one number (the effect must be present), and what it is.
   std::function<double(const MountParams& params)> magnitude;
   std::string_view magnitude_name;
+  // How that size reads: its label and units (unit_si is the unit of magnitude's value, "%"
+  // where the name says so), for the report's texts and the JSON's "unit".
+  DisplayQuantity magnitude_quantity;
   // What the fitted effect amounts to, in a phrase for a report ("kr fell 3.0 % over the test");
   // empty: the report says magnitude_name = magnitude.
   std::function<std::string(const MountParams& params)> describe;

@@ -47,7 +47,8 @@ struct DecouplerNuisance {
   double reduced_chi2 = 0, chi2_without = 0;
   double magnitude = 0;  // its size as one number (`magnitude_name`), as fitted
   std::string magnitude_name;
-  std::string note;  // what it amounts to where kept; why it was not, otherwise
+  std::string magnitude_unit;  // the unit of `magnitude` (EffectCandidate::magnitude_quantity)
+  std::string note;            // what it amounts to where kept; why it was not, otherwise
 };
 
 struct DecouplerIdentification {
