@@ -14,9 +14,10 @@ void register_effects_routes(ApiRoutes& routes) {
   routes.add(
       Method::get, "/api/effects", {},
       {.summary = "what the paper's model leaves out: per effect id, label, kind, text, "
-                  "law, range and parameters (key, units SI and typed, display_scale, "
-                  "typical_si, default_si), as hem effects --json",
-       .success = "{effects: [...]}",
+                  "law, range, parameters (key, units SI and typed, display_scale, "
+                  "typical_si, default_si) and the diagnosis's magnitude (name, label, units); "
+                  "and the quantities: the base parameters' units; as hem effects --json",
+       .success = "{effects: [...], quantities: [...]}",
        .error_responses = false},
       [body = effect_catalogue_to_json().dump()](const httplib::Request&, httplib::Response& res) {
         res.set_content(body, "application/json");

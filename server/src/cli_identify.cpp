@@ -5,12 +5,12 @@
 #include <array>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hem/identification/identify.hpp"
@@ -18,6 +18,7 @@
 #include "hem/io/frf_csv.hpp"
 #include "hem/io/timeseries_csv.hpp"
 #include "hem/measurement/signal.hpp"
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/support/error.hpp"
 #include "hem/support/units.hpp"
@@ -74,62 +75,44 @@ constexpr std::string_view kIdentifyUsage =
     "With --decoupler (or --type1 P.json) a decoupler membrane is fitted as well, with the\n"
     "uncertainty of each of its parameters and whether the data determine it.\n";
 
+// Core's texts (identify_json.cpp's `display`, the decoupler's `text`): the values in the units
+// engineers read, ± one standard deviation, as the dashboard shows them.
 void print_summary(std::ostream& out, const json& j) {
-  const auto& u = j["uncertainty"];
   // A value the methods could not give is null in the JSON (NaN has no JSON form): "n/a".
-  const auto value = [](const json& v, double scale, int digits) {
-    std::ostringstream text;
-    if (v.is_number()) {
-      text << std::setprecision(digits) << v.get<double>() * scale;
-    } else {
-      text << "n/a";
-    }
-    return text.str();
+  const auto value = [](const json& v, std::string_view key, int digits = 4) {
+    return v.is_number() ? format_value(display_quantity(key), v.get<double>(), digits)
+                         : std::string("n/a");
   };
-  const auto line = [&](const char* name, const char* key, double scale, const char* unit) {
-    out << "  " << name << " = " << value(j[key], scale, 6) << " +- " << value(u[key], scale, 2)
-        << ' ' << unit << '\n';
+  const auto number = [](const json& v, int digits) {
+    return v.is_number() ? display_number(v.get<double>(), digits) : std::string("n/a");
   };
   out << j["sample"].get<std::string>() << " (" << j["route"].get<std::string>()
       << ", best estimate: " << j["source"].get<std::string>() << ")\n";
-  line("fn", "fn_hz", 1, "Hz");
-  line("Ku", "Ku_n_per_m5", 1e-9, "GN/m^5");
-  line("Ap", "Ap_m2", 1e6, "mm^2");
-  line("kr", "kr_n_per_m", 1e-3, "N/mm");
-  line("br", "br_ns_per_m", 1e-3, "N s/mm");
-  line("k_inf", "k_inf_n_per_m", 1e-3, "N/mm");
-  line("Df", "Df", 1, "");
-  line("li (equivalent)", "li_equivalent_m", 1e3, "mm");
+  for (const char* key : {"fn_hz", "Ku_n_per_m5", "Ap_m2", "kr_n_per_m", "br_ns_per_m",
+                          "k_inf_n_per_m", "Df", "li_equivalent_m"}) {
+    out << "  " << j["display"][key].get<std::string>() << '\n';
+  }
   if (j["pim"]["untrusted_reason"].is_string()) {
     out << "  paper's PIM untrusted: " << j["pim"]["untrusted_reason"].get<std::string>() << '\n';
   }
-  out << "  paper's PIM: Ap = " << value(j["pim"]["Ap_m2"], 1e6, 6)
-      << " mm^2, Df = " << value(j["pim"]["Df"], 1, 6)
-      << "; k_inf bias of the band mean = " << value(j["k_inf_bias_n_per_m"], 1e-3, 6) << " N/mm\n";
+  out << "  paper's PIM: Ap = " << value(j["pim"]["Ap_m2"], "Ap_m2")
+      << ", Df = " << number(j["pim"]["Df"], 4)
+      << "; k_inf bias of the band mean = " << value(j["k_inf_bias_n_per_m"], "k_inf_n_per_m", 3)
+      << '\n';
   if (!j["global_fit"].is_null()) {
     out << "  global fit: " << j["global_fit"]["termination"].get<std::string>()
-        << ", reduced chi2 " << value(j["global_fit"]["reduced_chi2"], 1, 4) << '\n';
+        << ", reduced chi2 " << number(j["global_fit"]["reduced_chi2"], 4) << '\n';
   }
   if (const auto& d = j["decoupler"]; d.is_object()) {
     out << "  decoupler (on the type 1 parameters of " << d["type1_source"].get<std::string>()
-        << "): reduced chi2 " << value(d["reduced_chi2"], 1, 4) << " (type 1 alone "
-        << value(d["type1_reduced_chi2"], 1, 4) << "), membrane resonance "
-        << value(d["membrane_resonance_hz"], 1, 4) << " Hz\n";
-    struct Row {
-      const char *key, *name;
-      double scale;
-      const char* unit;
-    };
-    constexpr Row kRows[] = {{"Ad_m2", "Ad", 1e6, "mm^2"},       {"ld_m", "ld", 1e3, "mm"},
-                             {"gap_m", "half-gap", 1e3, "mm"},   {"kd_n_per_m", "kd", 1e-3, "N/mm"},
-                             {"kc_n_per_m", "kc", 1e-3, "N/mm"}, {"xi", "xi", 1, ""},
-                             {"cb_m_per_n", "cb", 1e3, "mm/N"},  {"mm_kg", "mm", 1e3, "g"},
-                             {"cf_ns_per_m", "cf", 1, "N s/m"},  {"cm_ns_per_m", "cm", 1, "N s/m"}};
-    for (const auto& row : kRows) {
-      if (!d["parameters"].contains(row.key)) continue;  // a rigid membrane's have no cb .. cm
-      const auto& p = d["parameters"][row.key];
-      out << "    " << row.name << " = " << value(p["value"], row.scale, 5) << " +- "
-          << value(p["uncertainty"], row.scale, 2) << ' ' << row.unit;
+        << "): reduced chi2 " << number(d["reduced_chi2"], 4) << " (type 1 alone "
+        << number(d["type1_reduced_chi2"], 4) << "), membrane resonance "
+        << number(d["membrane_resonance_hz"], 4) << " Hz\n";
+    for (const char* key : {"Ad_m2", "ld_m", "gap_m", "kd_n_per_m", "kc_n_per_m", "xi",
+                            "cb_m_per_n", "mm_kg", "cf_ns_per_m", "cm_ns_per_m"}) {
+      if (!d["parameters"].contains(key)) continue;  // a rigid membrane's have no cb .. cm
+      const auto& p = d["parameters"][key];
+      out << "    " << p["text"].get<std::string>();
       if (p["note"].is_string()) out << "  (" << p["note"].get<std::string>() << ')';
       out << '\n';
     }

@@ -1,7 +1,10 @@
 #include "hem_server/diagnosis_json.hpp"
 
 #include <cmath>
+#include <optional>
+#include <string>
 
+#include "hem/model/display_quantity.hpp"
 #include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
 
@@ -30,8 +33,13 @@ json model_json(const ModelScore& m, bool with_params) {
   if (with_params) j["params"] = params_to_json(m.params);
   json fitted = json::object();
   for (std::size_t i = 0; i < m.fit.keys.size(); ++i) {
-    fitted[m.fit.keys[i]] = {{"value", m.fit.values[i]},
-                             {"uncertainty", number_or_null(m.fit.uncertainties[i])}};
+    json entry{{"value", m.fit.values[i]}, {"uncertainty", number_or_null(m.fit.uncertainties[i])}};
+    // SI as it is, the unit named, and the value as a person reads it (docs/api.md).
+    if (const auto q = find_display_quantity(m.fit.keys[i])) {
+      entry["unit"] = std::string(q->unit_si);
+      entry["text"] = format_named(*q, m.fit.values[i], m.fit.uncertainties[i]);
+    }
+    fitted[m.fit.keys[i]] = std::move(entry);
   }
   j["fitted"] = fitted;
   if (const auto& part = m.fit.rubber_part) {
@@ -41,7 +49,12 @@ json model_json(const ModelScore& m, bool with_params) {
                         {"br_ratio", part->br_ratio},
                         {"br_ratio_uncertainty", number_or_null(part->br_ratio_uncertainty)}};
   }
-  if (m.magnitude) j["magnitude"] = {{"name", m.magnitude_name}, {"value", *m.magnitude}};
+  if (m.magnitude) {
+    j["magnitude"] = {{"name", m.magnitude_name},
+                      {"value", *m.magnitude},
+                      {"unit", std::string(m.magnitude_quantity.unit_si)},
+                      {"text", magnitude_text(m)}};
+  }
   if (!m.note.empty()) j["note"] = m.note;
   json folds = json::array();
   for (const double c : m.fold_chi2)
@@ -90,13 +103,14 @@ json diagnosis_json(const DiagnosisReport& r) {
     j["kept"] = m.significant;
     nuisances.push_back(j);
   }
-  // The limits in the candidate's own units; null where the data cannot see the effect (or
+  // The limits in the candidate's own units (`unit`); null where the data cannot see the effect (or
   // give no limit), with the text saying which.
   json limits = json::array();
   for (const auto& d : r.detection_limits) {
     const auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(); };
     limits.push_back({{"effect", d.effect},
                       {"magnitude_name", d.magnitude_name},
+                      {"unit", std::string(d.magnitude_quantity.unit_si)},
                       {"limit", finite_or_null(d.limit)},
                       {"realistic", {d.realistic_low, d.realistic_high}},
                       {"decreasing", d.decreasing},

@@ -2,9 +2,24 @@
 
 #include <string>
 
+#include "hem/diagnosis/effect_candidates.hpp"
+#include "hem/model/display_quantity.hpp"
+#include "hem/model/model_term.hpp"
+
 namespace hem::server {
 
 using nlohmann::json;
+
+namespace {
+
+json quantity_json(const DisplayQuantity& q) {
+  return {{"label", std::string(q.label)},
+          {"unit_si", std::string(q.unit_si)},
+          {"unit_display", std::string(q.unit_display)},
+          {"display_scale", q.display_scale}};
+}
+
+}  // namespace
 
 json effect_info_to_json(const EffectInfo& effect) {
   json parameters = json::array();
@@ -21,15 +36,22 @@ json effect_info_to_json(const EffectInfo& effect) {
     if (p.element >= 0) entry["element"] = p.element;
     parameters.push_back(std::move(entry));
   }
-  return {{"id", std::string(effect.id)},
-          {"label", std::string(effect.label)},
-          {"kind", std::string(to_string(effect.kind))},
-          {"summary", std::string(effect.summary)},
-          {"text", std::string(effect.text)},
-          {"equation", std::string(effect.equation)},
-          {"range", std::string(effect.range)},
-          {"shows", std::string(effect.shows)},
-          {"parameters", std::move(parameters)}};
+  json out = {{"id", std::string(effect.id)},
+              {"label", std::string(effect.label)},
+              {"kind", std::string(to_string(effect.kind))},
+              {"summary", std::string(effect.summary)},
+              {"text", std::string(effect.text)},
+              {"equation", std::string(effect.equation)},
+              {"range", std::string(effect.range)},
+              {"shows", std::string(effect.shows)},
+              {"parameters", std::move(parameters)}};
+  // The size a diagnosis reports of it (its `magnitude` and detection limit), and how it reads.
+  if (const auto* candidate = model_term(effect.id).candidate()) {
+    json magnitude = quantity_json(candidate->magnitude_quantity);
+    magnitude["name"] = std::string(candidate->magnitude_name);
+    out["magnitude"] = std::move(magnitude);
+  }
+  return out;
 }
 
 json effect_example_params(const EffectInfo& effect) {
@@ -52,7 +74,15 @@ json effect_catalogue_to_json() {
   json effects = json::array();
   for (const auto& effect : effect_catalogue())
     effects.push_back(effect_info_to_json(effect));
-  return {{"effects", std::move(effects)}};
+  // The paper's parameters and what the identification derives from them, in display units,
+  // for the dashboard's tables of fitted values.
+  json quantities = json::array();
+  for (const auto& [key, q] : base_display_quantities()) {
+    json entry = quantity_json(q);
+    entry["key"] = std::string(key);
+    quantities.push_back(std::move(entry));
+  }
+  return {{"effects", std::move(effects)}, {"quantities", std::move(quantities)}};
 }
 
 }  // namespace hem::server

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/equivalent_linear.hpp"
 #include "hem/support/units.hpp"
 #include "hem_server/params_json.hpp"
@@ -93,9 +94,22 @@ void add_best(json& out, const SampleIdentification& s) {
       {"Df", sigma(FitParameter::Df, s.pim_corrected.Df.Df_uncertainty)},
       {"li_equivalent_m", u_li},
   };
+  add_units_and_display(out);
 }
 
 }  // namespace
+
+void add_units_and_display(json& out) {
+  json units = json::object(), display = json::object();
+  for (const auto& [key, sigma] : out["uncertainty"].items()) {
+    const DisplayQuantity q = display_quantity(key);
+    units[key] = std::string(q.unit_si);
+    // A value without σ (held, given) to four digits: it is the given one.
+    display[key] = format_named(q, out[key].get<double>(), sigma.get<double>(), 4);
+  }
+  out["units"] = std::move(units);
+  out["display"] = std::move(display);
+}
 
 json identification_json(const SampleIdentification& s, const IdentificationReport& report) {
   json out;
@@ -168,8 +182,13 @@ json decoupler_json(const DecouplerIdentification& fit, const std::string& type1
   const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json parameters = json::object();
   for (const auto& p : fit.parameters) {
+    // The membrane's keys are the decoupler's; the sample's own are the base parameters'.
+    const auto base = find_display_quantity(p.key);
+    const DisplayQuantity q = base ? *base : display_quantity("decoupler." + p.key);
     parameters[p.key] = {{"value", p.value},
                          {"uncertainty", number(p.uncertainty)},
+                         {"unit", std::string(q.unit_si)},
+                         {"text", format_named(q, p.value, p.uncertainty, 4)},
                          {"fitted", p.fitted},
                          {"determined", p.determined},
                          {"note", p.note.empty() ? json(nullptr) : json(p.note)}};
@@ -180,6 +199,7 @@ json decoupler_json(const DecouplerIdentification& fit, const std::string& type1
                          {"kept", n.kept},
                          {"magnitude", n.magnitude},
                          {"magnitude_name", n.magnitude_name},
+                         {"magnitude_unit", n.magnitude_unit},
                          {"reduced_chi2", n.reduced_chi2},
                          {"reduced_chi2_without", n.chi2_without},
                          {"note", n.note}});

@@ -2,6 +2,7 @@
 // geometry file; the JSON fields of docs/formats.md; the extended model back into `hem simulate`.
 
 #include <fstream>
+#include <set>
 #include <string>
 
 #include "hem/identification/model_fit.hpp"
@@ -72,6 +73,33 @@ TEST(CliDiagnose, NamesTheCauseWithTheStableFields) {
   EXPECT_NEAR(j["extended"]["fitted"]["drive_point_mass.mr_kg"]["value"].get<double>(), 0.04,
               0.008);
   EXPECT_GT(j["extended"]["fitted"]["drive_point_mass.mr_kg"]["uncertainty"].get<double>(), 0);
+  // SI kept, the unit named beside it, and the text a person reads in display units.
+  const json& mass = j["extended"]["fitted"]["drive_point_mass.mr_kg"];
+  EXPECT_EQ(mass["unit"], "kg");
+  const std::string mass_text = mass["text"].get<std::string>();
+  EXPECT_EQ(mass_text.rfind("mr = ", 0), 0u) << mass_text;
+  EXPECT_TRUE(mass_text.ends_with(" g")) << mass_text;
+  EXPECT_NEAR(std::stod(mass_text.substr(5)), 1e3 * mass["value"].get<double>(),
+              mass["uncertainty"].get<double>() * 1e3);
+  EXPECT_EQ(j["extended"]["fitted"]["kr_n_per_m"]["unit"], "N/m");
+  EXPECT_TRUE(
+      test::contains(j["extended"]["fitted"]["kr_n_per_m"]["text"].get<std::string>(), " N/mm"));
+  EXPECT_EQ(j["extended"]["magnitude"]["unit"], "kg");
+  EXPECT_EQ(j["extended"]["magnitude"]["text"], mass_text);
+  // Each detection limit in SI with its unit; the text in display units, low to high.
+  std::set<std::string> limits;
+  for (const auto& d : j["detection_limits"]) {
+    limits.insert(d["effect"].get<std::string>());
+    EXPECT_TRUE(d["unit"].is_string()) << d.dump();
+    if (d["effect"] == "force_sensor_lag") {
+      EXPECT_EQ(d["unit"], "s");
+      EXPECT_LT(d["limit"].get<double>(), 1e-4);  // seconds, not µs
+      const std::string text = d["text"].get<std::string>();
+      EXPECT_TRUE(test::contains(text, "µs would have been named"));
+      EXPECT_TRUE(test::contains(text, "(realistic 20-300 µs)"));
+    }
+  }
+  EXPECT_TRUE(limits.contains("force_sensor_lag"));
   EXPECT_GT(j["baseline"]["heldout_rms"].get<double>(),
             10 * j["extended"]["heldout_rms"].get<double>());
   EXPECT_FALSE(j["summary"].get<std::string>().empty());

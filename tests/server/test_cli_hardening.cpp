@@ -185,7 +185,7 @@ TEST(CliHardening, DataThePimCannotTakeIsTheDatasProblem) {
        "cannot identify: Df: k' at fn (-1 N/mm) is not above wn br: no hydraulic loss"},
       {"k2_zero", 3, 0, 0.0, "cannot identify: Df: k' at fn (0 N/mm) is not above wn br"},
       {"k2_huge", 3, 0, 1e300, "is above what the track's laminar friction alone gives"},
-      {"k_negative", 2, -1, 0.0, "cannot identify: k_inf (-593.41"},
+      {"k_negative", 2, -1, 0.0, "cannot identify: k_inf (-593.4 N/mm) is not above kr"},
   };
   for (const auto& c : cases) {
     const auto data = dir / (std::string(c.name) + ".csv");

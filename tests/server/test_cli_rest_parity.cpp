@@ -146,6 +146,18 @@ TEST_F(CliRestParity, IdentifyGivesTheSameNumbers) {
   EXPECT_EQ(from_rest["source"], from_cli["source"]);
   // A number in the paper's range, so that the comparison is of a real identification.
   EXPECT_NEAR(from_cli["fn_hz"].get<double>(), 16.5, 0.5);
+  // The units named and the texts a person reads, the same both ways; `hem identify` without
+  // --json prints those texts.
+  EXPECT_EQ(from_rest["units"], from_cli["units"]);
+  EXPECT_EQ(from_rest["display"], from_cli["display"]);
+  EXPECT_EQ(from_cli["units"]["Ku_n_per_m5"], "N/m⁵");
+  EXPECT_EQ(from_cli["display"]["fn_hz"].get<std::string>().rfind("fn = 16.", 0), 0u);
+  EXPECT_TRUE(test::contains(from_cli["display"]["Ku_n_per_m5"].get<std::string>(), " GN/m⁵"));
+  const auto summary =
+      run_hem("identify " + f.data.string() + " --geometry " + f.geometry.string());
+  ASSERT_EQ(summary.exit_code, 0) << summary.err;
+  for (const auto& [key, text] : from_rest["display"].items())
+    EXPECT_TRUE(test::contains(summary.out, "  " + text.get<std::string>() + "\n")) << key;
 }
 
 TEST_F(CliRestParity, FixedPointsGiveTheSameNumbers) {
@@ -234,6 +246,9 @@ TEST_F(CliRestParity, DiagnoseGivesTheSameReport) {
   EXPECT_EQ(from_rest["baseline"], cli_report["baseline"]);
   EXPECT_EQ(from_rest["ranking"], cli_report["ranking"]);
   EXPECT_EQ(from_rest["series"], cli_report["series"]);
+  // The texts for people, in display units, the same both ways.
+  for (const char* key : {"summary", "findings", "notes", "detection_limits", "plan_advice"})
+    EXPECT_EQ(from_rest[key], cli_report[key]) << key;
   // No effect was hidden in these data.
   EXPECT_EQ(from_cli["cause"], "none");
 }

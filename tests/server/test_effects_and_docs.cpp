@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hem/model/effect_catalogue.hpp"
+#include "hem/model/params.hpp"
 #include "hem_server/effect_catalogue_json.hpp"
 #include "hem_server/effects_json.hpp"
 #include "hem_test.hpp"
@@ -32,6 +33,48 @@ TEST(EffectCatalogueJson, ExamplesAreWhatTheParamsReaderTakes) {
     const Effects parsed = server::effects_from_json(object, "catalogue");
     EXPECT_EQ(server::effects_to_json(parsed), object);
   }
+}
+
+// GET /api/effects (and hem effects --json) names the units the dashboard shows values in: each
+// effect's diagnosis size and every base parameter of hem-params, SI and display.
+TEST(EffectCatalogueJson, NamesTheUnitsOfEverySizeAndBaseParameter) {
+  const json catalogue = server::effect_catalogue_to_json();
+  std::set<std::string> keys;
+  for (const auto& q : catalogue["quantities"]) {
+    keys.insert(q["key"].get<std::string>());
+    for (const char* field : {"label", "unit_si", "unit_display"})
+      EXPECT_FALSE(q[field].get<std::string>().empty()) << q.dump();
+    EXPECT_GT(q["display_scale"].get<double>(), 0) << q.dump();
+  }
+  for (const auto key : params_keys())
+    EXPECT_TRUE(keys.contains(std::string(key))) << key;
+  for (const char* key : {"fn_hz", "k_inf_n_per_m", "li_equivalent_m"})
+    EXPECT_TRUE(keys.contains(key)) << key;
+  const auto quantity = [&](const std::string& key) {
+    for (const auto& q : catalogue["quantities"])
+      if (q["key"] == key) return q;
+    return json();
+  };
+  EXPECT_EQ(quantity("kr_n_per_m"), (json{{"key", "kr_n_per_m"},
+                                          {"label", "kr"},
+                                          {"unit_si", "N/m"},
+                                          {"unit_display", "N/mm"},
+                                          {"display_scale", 1e3}}));
+  EXPECT_EQ(quantity("Ku_n_per_m5")["unit_display"], "GN/m⁵");
+  ASSERT_EQ(catalogue["effects"].size(), effect_catalogue().size());
+  for (const auto& effect : catalogue["effects"]) {
+    SCOPED_TRACE(effect["id"].get<std::string>());
+    ASSERT_TRUE(effect["magnitude"].is_object());
+    EXPECT_FALSE(effect["magnitude"]["label"].get<std::string>().empty());
+    EXPECT_FALSE(effect["magnitude"]["unit_si"].get<std::string>().empty());
+  }
+  const json& mass = catalogue["effects"][1];
+  ASSERT_EQ(mass["id"], "drive_point_mass");
+  EXPECT_EQ(mass["magnitude"], (json{{"name", "mr_kg"},
+                                     {"label", "mr"},
+                                     {"unit_si", "kg"},
+                                     {"unit_display", "g"},
+                                     {"display_scale", 1e-3}}));
 }
 
 TEST(EffectsCommand, ListsEveryEffectAndShowsOneWithUnitsAndRanges) {

@@ -14,6 +14,11 @@ namespace hem::server {
 nlohmann::json identification_json(const SampleIdentification& sample,
                                    const IdentificationReport& report);
 
+// `units` (each stable key's SI unit) and `display` (each as a person reads it, "kr = 217.84 ±
+// 0.52 N/mm", what `hem identify` prints) from the stable keys' values and `uncertainty`; called
+// again wherever those are replaced (a decoupler fit's).
+void add_units_and_display(nlohmann::json& out);
+
 // The `decoupler` section: the membrane's parameters (value, uncertainty, fitted, determined,
 // note), its resonance, the chi-square with and without it, and where the type 1 parameters
 // came from (`type1_source`: "type1_params", "track_sample" or "this_sample").

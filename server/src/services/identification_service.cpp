@@ -69,6 +69,7 @@ void report_decoupler_fit(nlohmann::json& out, const DecouplerIdentification& fi
       {"Df", sigma("Df")},
       {"li_equivalent_m", 0.0},
   };
+  add_units_and_display(out);
 }
 
 }  // namespace
