@@ -6,22 +6,23 @@ import { getText } from './api.js';
 import { chartFigure } from './chart-figure.js';
 import { fill, h, table, uid } from './dom.js';
 import { csvButton, svgButton } from './export.js';
-import { short, sig, slug, withUncertainty } from './format.js';
+import { short, sig, slug } from './format.js';
 import { effectLink } from './effects.js';
 import { inlineSvg } from './inline-svg.js';
+import { magnitudeQuantity, quantityText, quantityValue } from './quantity.js';
 import { palette } from './svg-chart.js';
 import { tabList } from './tabs.js';
 
 const propertyNames = { k: ['in-phase stiffness k (N/mm)', 'k'], k2: ["out-of-phase stiffness k' (N/mm)", "k'"] };
 
-// The effect's own parameters as its fit found them: "mr_kg = 0.00757 ± 0.00002" (the report's
-// fitted values named effect.key; the paper's parameters, refitted with each, are left out),
-// else the effect's entry of the fitted hem-params.
+// The effect's own parameters as its fit found them, in display units: "mr = 39.99 ± 0.05 g"
+// (the report's fitted values named effect.key, SI; the paper's parameters, refitted with each,
+// are left out), else the effect's entry of the fitted hem-params.
 function fittedText(r) {
   const prefix = `${r.effect}.`;
   const own = Object.entries(r.fitted || {}).filter(([key]) => key.startsWith(prefix));
   if (own.length) {
-    return own.map(([key, f]) => `${key.slice(prefix.length)} = ${withUncertainty(f.value, f.uncertainty ?? NaN)}`).join('; ');
+    return own.map(([key, f]) => quantityText(key, f.value, f.uncertainty ?? NaN)).join('; ');
   }
   const entry = r.params && r.params.effects && r.params.effects[r.effect];
   return entry ? JSON.stringify(entry) : '';
@@ -49,12 +50,15 @@ function gainLine(report) {
     ` held-out RMS (in units of the measurement's σ): paper's model ${sig(b.heldout_rms, 3)} → extended model ${sig(e.heldout_rms, 3)}`);
 }
 
-// The smallest size of an effect these data would have named (the report's detection_limits).
+// The smallest size of an effect these data would have named (the report's detection_limits,
+// in the size's SI units), in its display unit: "mr > 0.29 g", "V0 < 4700 cm³".
 function limitText(limit) {
   if (!limit) return '—';
   if (limit.named_at_every_realistic_size) return 'any realistic size';
   if (limit.limit === null || limit.limit === undefined) return limit.text.includes('not visible') ? 'not visible' : '—';
-  return `${limit.magnitude_name} ${limit.decreasing ? '<' : '>'} ${sig(limit.limit, 2)}`;
+  const q = magnitudeQuantity(limit.effect);
+  const value = q ? quantityValue(q, limit.limit, undefined, 2) : sig(limit.limit, 2);
+  return `${q ? q.label : limit.magnitude_name} ${limit.decreasing ? '<' : '>'} ${value}`;
 }
 
 function rankingTable(report) {

@@ -1,16 +1,21 @@
 // The effects that the paper's model leaves out, as the server's catalogue gives them
 // (GET /api/effects, the core's own catalogue, which `hem effects` and docs/effects.md show
-// too): labels, text, and each parameter with the unit an engineer types and its factor to the
-// SI of hem-params. Loaded once at start; the forms and the help pages read it.
+// too): labels, text, each parameter with the unit an engineer types and its factor to the SI
+// of hem-params, and the size a diagnosis reports (`magnitude`); with them the base
+// parameters' display units (`quantities`). Loaded once at start; the forms, the help pages and
+// quantity.js read it.
 
 import { getJson } from './api.js';
 import { h } from './dom.js';
 
 let catalogue = [];
+let quantities = [];
 
 export async function loadEffects() {
   if (catalogue.length) return;
-  catalogue = (await getJson('/api/effects')).effects.map((effect) => ({
+  const answer = await getJson('/api/effects');
+  quantities = answer.quantities || [];
+  catalogue = answer.effects.map((effect) => ({
     ...effect,
     params: effect.parameters.map((p) => ({
       key: p.key,
@@ -24,6 +29,7 @@ export async function loadEffects() {
 }
 
 export const effects = () => catalogue;
+export const baseQuantities = () => quantities;
 export const findEffect = (id) => catalogue.find((e) => e.id === id);
 
 export function effectLabel(id) {

@@ -4,11 +4,11 @@
 import { getJson } from './api.js';
 import { h, table } from './dom.js';
 import { csvButton } from './export.js';
-import { sig, slug } from './format.js';
+import { property, sig, slug } from './format.js';
 
-const meaning = {
-  P: ['K', 'N/mm'], Q: ['k', 'N/mm'], S: ["k'", 'N/mm'], R: ['φ', 'deg'], T: ['b', 'N·s/mm'],
-};
+// The property each fixed point is a crossing of (Eq. 1), its label and display unit from the
+// one list of properties; the server gives the values in those units (docs/formats.md).
+const crossingOf = { P: 'K', Q: 'k', S: 'k2', R: 'phi', T: 'b' };
 
 export function fixedPointsCard(sample) {
   const body = h('div', { class: 'table-wrap' }, h('p', { class: 'muted' }, 'Finding the fixed points…'));
@@ -21,7 +21,7 @@ export function fixedPointsCard(sample) {
     const rows = [];
     for (const label of ['P', 'Q', 'R', 'S', 'T']) {
       for (const point of fixed[label] || []) {
-        const [prop, unit] = meaning[label];
+        const { label: prop, unit } = property(crossingOf[label]);
         rows.push([`${label} (${prop})`, sig(point.frequency_hz, 4), `${sig(point.value, 4)} ${unit}`,
           sig(point.spread_hz, 2), String(point.crossings)]);
       }

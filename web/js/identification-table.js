@@ -4,17 +4,12 @@
 
 import { h, table } from './dom.js';
 import { sig, withUncertainty } from './format.js';
+import { quantity, quantityNumber, unitLabel } from './quantity.js';
 
-const rows = [
-  { key: 'fn_hz', label: 'fn', unit: 'Hz', scale: 1 },
-  { key: 'Ku_n_per_m5', label: 'Ku', unit: 'GN/m⁵', scale: 1e-9 },
-  { key: 'Ap_m2', label: 'Ap', unit: 'mm²', scale: 1e6 },
-  { key: 'kr_n_per_m', label: 'kr', unit: 'N/mm', scale: 1e-3 },
-  { key: 'br_ns_per_m', label: 'br', unit: 'N·s/mm', scale: 1e-3 },
-  { key: 'k_inf_n_per_m', label: 'k∞', unit: 'N/mm', scale: 1e-3 },
-  { key: 'Df', label: 'Df', unit: '–', scale: 1 },
-  { key: 'li_equivalent_m', label: 'li (equivalent)', unit: 'mm', scale: 1e3 },
-];
+// The stable fields of the identification (docs/formats.md), labels and units from the server's
+// catalogue (quantity.js): read when a table is made, after the catalogue has loaded.
+const stableKeys = ['fn_hz', 'Ku_n_per_m5', 'Ap_m2', 'kr_n_per_m', 'br_ns_per_m', 'k_inf_n_per_m', 'Df', 'li_equivalent_m'];
+const stableRows = () => stableKeys.map((key) => ({ key, quantity: quantity(key) }));
 
 const sourceNames = {
   pim: "paper's PIM", pim_corrected: 'PIM, bias-corrected', global_fit: 'global fit', decoupler_fit: 'decoupler fit', type1: 'type 1 mount',
@@ -56,7 +51,7 @@ function columns(result) {
     fitColumn.li_equivalent_m = 'li_m' in fit.params ? [fit.params.li_m, fu.li_m] : [merged.li_m, undefined, 'held'];
   }
   const ru = result.uncertainty || {};
-  const reported = Object.fromEntries(rows.map((r) => [r.key, [result[r.key], ru[r.key]]]));
+  const reported = Object.fromEntries(stableKeys.map((key) => [key, [result[key], ru[key]]]));
   return { pimColumn, correctedColumn, fitColumn, reported };
 }
 
@@ -64,7 +59,7 @@ function cell(entry, row) {
   if (entry && entry.untrusted) return h('span', { class: 'untrusted', title: entry.untrusted }, 'not trusted: see below');
   if (!entry || entry[0] === undefined || entry[0] === null) return '–';
   const [value, sigma, held] = entry;
-  const text = withUncertainty(value * row.scale, sigma === undefined ? NaN : sigma * row.scale);
+  const text = quantityNumber(row.quantity, value, sigma === undefined || sigma === null ? NaN : sigma, 5);
   return held ? h('span', { title: 'held fixed in the fit' }, `${text} (held)`) : text;
 }
 
@@ -73,8 +68,9 @@ export function identificationTable(result) {
   const heads = ['parameter', 'unit', sourceNames.pim, sourceNames.pim_corrected];
   if (fitColumn) heads.push(sourceNames.global_fit);
   heads.push(`reported (${sourceNames[result.source] || result.source})`);
-  const body = rows.map((row) => {
-    const cells = [row.label, row.unit, cell(pimColumn[row.key], row), cell(correctedColumn[row.key], row)];
+  const body = stableRows().map((row) => {
+    const cells = [row.quantity ? row.quantity.label : row.key, unitLabel(row.quantity), cell(pimColumn[row.key], row),
+      cell(correctedColumn[row.key], row)];
     if (fitColumn) cells.push(cell(fitColumn[row.key], row));
     cells.push(h('strong', {}, cell(reported[row.key], row)));
     return cells;
@@ -108,22 +104,23 @@ export function identificationNotes(result) {
 }
 
 // The decoupler membrane of a type 2 or 3 sample (the `decoupler` section), fitted on the type 1
-// parameters: each value ± σ, and whether the data determine it.
+// parameters: each value ± σ, and whether the data determine it. Units from the catalogue: the
+// membrane's are the decoupler effect's parameters, the sample's own the base parameters.
 const membraneRows = [
-  { key: 'Ad_m2', label: 'Ad (membrane area)', unit: 'mm²', scale: 1e6 },
-  { key: 'ld_m', label: 'ld (fluid length)', unit: 'mm', scale: 1e3 },
-  { key: 'gap_m', label: 'h (half-gap)', unit: 'mm', scale: 1e3 },
-  { key: 'kd_n_per_m', label: 'kd (membrane)', unit: 'N/mm', scale: 1e-3 },
-  { key: 'kc_n_per_m', label: 'kc (cage)', unit: 'N/mm', scale: 1e-3 },
-  { key: 'xi', label: 'ξ (loss)', unit: '–', scale: 1 },
-  { key: 'cb_m_per_n', label: 'cb (membrane compliance)', unit: 'mm/N', scale: 1e3 },
-  { key: 'mm_kg', label: 'mm (membrane mass)', unit: 'g', scale: 1e3 },
-  { key: 'cf_ns_per_m', label: 'cf (loss in the holes)', unit: 'N·s/m', scale: 1 },
-  { key: 'cm_ns_per_m', label: 'cm (membrane loss)', unit: 'N·s/m', scale: 1 },
-  { key: 'kr_n_per_m', label: 'kr (this sample)', unit: 'N/mm', scale: 1e-3 },
-  { key: 'Ap_m2', label: 'Ap (this sample)', unit: 'mm²', scale: 1e6 },
-  { key: 'Ku_n_per_m5', label: 'Ku (this sample)', unit: 'GN/m⁵', scale: 1e-9 },
-  { key: 'Df', label: 'Df (this sample)', unit: '–', scale: 1 },
+  { key: 'Ad_m2', label: 'Ad (membrane area)' },
+  { key: 'ld_m', label: 'ld (fluid length)' },
+  { key: 'gap_m', label: 'h (half-gap)' },
+  { key: 'kd_n_per_m', label: 'kd (membrane)' },
+  { key: 'kc_n_per_m', label: 'kc (cage)' },
+  { key: 'xi', label: 'ξ (loss)' },
+  { key: 'cb_m_per_n', label: 'cb (membrane compliance)' },
+  { key: 'mm_kg', label: 'mm (membrane mass)' },
+  { key: 'cf_ns_per_m', label: 'cf (loss in the holes)' },
+  { key: 'cm_ns_per_m', label: 'cm (membrane loss)' },
+  { key: 'kr_n_per_m', label: 'kr (this sample)', base: true },
+  { key: 'Ap_m2', label: 'Ap (this sample)', base: true },
+  { key: 'Ku_n_per_m5', label: 'Ku (this sample)', base: true },
+  { key: 'Df', label: 'Df (this sample)', base: true },
 ];
 
 const type1Sources = { type1_params: 'the given type 1 parameters', track_sample: 'the type 1 (track) sample', this_sample: "this sample's own identification" };
@@ -133,9 +130,10 @@ export function decouplerTable(result) {
   if (!d) return null;
   const body = membraneRows.filter((row) => d.parameters[row.key]).map((row) => {
     const p = d.parameters[row.key];
-    const sigma = p.uncertainty === null ? NaN : p.uncertainty * row.scale;
+    const q = quantity(row.base ? row.key : `decoupler.${row.key}`);
     const status = !p.fitted ? 'held' : p.determined ? 'determined' : 'not determined';
-    return [row.label, row.unit, withUncertainty(p.value * row.scale, sigma), h('span', { title: p.note || '' }, status)];
+    return [row.label, unitLabel(q), quantityNumber(q, p.value, p.uncertainty === null ? NaN : p.uncertainty, 5),
+      h('span', { title: p.note || '' }, status)];
   });
   const caption = `Decoupler: χ²/dof ${sig(d.reduced_chi2, 3)} with the membrane, ${sig(d.type1_reduced_chi2, 3)} with the type 1 model alone; membrane resonance ${sig(d.membrane_resonance_hz, 4)} Hz; on ${type1Sources[d.type1_source] || d.type1_source}.`;
   const notes = d.parameters ? Object.values(d.parameters).filter((p) => p.note).map((p) => p.note) : [];

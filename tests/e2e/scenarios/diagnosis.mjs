@@ -42,7 +42,17 @@ export const scenarios = [
       assert.ok(await page.locator('.report table.ranking tbody tr').count() >= 1);
       // Each candidate's detection limit in these data, beside its ranking.
       assert.match(await page.locator('.report table.ranking thead').textContent(), /named in these data above/);
-      assert.match(await page.locator('.report table.ranking tbody').textContent(), /tau_s > \d/);
+      // In display units, from the catalogue: the lag's limit in µs, the fitted mass in g ± σ.
+      const rankingText = await page.locator('.report table.ranking tbody').textContent();
+      assert.match(rankingText, /τ > \d+(\.\d+)? µs/);
+      const massRow = await page.locator('.report table.ranking tbody tr:has(a[data-effect-help="drive_point_mass"]) .params').textContent();
+      const fitted = massRow.match(/^mr = (\d+\.\d+) ± (\d+\.\d+) g$/);
+      assert.ok(fitted, massRow);
+      assert.ok(Math.abs(Number(fitted[1]) - 50) < 10, massRow);
+      // No SI key or C exponent in what a person reads: the summary, the findings, the notes.
+      for (const text of await page.locator('.report .summary, .report .findings li').allTextContents()) {
+        assert.doesNotMatch(text, /_(m\d?|kg|n_per_m\d?|ns_per_m|pa_s)\b|\de[+-]\d/, text);
+      }
       // The candidate table fits its card at 1366 px, each note on demand.
       const ranking = page.locator('.report table.ranking');
       assert.ok(await ranking.evaluate((t) => t.scrollWidth <= t.closest('.table-wrap').clientWidth + 1),
