@@ -100,7 +100,9 @@ inline void expect_readable_report(const DiagnosisReport& r) {
     ASSERT_TRUE(high.has_value());
     EXPECT_LE(*low, *high);
     const auto& q = d.magnitude_quantity;
-    const std::string unit = q.unit_display == "1" ? "" : " " + std::string(q.unit_display);
+    // Appended, not " " + string: GCC 12 warns (-Wstringop-overflow, falsely) on that.
+    std::string unit;
+    if (q.unit_display != "1") unit.append(" ").append(q.unit_display);
     EXPECT_TRUE(continues_with(d.text, at, unit + ")")) << d.text.substr(at);
     EXPECT_TRUE(contains(d.text, std::string(q.label) + (d.decreasing ? " below " : " above ")));
     ++ranges;

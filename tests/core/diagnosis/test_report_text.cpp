@@ -35,8 +35,9 @@ TEST(ReportText, EveryCandidatesSizeHasALabelAndUnits) {
       ++parameters;
     }
   }
-  // mr, Kl, cu, V0, τ: the sizes that are a parameter of their effect.
-  EXPECT_EQ(parameters, 5);
+  // mr, Kl, cu, V0, the lag's τ and the channel filter's: the sizes that are a parameter of
+  // their effect.
+  EXPECT_EQ(parameters, 6);
 }
 
 // The check the diagnosis tests apply to their reports' texts finds what the issue saw.
