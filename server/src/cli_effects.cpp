@@ -3,11 +3,10 @@
 // hem-params file, or reading a diagnosis's cause, has it at hand.
 
 #include <array>
-#include <iomanip>
 #include <ostream>
-#include <sstream>
 #include <string>
 
+#include "hem/model/display_quantity.hpp"
 #include "hem/model/effect_catalogue.hpp"
 #include "hem/support/error.hpp"
 #include "hem_server/cli.hpp"
@@ -31,11 +30,10 @@ constexpr std::string_view kEffectsUsage =
     "effect's physics, where it shows, and its parameters with units and typical ranges.\n"
     "Also in docs/effects.md and on the dashboard's Help page.\n";
 
-// Three significant digits: enough to type, short enough to read.
+// Three significant digits: enough to type, short enough to read (and no exponent: "1000", not
+// "1e+03"; display_quantity.hpp).
 std::string display(double si, const EffectParameterInfo& p) {
-  std::ostringstream out;
-  out << std::setprecision(3) << si / p.display_scale;
-  return out.str();
+  return display_number(si / p.display_scale, 3);
 }
 
 std::string typical(const EffectParameterInfo& p) {

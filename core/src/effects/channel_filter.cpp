@@ -57,14 +57,16 @@ EffectCandidate make_candidate() {
   };
   c.magnitude = [](const MountParams& p) { return p.effects.channel_filter->tau_s; };
   c.magnitude_name = "tau_s";
+  c.magnitude_quantity = display_quantity(kParameters[0]);
   c.describe = [](const MountParams& p) {
     const double tau = p.effects.channel_filter->tau_s;
     // Below 80 us, w tau < 0.1 at 200 Hz: |K| differs from a delay's by under 0.5 %.
     const bool like_a_delay = std::abs(tau) < 80e-6;
+    // In display units (display_quantity.hpp): "τ = 52.3 µs (a corner at 3040 Hz)".
     return std::string(tau >= 0 ? "the force" : "the displacement") +
-           " channel low-pass filtered, τ = " + format_number(std::abs(tau) * 1e6) +
-           " µs (a corner at " + format_number(1 / (2 * 3.141592653589793 * std::abs(tau))) +
-           " Hz)" +
+           " channel low-pass filtered, τ = " +
+           format_value(display_quantity(kParameters[0]), std::abs(tau)) + " (a corner at " +
+           display_number(1 / (2 * kPi * std::abs(tau)), 3) + " Hz)" +
            (like_a_delay ? "; at this size a delay of the same τ between the channels reads "
                            "almost the same"
                          : "") +
