@@ -102,7 +102,7 @@ TEST(CliRigFrf, RigBadArguments) {
                      "effect entrained_air: missing V0_m3");
   j["effects"] = {{"force_sensor_lag", {{"tau_s", -1}}}};
   test::write_file(dir / "P.json", j.dump());
-  expect_usage_error("rig --params " + (dir / "P.json").string(), "tau_s must be non-negative");
+  expect_usage_error("rig --params " + (dir / "P.json").string(), "tau_s must be within ±0.01 s");
 }
 
 // Each bad-input case of interfaces.md through `hem frf`: exit 2, the line and column named.
