@@ -57,8 +57,10 @@ RigProfileRecord write_rig_profile(Connection& connection, std::string_view name
 }  // namespace
 
 std::vector<RigProfileRecord> Store::rig_profiles() {
+  // Bounded like every list the server answers (a lab keeps a handful; the rest stay stored and
+  // are read by name).
   auto statement = connection_.prepare("SELECT " + std::string(kRigProfileColumns) +
-                                       " FROM rig_profiles ORDER BY name");
+                                       " FROM rig_profiles ORDER BY name LIMIT 1000");
   std::vector<RigProfileRecord> records;
   while (statement.step())
     records.push_back(read_rig_profile(statement));

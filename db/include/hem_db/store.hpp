@@ -76,7 +76,7 @@ class Store {
   void prune_finished_jobs(std::int64_t kept);
 
   // ---- rig profiles (store_rig_profiles.cpp), by name
-  std::vector<RigProfileRecord> rig_profiles();  // by name
+  std::vector<RigProfileRecord> rig_profiles();  // by name, the first 1000
   std::optional<RigProfileRecord> find_rig_profile(std::string_view name);
   // Stores a new profile; nullopt (and nothing stored) if one of that name exists.
   std::optional<RigProfileRecord> create_rig_profile(std::string_view name,
